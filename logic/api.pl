@@ -1,0 +1,205 @@
+:- module(api,
+          [ rae_load/2,          % +FilesJSON, -Out
+            rae_plan/4,          % +D, +TaskText, +OptionsJSON, -Out
+            rae_instances/3,     % +D, +TaskText, -Out
+            rae_validate/5,      % +D, +TaskText, +PlanJSON, +TreesJSON, -Out
+            rae_describe/2,      % +D, -Out
+            rae_unload/1         % +D
+          ]).
+:- use_module(library(http/json)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(domain).
+:- use_module(state).
+:- use_module(refine).
+:- use_module(serpe).
+:- use_module(validate).
+
+/** <module> The bridge to Python
+
+Every predicate takes text and returns one JSON document as a string, so a
+call from Python is one query with one answer. Errors are caught here and
+come back as `{"error": ...}`: nothing ever reaches the tracer.
+
+Terms cross the bridge as text in Prolog syntax, written with ~q
+(`load(r1,c1,nil,p1,d1)`); a refinement tree is a JSON object:
+
+    {"task": T, "method": M, "bindings": {"R": V, ...}, "children": [...]}
+    {"action": A}
+    {"task": T, "method": null, "reached": true, "children": []}
+    {"concurrent": [[...], [...]]}
+*/
+
+:- set_prolog_flag(debug_on_error, false).
+:- set_prolog_flag(report_error, false).
+
+reply(G, Out) :-
+    catch(( call(G, Dict) -> true ; Dict = _{error: "internal failure"} ),
+          E, error_dict(E, Dict)),
+    with_output_to(string(Out), json_write_dict(current_output, Dict, [width(0)])).
+
+error_dict(bad_input(Msg), _{error: Msg, kind: bad_input}) :- !.
+error_dict(error(limit(loop, W), _), _{error: Msg, kind: limit}) :- !,
+    format(string(Msg), "~q made no step in 100000 iterations", [W]).
+error_dict(error(unbound_parameters(H), _), _{error: Msg, kind: bad_input}) :- !,
+    format(string(Msg), "method ~q: a parameter is bound neither by the task, the precondition nor a type", [H]).
+error_dict(E, _{error: Msg, kind: error}) :-
+    message_to_codes(E, Msg).
+
+message_to_codes(E, Msg) :-
+    catch(( '$messages':translate_message(E, Lines, []),
+            with_output_to(string(Msg0), print_message_lines(current_output, '', Lines)),
+            split_string(Msg0, "", "\n ", [Msg]) ),
+          _, format(string(Msg), "~q", [E])).
+
+json_text_term(Text, T) :-
+    atom_string(A, Text), atom_json_term(A, T, [value_string_as(string)]).
+json_text_dict(Text, T) :-
+    atom_string(A, Text), atom_json_dict(A, T, [value_string_as(string)]).
+
+term_text(T, S) :- format(string(S), "~q", [T]).
+
+%! rae_load(+FilesJSON, -Out) is det.
+rae_load(FilesJSON, Out) :- reply((load_(FilesJSON)), Out).
+load_(FilesJSON, _{domain: DName, diagnostics: Ds}) :-
+    json_text_term(FilesJSON, Files0),
+    maplist(atom_string_, Files, Files0),
+    load_domain(Files, D, Diags),
+    (   D == none -> DName = null ; DName = D ),
+    maplist(diag_dict, Diags, Ds).
+atom_string_(A, S) :- atom_string(A, S).
+
+diag_dict(diag(S, F, L, C, M), _{severity: S, file: F, line: L, col: C, message: M, text: T}) :-
+    diagnostic_text(diag(S, F, L, C, M), T).
+
+rae_unload(D) :-
+    (   current_module(D) -> catch(destroy_module(D), _, true) ; true ).
+destroy_module(D) :- '$destroy_module'(D).
+
+%  Tasks: the text of one task, or "" for the problem's tasks in order.
+parse_tasks(D, "", Tasks) :- !,
+    findall(O-T, D:'$task'(T, _, O), Pairs),
+    keysort(Pairs, Sorted), pairs_values(Sorted, Tasks),
+    (   Tasks == [] -> throw(bad_input("no task given: use --task, or task/1 facts in the problem")) ; true ).
+parse_tasks(D, Text, [Task]) :-
+    catch(term_string(Task, Text, [variable_names(_)]), E,
+          ( message_to_codes(E, M), format(string(Msg), "bad task ~w: ~w", [Text, M]),
+            throw(bad_input(Msg)) )),
+    (   ground(Task) -> true ; throw(bad_input("a task must be ground")) ),
+    check_task(D, Task).
+
+pairs_values([], []).
+pairs_values([_-V|Ps], [V|Vs]) :- pairs_values(Ps, Vs).
+
+check_task(_, achieve(_)) :- !.
+check_task(D, event(E)) :- !,
+    (   D:'$method'(event, E, _, _, _, _, _) -> true
+    ;   format(string(M), "no method refines the event ~q", [E]), throw(bad_input(M))
+    ).
+check_task(D, T) :-
+    (   \+ callable(T)
+    ->  format(string(M), "not a task: ~q", [T]), throw(bad_input(M))
+    ;   functor(T, N, A), functor(P, N, A), D:'$method'(task, P, _, _, _, _, _)
+    ->  true
+    ;   functor(T, N, A),
+        format(string(M), "unknown task ~w/~w: no method refines it", [N, A]),
+        throw(bad_input(M))
+    ).
+
+%! rae_plan(+D, +TaskText, +OptionsJSON, -Out) is det.
+rae_plan(D, TaskText, OptsJSON, Out) :- reply((plan_(D, TaskText, OptsJSON)), Out).
+plan_(D, TaskText, OptsJSON, Dict) :-
+    json_text_dict(OptsJSON, O),
+    parse_tasks(D, TaskText, Tasks),
+    options(O, Opts),
+    domain_initial_state(D, S0),
+    serpe_plan(D, S0, Tasks, Opts, result(Status, Plan, Trees, _, stats(N, B, Secs, MaxD))),
+    status_text(Status, St),
+    maplist(term_text, Plan, PlanT),
+    maplist(tree_json, Trees, TreesJ),
+    maplist(term_text, Tasks, TasksT),
+    Dict = _{status: St, tasks: TasksT, plan: PlanT, trees: TreesJ,
+             stats: _{nodes: N, backtracks: B, seconds: Secs, depth: MaxD}}.
+
+options(O, Opts) :-
+    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit]),
+                   get_dict(K, O, V), V \== null,
+                   ( atom(V) -> V1 = V ; string(V) -> atom_string(V1, V) ; V1 = V ),
+                   Opt =.. [K, V1] ), Opts).
+
+status_text(solved, solved).
+status_text(no_plan, no_plan).
+status_text(limit(time), time_limit).
+status_text(limit(nodes), node_limit).
+status_text(limit(depth), depth_limit).
+
+tree_json(node(T, inst(H, _, _, Bs), Kids), _{task: TT, method: HT, bindings: BD, children: KJ}) :- !,
+    term_text(T, TT), term_text(H, HT),
+    findall(K-V, ( member(K=V0, Bs), term_text(V0, V) ), KVs),
+    dict_pairs(BD, _, KVs),
+    maplist(tree_json, Kids, KJ).
+tree_json(action(A), _{action: AT}) :- !, term_text(A, AT).
+tree_json(reached(T), _{task: TT, method: null, reached: true, children: []}) :- !, term_text(T, TT).
+tree_json(concurrent(Bs), _{concurrent: BJ}) :- !,
+    maplist(maplist(tree_json), Bs, BJ).
+
+json_tree(J, Tree) :-
+    (   get_dict(action, J, AT) -> parse_text(AT, A), Tree = action(A)
+    ;   get_dict(concurrent, J, BJ) -> maplist(maplist(json_tree), BJ, Bs), Tree = concurrent(Bs)
+    ;   get_dict(task, J, TT), parse_text(TT, T),
+        (   get_dict(reached, J, true) -> Tree = reached(T)
+        ;   get_dict(method, J, MT), MT \== null, parse_text(MT, M),
+            ( get_dict(children, J, KJ) -> true ; KJ = [] ),
+            maplist(json_tree, KJ, Kids),
+            Tree = node(T, M, Kids)
+        )
+    ->  true
+    ;   throw(bad_input("not a refinement tree node"))
+    ).
+
+parse_text(Text, T) :-
+    catch(term_string(T, Text), _, ( format(string(M), "cannot read ~w", [Text]), throw(bad_input(M)) )).
+
+%! rae_instances(+D, +TaskText, -Out) is det.
+rae_instances(D, TaskText, Out) :- reply((instances_(D, TaskText)), Out).
+instances_(D, TaskText, _{task: TT, instances: Is}) :-
+    parse_tasks(D, TaskText, [Task|_]),
+    domain_initial_state(D, S0),
+    instances(D, Task, S0, Cands),
+    term_text(Task, TT),
+    maplist(inst_json, Cands, Is).
+inst_json(inst(H, _, _, Bs), _{method: HT, bindings: BD}) :-
+    term_text(H, HT),
+    findall(K-V, ( member(K=V0, Bs), term_text(V0, V) ), KVs),
+    dict_pairs(BD, _, KVs).
+
+%! rae_validate(+D, +TaskText, +PlanJSON, +TreesJSON, -Out) is det.
+rae_validate(D, TaskText, PlanJSON, TreesJSON, Out) :-
+    reply((validate_(D, TaskText, PlanJSON, TreesJSON)), Out).
+validate_(D, TaskText, PlanJSON, TreesJSON, _{valid: V, errors: Es}) :-
+    parse_tasks(D, TaskText, Tasks),
+    json_text_term(PlanJSON, PlanT),
+    maplist(parse_text, PlanT, Plan),
+    json_text_dict(TreesJSON, TreesJ),
+    maplist(json_tree, TreesJ, Trees),
+    domain_initial_state(D, S0),
+    validate_plan(D, S0, Tasks, Plan, Trees, Es),
+    ( Es == [] -> V = true ; V = false ).
+
+%! rae_describe(+D, -Out) is det.
+%  A summary of a loaded domain, for `rae check`.
+rae_describe(D, Out) :- reply((describe_(D)), Out).
+describe_(D, _{types: NT, objects: NO, state_vars: NS, commands: NC, actions: NA,
+               methods: NM, tasks: Ts, init: NI, problem_tasks: NPT, events: NE}) :-
+    aggregate_all(count, D:'$type'(_), NT0), NT is NT0 - 1,
+    aggregate_all(count, D:'$isa'(_, object), NO),
+    aggregate_all(count, D:'$sv'(_, _, _, _, _), NS),
+    aggregate_all(count, D:'$command'(_, _), NC),
+    aggregate_all(count, D:'$action'(_, _, _, _), NA),
+    aggregate_all(count, D:'$method'(_, _, _, _, _, _, _), NM),
+    findall(S, ( D:'$method'(task, T, _, _, _, _, _), functor(T, N, A),
+                 format(string(S), "~w/~w", [N, A]) ), Ts0),
+    sort(Ts0, Ts),
+    aggregate_all(count, D:'$init'(_, _), NI),
+    aggregate_all(count, D:'$task'(_, _, _), NPT),
+    aggregate_all(count, D:'$event'(_, _), NE).

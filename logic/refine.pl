@@ -1,0 +1,134 @@
+:- module(refine,
+          [ instances/4,           % +D, +Task, +S, -Candidates
+            candidate/4,           % +D, +Task, +S, -Instance
+            body_step/5,           % +D, +S, +Code0, -Step, -Code
+            goal_of/2,             % +Task, -Goal
+            method_name/2          % +Instance, -Head
+          ]).
+:- use_module(library(lists)).
+:- use_module(library(solution_sequences)).
+:- use_module(state).
+
+/** <module> Instances(M, τ, s) and the stepping of method bodies
+
+A method instance is `inst(Head, Task, Body, Bindings)`: the ground method
+head, the task, event or goal it refines, its body with the parameters
+bound, and `Name=Value` pairs for the parameters (names as written).
+
+A *code* is the continuation of a body: a list of statements still to run.
+body_step/5 runs the control statements (sequence, `if/2`, `if/3`,
+`while/2`, local assignment `X := E`, `true`) and stops at the next
+statement that Rae and SeRPE must act on:
+
+  - command(A)        a ground command, state-variable arguments evaluated
+  - task(T)           a ground subtask
+  - achieve(G)        a goal
+  - assign(SV, V)     a state assignment (the caller updates ξ / s)
+  - concurrent(Bs)    a list of branches (each a statement or a list)
+  - fail              the body fails
+  - done              the body has ended
+
+The same body_step serves SeRPE (Progress-to-finish) and Rae (Progress):
+the state is passed in, never changed here.
+*/
+
+%! goal_of(+Task, -Goal) is semidet.
+goal_of(achieve(G), G).
+
+%! method_name(+Instance, -Head) is det.
+method_name(inst(H, _, _, _), H).
+
+%! candidate(+D, +Task, +S, -Instance) is nondet.
+%  Instance is an applicable instance of a method for Task in S, in the
+%  domain's method order, each distinct instance once. Parameters not
+%  fixed by Task are bound by the precondition or, if still unbound,
+%  enumerated over the objects of their types.
+candidate(D, Task, S, Inst) :-
+    Inst = inst(Head, _, _, _),
+    distinct(Head, candidate_(D, Task, S, Inst)).
+
+candidate_(D, Task, S, inst(Head, Task, Body, Bindings)) :-
+    task_key(Task, Kind, T),
+    D:'$method'(Kind, T, Head, Pre, Body, Types, Bindings),
+    holds(D, S, Pre),
+    bind_params(Types, D, Head).
+
+task_key(achieve(G), goal, G) :- !.
+task_key(event(E), event, E) :- !.
+task_key(T, task, T).
+
+bind_params([], _, Head) :-
+    (   ground(Head) -> true
+    ;   throw(error(unbound_parameters(Head), _))
+    ).
+bind_params([V-T|VTs], D, Head) :-
+    (   var(V) -> D:'$isa'(V, T) ; true ),
+    bind_params(VTs, D, Head).
+
+%! instances(+D, +Task, +S, -Candidates) is det.
+%  Candidates = Instances(M, τ, s), in method order.
+instances(D, Task, S, Cands) :-
+    findall(I, candidate(D, Task, S, I), Cands).
+
+%! body_step(+D, +S, +Code0, -Step, -Code) is det.
+%  Step is the next step of Code0 in state S, and Code what remains after
+%  it. A loop that makes no step in 100000 iterations raises
+%  limit(loop, Where).
+body_step(D, S, Code0, Step, Code) :-
+    body_step(Code0, D, S, 0, Step, Code).
+
+body_step([], _, _, _, done, []).
+body_step([St|Rest], D, S, N, Step, Code) :-
+    stmt_step(St, Rest, D, S, N, Step, Code).
+
+stmt_step(St, _, _, _, _, _, _) :- var(St), !,
+    throw(error(instantiation_error, body)).
+stmt_step([], Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, Code).
+stmt_step([X|Xs], Rest, D, S, N, Step, Code) :- !,
+    body_step([X, Xs|Rest], D, S, N, Step, Code).
+stmt_step(true, Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, Code).
+stmt_step(if(C, Then), Rest, D, S, N, Step, Code) :- !,
+    stmt_step(if(C, Then, []), Rest, D, S, N, Step, Code).
+stmt_step(if(C, Then, Else), Rest, D, S, N, Step, Code) :- !,
+    (   holds_once(D, S, C) -> Next = Then ; Next = Else ),
+    body_step([Next|Rest], D, S, N, Step, Code).
+stmt_step(while(C, B), Rest, D, S, N0, Step, Code) :- !,
+    N is N0 + 1,
+    (   N > 100000 -> throw(error(limit(loop, while(C)), _)) ; true ),
+    copy_term(C-B, C1-B1),
+    (   holds_once(D, S, C1)
+    ->  body_step([B1, while(C, B)|Rest], D, S, N, Step, Code)
+    ;   body_step(Rest, D, S, N, Step, Code)
+    ).
+stmt_step(X := E, Rest, D, S, N, Step, Code) :- var(X), !,
+    (   once(eval(D, S, E, V))
+    ->  X = V,
+        body_step(Rest, D, S, N, Step, Code)
+    ;   Step = fail, Code = []
+    ).
+stmt_step(X := E, Rest, D, S, _, Step, Code) :- !,
+    (   eval_ground_args(D, S, X, X1), once(eval(D, S, E, V))
+    ->  Step = assign(X1, V), Code = Rest
+    ;   Step = fail, Code = []
+    ).
+stmt_step(fail, _, _, _, _, fail, []) :- !.
+stmt_step(achieve(G), Rest, _, _, _, achieve(G), Rest) :- !.
+stmt_step(concurrent(Bs), Rest, _, _, _, concurrent(Bs), Rest) :- !.
+stmt_step(Call, Rest, D, S, _, Step, Code) :-
+    (   eval_ground_args(D, S, Call, A)
+    ->  (   functor(A, Nm, Ar), D:'$command'(Nm, Ar)
+        ->  Step = command(A)
+        ;   Step = task(A)
+        ),
+        Code = Rest
+    ;   Step = fail, Code = []
+    ).
+
+eval_ground_args(D, S, T, T1) :-
+    (   compound(T)
+    ->  compound_name_arguments(T, N, Args),
+        maplist(eval_once(D, S), Args, Vs),
+        compound_name_arguments(T1, N, Vs)
+    ;   T1 = T
+    ).
+eval_once(D, S, X, V) :- once(eval(D, S, X, V)).

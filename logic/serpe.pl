@@ -1,0 +1,191 @@
+:- module(serpe,
+          [ serpe_plan/5             % +D, +S0, +Tasks, +Options, -Result
+          ]).
+:- use_module(library(lists)).
+:- use_module(library(option)).
+:- use_module(state).
+:- use_module(refine).
+
+/** <module> SeRPE, the Sequential Refinement Planning Engine
+
+SeRPE(M, A, s, τ) and Progress-to-finish(M, A, s, τ, m), as in the notes:
+
+    SeRPE(M, A, s, τ):
+        Candidates ← Instances(M, τ, s)
+        if Candidates = ∅ then return failure
+        nondeterministically choose m ∈ Candidates
+        return Progress-to-finish(M, A, s, τ, m)
+
+    Progress-to-finish(M, A, s, τ, m):
+        i ← nil; π ← ⟨⟩
+        loop
+            if τ is a goal and s ⊨ τ then return π
+            if i is the last step of m then
+                if τ is a goal and s ⊭ τ then return failure
+                return π
+            i ← nextstep(m, i)
+            case type(m[i])
+                assignment: update s according to m[i]
+                command: a ← descriptive model of m[i] in A
+                         if s ⊨ pre(a) then s ← γ(s, a); π ← π.a
+                         else return failure
+                task or goal: π' ← SeRPE(M, A, s, m[i])
+                         if π' = failure then return failure
+                         s ← γ(s, π'); π ← π.π'
+
+The nondeterministic choice is Prolog backtracking over candidate/4 (the
+candidates in method order); failure anywhere backtracks to the most
+recent choice. The recursion stack is the refinement stack, and the proof
+tree is the refinement tree:
+
+    node(Task, inst(Head, Task, Body, Bindings), Children)
+    action(A)                 a command simulated with its action model
+    reached(achieve(G))       a goal that already held
+    concurrent([Kids, ...])   the branches of a concurrent/1 statement
+
+`concurrent([B1, ..., Bn])` is planned sequentially: B1 to its end, then
+B2, and so on. Running the branches one after another is one of their
+interleavings, so a plan found this way is a correct plan for the
+concurrent program; plans that need the branches interleaved are the ASP
+engine's job.
+
+A goal `achieve(G)` that already holds succeeds at once with an empty
+plan, even when no method refines it (Progress-to-finish would return ⟨⟩
+on its first iteration; we do not require a candidate first).
+
+Options: strategy(dfs|id), depth_limit(N), node_limit(N), time_limit(Sec).
+Result: result(Status, Plan, Trees, FinalState, Stats) with Status one of
+solved, no_plan, limit(time), limit(nodes), limit(depth), and Stats
+stats(Nodes, Backtracks, Seconds, DepthReached).
+*/
+
+%  The search context: ctx(D, DepthBound, NodeLimit, Deadline, Counters)
+%  Counters = counters(Nodes, Backtracks, Cutoff, MaxDepth), updated with
+%  nb_setarg/3 so that backtracking does not undo them.
+
+%! serpe_plan(+D, +S0, +Tasks, +Options, -Result) is det.
+%  Plans the tasks of the list Tasks in sequence from S0.
+serpe_plan(D, S0, Tasks, Options, Result) :-
+    option(strategy(Strategy), Options, dfs),
+    option(depth_limit(DL), Options, 10000),
+    option(node_limit(NL), Options, inf),
+    option(time_limit(TL), Options, inf),
+    get_time(T0),
+    (   TL == inf -> Deadline = inf ; Deadline is T0 + TL ),
+    Counters = counters(0, 0, false, 0, 0),
+    catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
+          serpe_limit(Which),
+          ( Status = limit(Which), Plan = [], Trees = [], S = S0 )),
+    get_time(T1), Secs is T1 - T0,
+    Counters = counters(Nodes, Backtracks, _, MaxD, _),
+    Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
+
+search(dfs, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
+    Ctx = ctx(D, DL, NL, Deadline, Counters),
+    (   serpe_tasks(Tasks, Ctx, S0, S, Plan, [], Trees)
+    ->  Status = solved
+    ;   arg(3, Counters, true)
+    ->  Status = limit(depth), Plan = [], Trees = [], S = S0
+    ;   Status = no_plan, Plan = [], Trees = [], S = S0
+    ).
+search(id, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
+    id_search(1, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S).
+
+%  Iterative deepening on the refinement depth: bound 1, 2, ... DL.
+id_search(Bound, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
+    nb_setarg(3, Counters, false),
+    Ctx = ctx(D, Bound, NL, Deadline, Counters),
+    (   serpe_tasks(Tasks, Ctx, S0, S1, Plan1, [], Trees1)
+    ->  Status = solved, Plan = Plan1, Trees = Trees1, S = S1
+    ;   arg(3, Counters, false)
+    ->  Status = no_plan, Plan = [], Trees = [], S = S0
+    ;   Bound >= DL
+    ->  Status = limit(depth), Plan = [], Trees = [], S = S0
+    ;   Bound1 is Bound + 1,
+        id_search(Bound1, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S)
+    ).
+
+serpe_tasks([], _, S, S, P, P, []).
+serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
+    serpe(Ctx, S0, T, 0, S1, P0, P1, Tree),
+    serpe_tasks(Ts, Ctx, S1, S, P1, P, Trees).
+
+%! serpe(+Ctx, +S0, +Task, +Depth, -S, -Plan0, ?Plan, -Tree) is nondet.
+%  Plan0-Plan is a plan for Task from S0 that ends in S.
+serpe(ctx(D, _, _, _, _), S0, achieve(G), _, S, P0, P, reached(achieve(G))) :-
+    holds_once(D, S0, G), !,
+    S = S0, P0 = P.
+serpe(Ctx, S0, Task, Depth, S, P0, P, node(Task, Inst, Kids)) :-
+    Ctx = ctx(D, Bound, _, _, Counters),
+    (   Depth >= Bound
+    ->  nb_setarg(3, Counters, true), fail
+    ;   true
+    ),
+    Depth1 is Depth + 1,
+    max_depth(Counters, Depth1),
+    candidate(D, Task, S0, Inst),
+    count_node(Ctx),
+    (   Inst = inst(_, _, Body, _),
+        progress_to_finish(Body, Task, Ctx, S0, Depth1, S, P0, P, Kids)
+    ;   count_backtrack(Counters), fail
+    ).
+
+%! progress_to_finish(+Code, +Task, +Ctx, +S0, +Depth, -S, -P0, ?P, -Kids) is nondet.
+progress_to_finish(Code0, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
+    Ctx = ctx(D, _, _, _, _),
+    (   goal_of(Task, G), holds_once(D, S0, G)
+    ->  S = S0, P0 = P, Kids = []
+    ;   tick(Ctx),
+        body_step(D, S0, Code0, Step, Code),
+        ptf_step(Step, Code, Task, Ctx, S0, Depth, S, P0, P, Kids)
+    ).
+
+ptf_step(done, _, Task, _, S0, _, S, P0, P, []) :-
+    \+ goal_of(Task, _),           % an unreached goal fails at the end
+    S = S0, P0 = P.
+ptf_step(assign(X, V), Code, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
+    state_assign(S0, X, V, S1),
+    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P0, P, Kids).
+ptf_step(command(A), Code, Task, Ctx, S0, Depth, S, [A|P1], P, [action(A)|Kids]) :-
+    Ctx = ctx(D, _, _, _, _),
+    gamma(D, S0, A, S1, _),
+    count_node(Ctx),
+    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
+ptf_step(task(T), Code, Task, Ctx, S0, Depth, S, P0, P, [Tree|Kids]) :-
+    serpe(Ctx, S0, T, Depth, S1, P0, P1, Tree),
+    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
+ptf_step(achieve(G), Code, Task, Ctx, S0, Depth, S, P0, P, [Tree|Kids]) :-
+    serpe(Ctx, S0, achieve(G), Depth, S1, P0, P1, Tree),
+    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
+ptf_step(concurrent(Bs), Code, Task, Ctx, S0, Depth, S, P0, P, [concurrent(BKids)|Kids]) :-
+    branches(Bs, Ctx, S0, Depth, S1, P0, P1, BKids),
+    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
+% ptf_step(fail, ...) has no clause: the body fails.
+
+branches([], _, S, _, S, P, P, []).
+branches([B|Bs], Ctx, S0, Depth, S, P0, P, [K|Ks]) :-
+    progress_to_finish([B], branch, Ctx, S0, Depth, S1, P0, P1, K),
+    branches(Bs, Ctx, S1, Depth, S, P1, P, Ks).
+
+count_node(ctx(_, _, NL, Deadline, Counters)) :-
+    arg(1, Counters, N0), N is N0 + 1, nb_setarg(1, Counters, N),
+    (   NL \== inf, N > NL -> throw(serpe_limit(nodes)) ; true ),
+    (   Deadline \== inf, N /\ 255 =:= 0, get_time(Now), Now > Deadline
+    ->  throw(serpe_limit(time))
+    ;   true
+    ).
+
+%  Every step of a body checks the clock now and then, so that a loop of
+%  assignments is stopped by the time limit too.
+tick(ctx(_, _, _, Deadline, Counters)) :-
+    arg(5, Counters, N0), N is N0 + 1, nb_setarg(5, Counters, N),
+    (   Deadline \== inf, N /\ 1023 =:= 0, get_time(Now), Now > Deadline
+    ->  throw(serpe_limit(time))
+    ;   true
+    ).
+
+count_backtrack(Counters) :-
+    arg(2, Counters, B0), B is B0 + 1, nb_setarg(2, Counters, B).
+
+max_depth(Counters, D) :-
+    (   arg(4, Counters, M), D > M -> nb_setarg(4, Counters, D) ; true ).

@@ -1,0 +1,234 @@
+:- module(state,
+          [ state_empty/1,             % -S
+            state_from_pairs/2,        % +Pairs, -S
+            state_pairs/2,             % +S, -Pairs
+            state_var_value/4,         % +D, +S, ?SV, ?V
+            state_assign/4,            % +S0, +SV, +V, -S
+            state_var_term/2,          % +D, @Term
+            eval/4,                    % +D, +S, +Expr, -Value
+            holds/3,                   % +D, +S, +Test
+            holds_once/3,              % +D, +S, +Test
+            action_model/5,            % +D, +A, -Pre, -Eff, -Cost
+            action_applicable/3,       % +D, +S, +A
+            gamma/5,                   % +D, +S0, +A, -S, -Cost
+            isa/3                      % +D, ?Object, ?Type
+          ]).
+:- use_module(library(assoc)).
+:- use_module(library(lists)).
+
+/** <module> States ξ, expressions, tests and the action models γ
+
+A state assigns values to ground state-variable terms. It is represented
+as `state(Outer)`: Outer is an AVL tree (library(assoc)) from Name/Arity to
+an inner AVL tree from the ground state-variable term to its value. Reads
+and updates cost O(log n); a state is a persistent value, so SeRPE keeps
+every state it passes through without copying it, and backtracking simply
+returns to an older state.
+
+A state variable with no entry takes its declared default (if any), so a
+domain need not list, say, `view(r1, l) = f` for every location.
+
+Everything here takes the domain D (the module a domain was loaded into)
+explicitly; there is no global "current domain". The domain's facts are
+`'$sv'(Name, Arity, ArgTypes, Range, Default)`, `'$action'/4`,
+`'$derived'/2` and `'$isa'/2`, written by domain.pl.
+*/
+
+%! state_empty(-S) is det.
+state_empty(state(T)) :- empty_assoc(T).
+
+%! state_from_pairs(+Pairs, -S) is det.
+%  Pairs is a list of SV-Value with ground SV.
+state_from_pairs(Pairs, S) :-
+    state_empty(S0),
+    foldl(put_pair, Pairs, S0, S).
+put_pair(SV-V, S0, S) :- state_assign(S0, SV, V, S).
+
+%! state_pairs(+S, -Pairs) is det.
+%  All explicit entries of S in standard order of their state variables.
+state_pairs(state(T), Pairs) :-
+    assoc_to_values(T, Inner),
+    foldl(inner_pairs, Inner, Pairs, []).
+inner_pairs(A, P0, P) :- assoc_to_list(A, L), append(L, P, P0).
+
+%! state_assign(+S0, +SV, +V, -S) is det.
+%  S is S0 with ground state variable SV set to V.
+state_assign(state(T0), SV, V, state(T)) :-
+    functor(SV, N, A),
+    (   get_assoc(N/A, T0, I0) -> true ; empty_assoc(I0) ),
+    put_assoc(SV, I0, V, I),
+    put_assoc(N/A, T0, I, T).
+
+%! state_var_term(+D, @Term) is semidet.
+%  Term is an instance of a state variable declared in D.
+state_var_term(D, T) :-
+    (   atom(T) -> D:'$sv'(T, 0, _, _, _)
+    ;   compound(T), compound_name_arity(T, N, A), D:'$sv'(N, A, _, _, _)
+    ).
+
+%! state_var_value(+D, +S, ?SV, ?V) is nondet.
+%  SV has value V in S. A partly instantiated SV enumerates the matching
+%  state variables: over the objects of its argument types when it has a
+%  default, else over the explicit entries of S.
+state_var_value(D, state(T), SV, V) :-
+    functor(SV, N, A),
+    D:'$sv'(N, A, ArgTypes, _, Default),
+    (   ground(SV)
+    ->  lookup(T, N/A, SV, Default, V0), V = V0
+    ;   Default = default(_), enumerable(D, SV, ArgTypes)
+    ->  enumerate_args(D, SV, ArgTypes),
+        lookup(T, N/A, SV, Default, V)
+    ;   get_assoc(N/A, T, I),
+        gen_assoc(SV, I, V)
+    ).
+
+lookup(T, Key, SV, Default, V) :-
+    (   get_assoc(Key, T, I), get_assoc(SV, I, V0)
+    ->  V = V0
+    ;   Default = default(V)
+    ).
+
+enumerable(D, SV, Types) :-
+    SV =.. [_|Args],
+    forall(( nth1(K, Args, X), var(X) ), ( nth1(K, Types, Ty), D:'$type'(Ty) )).
+
+enumerate_args(D, SV, Types) :-
+    SV =.. [_|Args],
+    enum_args(Args, Types, D).
+enum_args([], [], _).
+enum_args([X|Xs], [T|Ts], D) :-
+    (   var(X) -> D:'$isa'(X, T) ; true ),
+    enum_args(Xs, Ts, D).
+
+%! isa(+D, ?Object, ?Type) is nondet.
+isa(D, O, T) :- D:'$isa'(O, T).
+
+%! eval(+D, +S, +Expr, -Value) is nondet.
+%  Value is the value of Expr in S: state-variable terms are replaced by
+%  their values (innermost first), arithmetic over numbers is computed,
+%  other terms keep their shape with evaluated arguments. Unbound
+%  variables stay unbound. Enumerates when a state variable is only partly
+%  instantiated.
+eval(_, _, X, V) :- var(X), !, V = X.
+eval(_, _, X, V) :- number(X), !, V = X.
+eval(D, S, X, V) :- atom(X), !,
+    (   D:'$sv'(X, 0, _, _, _) -> state_var_value(D, S, X, V) ; V = X ).
+eval(_, _, X, V) :- string(X), !, V = X.
+eval(D, S, X, V) :-
+    compound_name_arguments(X, N, Args),
+    eval_list(Args, D, S, Vs),
+    compound_name_arguments(X1, N, Vs),
+    length(Args, A),
+    (   D:'$sv'(N, A, _, _, _)
+    ->  state_var_value(D, S, X1, V)
+    ;   arith(N, A), numbers(Vs)
+    ->  catch(V is X1, error(E, _), throw(error(eval_error(X, E), _)))
+    ;   V = X1
+    ).
+
+eval_list([], _, _, []).
+eval_list([X|Xs], D, S, [V|Vs]) :- eval(D, S, X, V), eval_list(Xs, D, S, Vs).
+
+numbers([]).
+numbers([X|Xs]) :- number(X), numbers(Xs).
+
+arith(+, 2). arith(-, 2). arith(*, 2). arith(/, 2). arith(//, 2).
+arith(mod, 2). arith(rem, 2). arith(min, 2). arith(max, 2). arith(-, 1).
+arith(abs, 1). arith(**, 2). arith(^, 2). arith(sqrt, 1).
+
+%! holds(+D, +S, +Test) is nondet.
+%  Test is true in S. Tests: lists and `,` (conjunction), `;`
+%  (disjunction), `\+`/`not` (negation), `some(Vars, T)` (existential;
+%  the witness stays bound), `forall(Cond, T)`, comparisons `= \= < > =<
+%  >= =:= =\=` between expressions, `isa(X, Type)`, a boolean state
+%  variable (true when its value is `t`), a derived predicate, or a rigid
+%  relation (a predicate of the domain, called with evaluated arguments).
+holds(_, _, T) :- var(T), !, throw(error(instantiation_error, test)).
+holds(_, _, []) :- !.
+holds(D, S, [T|Ts]) :- !, holds(D, S, T), holds(D, S, Ts).
+holds(D, S, (A, B)) :- !, holds(D, S, A), holds(D, S, B).
+holds(D, S, (A ; B)) :- !, ( holds(D, S, A) ; holds(D, S, B) ).
+holds(D, S, \+ A) :- !, \+ holds(D, S, A).
+holds(D, S, not(A)) :- !, \+ holds(D, S, A).
+holds(D, S, some(_, T)) :- !, holds(D, S, T).
+holds(D, S, forall(C, T)) :- !, \+ ( holds(D, S, C), \+ holds(D, S, T) ).
+holds(_, _, true) :- !.
+holds(_, _, false) :- !, fail.
+holds(D, S, X = Y) :- !, eval(D, S, X, V), eval(D, S, Y, V).
+holds(D, S, X \= Y) :- !,
+    eval(D, S, X, VX), eval(D, S, Y, VY), VX \= VY.
+holds(D, S, isa(X, T)) :- !, eval(D, S, X, V), D:'$isa'(V, T).
+holds(D, S, T) :-
+    compound(T), compound_name_arguments(T, Op, [X, Y]), compare_op(Op), !,
+    eval(D, S, X, VX), eval(D, S, Y, VY),
+    (   number(VX), number(VY)
+    ->  compare_numbers(Op, VX, VY)
+    ;   throw(error(type_error(number, T), _))
+    ).
+holds(D, S, T) :-
+    state_var_term(D, T), !,
+    eval(D, S, T, t).
+holds(D, S, T) :-
+    functor(T, N, A), functor(H, N, A), D:'$derived'(H, _), !,
+    eval_args(D, S, T, T1),
+    D:'$derived'(T1, Body),
+    holds(D, S, Body).
+holds(D, S, T) :-
+    eval_args(D, S, T, T1),
+    D:T1.
+
+eval_args(D, S, T, T1) :-
+    (   compound(T)
+    ->  compound_name_arguments(T, N, Args),
+        eval_list(Args, D, S, Vs),
+        compound_name_arguments(T1, N, Vs)
+    ;   T1 = T
+    ).
+
+compare_op(<). compare_op(>). compare_op(=<). compare_op(>=).
+compare_op(=:=). compare_op(=\=).
+
+compare_numbers(<, X, Y) :- X < Y.
+compare_numbers(>, X, Y) :- X > Y.
+compare_numbers(=<, X, Y) :- X =< Y.
+compare_numbers(>=, X, Y) :- X >= Y.
+compare_numbers(=:=, X, Y) :- X =:= Y.
+compare_numbers(=\=, X, Y) :- X =\= Y.
+
+%! holds_once(+D, +S, +Test) is semidet.
+%  Test is true in S; the first witness is kept.
+holds_once(D, S, T) :- once(holds(D, S, T)).
+
+%! action_model(+D, +A, -Pre, -Eff, -Cost) is nondet.
+%  The descriptive model of ground command A, in the domain's order.
+action_model(D, A, Pre, Eff, Cost) :- D:'$action'(A, Pre, Eff, Cost).
+
+%! action_applicable(+D, +S, +A) is semidet.
+action_applicable(D, S, A) :-
+    action_model(D, A, Pre, _, _), holds_once(D, S, Pre), !.
+
+%! gamma(+D, +S0, +A, -S, -Cost) is semidet.
+%  S = γ(S0, A): the first model of A whose precondition holds in S0.
+%  All right-hand sides are evaluated in S0, then assigned.
+%  Fails when A has no model or no model's precondition holds.
+gamma(D, S0, A, S, Cost) :-
+    action_model(D, A, Pre, Eff, Cost0),
+    holds_once(D, S0, Pre), !,
+    effects(Eff, D, S0, Assigns),
+    foldl(assign_pair, Assigns, S0, S),
+    once(eval(D, S0, Cost0, Cost)).
+
+effects([], _, _, []).
+effects([E|Es], D, S, As) :- effect(E, D, S, As, As1), effects(Es, D, S, As1).
+
+effect(X := E, D, S, [X1-V|As], As) :- !,
+    eval_args(D, S, X, X1),
+    once(eval(D, S, E, V)).
+effect(forall(C, Effs), D, S, As0, As) :- !,
+    findall(A, ( holds(D, S, C), effects(Effs, D, S, L), member(A, L) ), New),
+    append(New, As, As0).
+effect(if(C, Effs), D, S, As0, As) :- !,
+    (   holds_once(D, S, C) -> effects(Effs, D, S, New) ; New = [] ),
+    append(New, As, As0).
+
+assign_pair(X-V, S0, S) :- state_assign(S0, X, V, S).
