@@ -1,0 +1,38 @@
+# make demo : install what is missing, then plan the notes' containers example
+# make test : install what is missing, then run the whole test suite
+# make bench: the scalable-domain benchmark (not a test)
+
+PY      ?= python3.11
+VENV    := .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+
+.PHONY: setup demo test bench clean
+
+setup: $(STAMP)
+
+# SWI-Prolog comes from Debian (no Python wheel bundles it).
+/usr/bin/swipl:
+	@command -v swipl >/dev/null 2>&1 || { \
+	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
+	  $$SUDO apt-get update -qq && \
+	  $$SUDO apt-get install -y -qq --no-install-recommends swi-prolog-nox >/dev/null; }
+
+$(STAMP): pyproject.toml | /usr/bin/swipl
+	@test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	@$(BIN)/pip install -q --upgrade pip >/dev/null
+	@$(BIN)/pip install -q -e '.[test]'
+	@touch $(STAMP)
+
+demo: setup
+	$(BIN)/rae check domains/containers.pl
+	$(BIN)/rae plan domains/containers.pl --task 'put_in_pile(c1,p2)'
+
+test: setup
+	$(BIN)/python -m pytest -q
+
+bench: setup
+	$(BIN)/python bench/scaling.py
+
+clean:
+	rm -rf $(VENV) *.egg-info .pytest_cache

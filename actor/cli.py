@@ -1,0 +1,142 @@
+"""The `rae` command line.
+
+Exit codes (see the README):
+  0 solved / no errors;  10 no plan exists in the search space;
+  11 time limit, 12 node limit, 13 depth limit reached;
+  2 usage error;  20 bad input (domain, problem or task);  30 internal error.
+"""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from .domain import load_domain
+from .errors import DomainError, EngineError, RaeError
+from .render import result_text, tree_dot, tree_lines
+from .results import Status
+
+EXIT_OK = 0
+EXIT_NO_PLAN = 10
+EXIT_BY_STATUS = {Status.SOLVED: 0, Status.NO_PLAN: 10, Status.TIME_LIMIT: 11,
+                  Status.NODE_LIMIT: 12, Status.DEPTH_LIMIT: 13}
+EXIT_BAD_INPUT = 20
+EXIT_INTERNAL = 30
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Refinement acting and planning: check domains, plan with SeRPE.")
+
+DomainArg = Annotated[Path, typer.Argument(help="Domain file (Prolog terms).", show_default=False)]
+ProblemArg = Annotated[Optional[Path], typer.Argument(help="Problem file (optional).", show_default=False)]
+TaskOpt = Annotated[Optional[str], typer.Option("--task", "-t",
+                    help="Task, e.g. 'put_in_pile(c1,p2)', 'achieve(pos(c2)\\=unknown)' or "
+                         "'event(emergency(loc1,i1))'. Default: the problem's task/1 facts.")]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON object on stdout.")]
+
+
+def _fail(message: str, code: int) -> None:
+    typer.echo(message, err=True)
+    raise typer.Exit(code)
+
+
+def _load(domain: Path, problem: Optional[Path]):
+    try:
+        dom = load_domain(domain, problem)
+    except DomainError as e:
+        for d in e.diagnostics:
+            typer.echo(str(d), err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    for w in dom.warnings:
+        typer.echo(str(w), err=True)
+    return dom
+
+
+def _engine_error(e: RaeError) -> None:
+    code = EXIT_BAD_INPUT if getattr(e, "kind", "bad_input") in ("bad_input",) else EXIT_INTERNAL
+    if isinstance(e, EngineError) and e.kind == "limit":
+        code = EXIT_BY_STATUS[Status.NODE_LIMIT]
+    _fail(f"error: {e}", code)
+
+
+@app.command()
+def check(domain: DomainArg, problem: ProblemArg = None, json_out: JsonOpt = False) -> None:
+    """Lint a domain (and problem): every error as file:line:col: error: message.
+
+    Example: rae check domains/containers.pl
+    """
+    dom = _load(domain, problem)
+    info = dom.describe()
+    if json_out:
+        typer.echo(json.dumps({"ok": True, "warnings": [str(w) for w in dom.warnings], **info}))
+        return
+    typer.echo(f"{domain}: ok: {info['types']} types, {info['objects']} objects, "
+               f"{info['state_vars']} state variables, {info['commands']} commands "
+               f"({info['actions']} with action models), {info['methods']} methods for "
+               f"{len(info['tasks'])} tasks; {info['init']} initial values, "
+               f"{info['problem_tasks']} problem tasks, {info['events']} events")
+
+
+@app.command()
+def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
+         json_out: JsonOpt = False,
+         strategy: Annotated[str, typer.Option(help="dfs (depth first in method order) or id "
+                                               "(iterative deepening on refinement depth).")] = "dfs",
+         time_limit: Annotated[float, typer.Option(help="Seconds.")] = 60.0,
+         node_limit: Annotated[Optional[int], typer.Option(help="Refinement-tree nodes.")] = None,
+         depth_limit: Annotated[Optional[int], typer.Option(help="Refinement depth.")] = None,
+         dot: Annotated[Optional[Path], typer.Option(help="Write the refinement tree as Graphviz dot.")] = None,
+         ) -> None:
+    """Plan a task with SeRPE; print the plan and refinement tree.
+
+    Example: rae plan domains/containers.pl --task 'put_in_pile(c1,p2)'
+    """
+    if strategy not in ("dfs", "id"):
+        _fail(f"error: unknown strategy {strategy!r}: use dfs or id", 2)
+    dom = _load(domain, problem)
+    try:
+        result = dom.plan(task, strategy=strategy, time_limit=time_limit,
+                          node_limit=node_limit, depth_limit=depth_limit)
+    except RaeError as e:
+        _engine_error(e)
+    if dot and result.trees:
+        dot.write_text(tree_dot(result.trees))
+    if json_out:
+        typer.echo(json.dumps(result.to_json()))
+    else:
+        typer.echo(result_text(result))
+    if result.valid is False:
+        raise typer.Exit(EXIT_INTERNAL)
+    raise typer.Exit(EXIT_BY_STATUS[result.status])
+
+
+@app.command()
+def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
+              json_out: JsonOpt = False) -> None:
+    """Instances(M, τ, s0): the applicable method instances for a task, in method order.
+
+    Example: rae instances domains/containers.pl --task 'put_in_pile(c1,p2)'
+    """
+    dom = _load(domain, problem)
+    try:
+        found = dom.instances(task or "")
+    except RaeError as e:
+        _engine_error(e)
+    if json_out:
+        typer.echo(json.dumps([{"method": i.method, "bindings": i.bindings} for i in found]))
+        return
+    if not found:
+        typer.echo("no applicable method instance")
+    for i in found:
+        b = ", ".join(f"{k}={v}" for k, v in i.bindings.items())
+        typer.echo(f"{i.method}    {b}")
+
+
+def main() -> None:
+    try:
+        app()
+    except RaeError as e:  # pragma: no cover - last resort, never a traceback
+        typer.echo(f"error: {e}", err=True)
+        sys.exit(EXIT_BAD_INPUT)

@@ -1,0 +1,85 @@
+"""Loading a domain and asking the logic engine about it."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Optional, Union
+
+from .bridge import PrologBridge, prolog_string
+from .errors import Diagnostic, DomainError, RaeError
+from .results import Instance, PlanResult, Stats, Status, TreeNode
+
+PathLike = Union[str, Path]
+
+
+class Domain:
+    """A checked domain (and optional problem) loaded into the logic engine.
+
+    Every question about it is answered by the logic programs; this class
+    only carries text across the bridge. Make one with `load_domain`.
+    """
+
+    def __init__(self, module: str, files: list[str], diagnostics: list[Diagnostic],
+                 bridge: PrologBridge):
+        self.module = module
+        self.files = files
+        self.warnings = [d for d in diagnostics if d.severity == "warning"]
+        self._bridge = bridge
+
+    def _atom(self) -> str:
+        return f"'{self.module}'"
+
+    def describe(self) -> dict:
+        """Counts of what the domain declares, and its tasks."""
+        return self._bridge.call("rae_describe", self._atom())
+
+    def instances(self, task: str) -> list[Instance]:
+        """Instances(M, τ, s0): the applicable method instances for `task` in
+        the initial state, in method order."""
+        out = self._bridge.call("rae_instances", self._atom(), prolog_string(task))
+        return [Instance(method=i["method"], bindings=i["bindings"]) for i in out["instances"]]
+
+    def plan(self, task: Optional[str] = None, *, strategy: str = "dfs",
+             time_limit: Optional[float] = None, node_limit: Optional[int] = None,
+             depth_limit: Optional[int] = None, validate: bool = True) -> PlanResult:
+        """SeRPE on `task` from the initial state (or, with no task, on the
+        problem's tasks in order). Strategy "dfs" (depth first in method
+        order) or "id" (iterative deepening on the refinement depth)."""
+        if strategy not in ("dfs", "id"):
+            raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
+        opts = {"strategy": strategy, "time_limit": time_limit,
+                "node_limit": node_limit, "depth_limit": depth_limit}
+        out = self._bridge.call("rae_plan", self._atom(), prolog_string(task or ""),
+                                prolog_string(json.dumps(opts)))
+        result = PlanResult(
+            status=Status(out["status"]), tasks=out["tasks"], plan=out["plan"],
+            trees=[TreeNode.from_json(t) for t in out["trees"]],
+            stats=Stats(**out["stats"]))
+        if validate and result.solved:
+            result.validation_errors = self.validate(result.plan, result.trees, task)
+            result.valid = not result.validation_errors
+        return result
+
+    def validate(self, plan: list[str], trees: list[TreeNode],
+                 task: Optional[str] = None) -> list[str]:
+        """The validator's findings on `plan` with its refinement `trees` for
+        `task` (or the problem's tasks) from the initial state; [] if valid."""
+        out = self._bridge.call(
+            "rae_validate", self._atom(), prolog_string(task or ""),
+            prolog_string(json.dumps(plan)),
+            prolog_string(json.dumps([t.to_json() for t in trees])))
+        return out["errors"]
+
+
+def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
+    """Read, check and load a domain file and optionally a problem file.
+
+    Raises DomainError with every diagnostic when a file has errors."""
+    files = [str(Path(domain))] + ([str(Path(problem))] if problem else [])
+    bridge = PrologBridge.get()
+    out = bridge.call("rae_load", prolog_string(json.dumps(files)))
+    diags = [Diagnostic(d["severity"], d["file"], d["line"], d["col"], d["message"])
+             for d in out["diagnostics"]]
+    if out["domain"] is None:
+        raise DomainError(diags)
+    return Domain(out["domain"], files, diags, bridge)
