@@ -61,21 +61,20 @@ new_module(D) :-
 %  ---------------------------------------------------------------- reading
 
 %  A clause read: c(Term, Pos, File, VarNames).
-read_files(Files, Clauses, Texts, Diags) :-
-    foldl(read_one_file, Files, Clauses0-Texts0-Diags0, []-[]-[]),
-    Clauses = Clauses0, Texts = Texts0, Diags = Diags0.
-
-read_one_file(File, C0-T0-D0, C-T-D) :-
+read_files([], [], [], []).
+read_files([File|Files], Clauses, [File-Text|Texts], Diags) :-
     (   exists_file(File)
     ->  read_file_to_string(File, Text, [encoding(utf8)]),
         setup_call_cleanup(
             open_string(Text, In),
             read_terms(In, File, Cs, Ds),
-            close(In)),
-        append(C, Cs, C0), T0 = [File-Text|T], append(D, Ds, D0)
-    ;   C0 = C, T0 = T,
-        D0 = [diag(error, File, 0, 0, "cannot read file: no such file")|D]
-    ).
+            close(In))
+    ;   Text = "", Cs = [],
+        Ds = [diag(error, File, 0, 0, "cannot read file: no such file")]
+    ),
+    read_files(Files, Clauses1, Texts, Diags1),
+    append(Cs, Clauses1, Clauses),
+    append(Ds, Diags1, Diags).
 
 read_terms(In, File, Cs, Ds) :-
     catch(read_term(In, T, [subterm_positions(P), variable_names(Vs),
@@ -564,6 +563,18 @@ ensure_defined(D) :-
                       '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
+%  Var-Type for each parameter not in the task, sharing the variables.
+param_types([], _, _, _, _, []).
+param_types([V|Vs], T, Typed, Env, Where, VTs) :-
+    (   \+ occurs_in(V, T),
+        (   member(V1-Ty, Typed), V1 == V -> true
+        ;   inferred_type(Env, V, Where, Ty)
+        )
+    ->  VTs = [V-Ty|VTs1]
+    ;   VTs = VTs1
+    ),
+    param_types(Vs, T, Typed, Env, Where, VTs1).
+
 %  Name=Var for each parameter, sharing the variables (no copy).
 param_bindings([], _, []).
 param_bindings([V|Vs], VNs, Bs) :-
@@ -575,9 +586,7 @@ assert_decl(d(action/4, [H, Pre, Eff, Cost], _), _, D) :- !, assertz(D:'$action'
 assert_decl(d(method/4, [H0, T, Pre, Body], C), Env, D) :- !,
     strip_head(H0, H, Typed),
     H =.. [_|Ps],
-    findall(V-Ty, ( member(V, Ps), \+ occurs_in(V, T),
-                    ( member(V1-Ty, Typed), V1 == V -> true
-                    ; inferred_type(Env, V, T-Pre-Body, Ty) ) ), Types),
+    param_types(Ps, T, Typed, Env, T-Pre-Body, Types),
     C = c(_, _, _, VNs),
     param_bindings(Ps, VNs, Bindings),
     (   T = event(E) -> Kind = event, Target = E

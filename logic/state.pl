@@ -113,7 +113,7 @@ eval(_, _, X, V) :- var(X), !, V = X.
 eval(_, _, X, V) :- number(X), !, V = X.
 eval(D, S, X, V) :- atom(X), !,
     (   D:'$sv'(X, 0, _, _, _) -> state_var_value(D, S, X, V) ; V = X ).
-eval(_, _, X, V) :- string(X), !, V = X.
+eval(_, _, X, V) :- atomic(X), !, V = X.          % [], strings
 eval(D, S, X, V) :-
     compound_name_arguments(X, N, Args),
     eval_list(Args, D, S, Vs),
