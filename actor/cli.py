@@ -134,6 +134,29 @@ def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = Non
         typer.echo(f"{i.method}    {b}")
 
 
+@app.command()
+def generate(kind: Annotated[str, typer.Argument(help="blocks")],
+             size: Annotated[int, typer.Argument(help="Number of objects.")],
+             seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
+             out: Annotated[Optional[Path], typer.Option("-o", "--out", help="Output file.")] = None,
+             ) -> None:
+    """Generate a scalable benchmark problem (seeded).
+
+    Example: rae generate blocks 100 --seed 1 -o /tmp/b100.pl
+    """
+    from .generate import GENERATORS
+
+    if kind not in GENERATORS:
+        _fail(f"error: unknown generator {kind!r}; known: {', '.join(GENERATORS)}", 2)
+    if size < 1:
+        _fail("error: the size must be at least 1", 2)
+    text = GENERATORS[kind](size, seed)
+    if out:
+        out.write_text(text)
+    else:
+        typer.echo(text, nl=False)
+
+
 def main() -> None:
     try:
         app()

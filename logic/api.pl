@@ -10,6 +10,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(domain).
+:- use_module(syntax).
 :- use_module(state).
 :- use_module(refine).
 :- use_module(serpe).
@@ -82,7 +83,7 @@ parse_tasks(D, "", Tasks) :- !,
     keysort(Pairs, Sorted), pairs_values(Sorted, Tasks),
     (   Tasks == [] -> throw(bad_input("no task given: use --task, or task/1 facts in the problem")) ; true ).
 parse_tasks(D, Text, [Task]) :-
-    catch(term_string(Task, Text, [variable_names(_)]), E,
+    catch(read_domain_term(Text, Task, [variable_names(_)]), E,
           ( message_to_codes(E, M), format(string(Msg), "bad task ~w: ~w", [Text, M]),
             throw(bad_input(Msg)) )),
     (   ground(Task) -> true ; throw(bad_input("a task must be ground")) ),
@@ -158,7 +159,7 @@ json_tree(J, Tree) :-
     ).
 
 parse_text(Text, T) :-
-    catch(term_string(T, Text), _, ( format(string(M), "cannot read ~w", [Text]), throw(bad_input(M)) )).
+    catch(read_domain_term(Text, T, []), _, ( format(string(M), "cannot read ~w", [Text]), throw(bad_input(M)) )).
 
 %! rae_instances(+D, +TaskText, -Out) is det.
 rae_instances(D, TaskText, Out) :- reply((instances_(D, TaskText)), Out).

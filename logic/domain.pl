@@ -8,6 +8,7 @@
 :- use_module(library(apply)).
 :- use_module(library(pairs)).
 :- use_module(state).
+:- use_module(syntax).
 
 /** <module> Reading, checking and loading domain and problem files
 
@@ -78,7 +79,7 @@ read_files([File|Files], Clauses, [File-Text|Texts], Diags) :-
 
 read_terms(In, File, Cs, Ds) :-
     catch(read_term(In, T, [subterm_positions(P), variable_names(Vs),
-                            syntax_errors(error)]),
+                            syntax_errors(error), module(domain_syntax)]),
           E, true),
     (   nonvar(E)
     ->  syntax_diag(E, File, D),

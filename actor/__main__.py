@@ -1,0 +1,4 @@
+"""`python -m actor` is the `rae` command."""
+from .cli import main
+
+main()

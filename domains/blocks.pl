@@ -1,0 +1,57 @@
+% Blocks world with the method structure of GTPyhop's blocks_htn example
+% (itself after Gupta and Nau's near-optimal algorithm), for benchmarks.
+% Problems: blocks_sussman.pl, or from the generator: rae generate blocks N --seed S
+% A problem declares type(block, [...]), init/2 facts and goal_pos/2 facts.
+
+state_var(pos(block), [table, hand | block]).
+state_var(clear(block), boolean).
+state_var(holding, [nil | block]).
+
+action(pickup(B), [pos(B) = table, clear(B) = t, holding = nil],
+       [pos(B) := hand, clear(B) := f, holding := B]).
+action(unstack(B, C), [pos(B) = C, C \= table, clear(B) = t, holding = nil],
+       [pos(B) := hand, clear(B) := f, holding := B, clear(C) := t]).
+action(putdown(B), [pos(B) = hand],
+       [pos(B) := table, clear(B) := t, holding := nil]).
+action(stack(B, C), [pos(B) = hand, clear(C) = t],
+       [pos(B) := C, clear(B) := t, holding := nil, clear(C) := f]).
+
+% is_done(B): B and everything under it are where the goal wants them.
+derived(is_done(table), true).
+derived(is_done(B), [B \= table, \+ (goal_pos(B, G), G \= pos(B)),
+                     (pos(B) = table ; is_done(pos(B)))]).
+
+% status(B, S), as in GTPyhop.
+derived(status(B, done), is_done(B)).
+derived(status(B, inaccessible), [\+ is_done(B), clear(B) = f]).
+derived(status(B, move_to_table),
+        [\+ is_done(B), clear(B) = t, (\+ goal_pos(B, _) ; goal_pos(B, table))]).
+derived(status(B, move_to_block),
+        [\+ is_done(B), clear(B) = t, goal_pos(B, C), C \= table,
+         is_done(C), clear(C) = t]).
+derived(status(B, waiting),
+        [\+ is_done(B), clear(B) = t, goal_pos(B, C), C \= table,
+         \+ (is_done(C), clear(C) = t)]).
+
+% movable(B, Dest): B can go straight to its final place Dest.
+derived(movable(B, table), status(B, move_to_table)).
+derived(movable(B, C), [status(B, move_to_block), goal_pos(B, C)]).
+
+% move_blocks: the first block (in declaration order) that can go to its
+% final place goes there; else a waiting block goes to the table; else done.
+method(m_moveblocks, move_blocks,
+       [],
+       [ if(some(B-D, [isa(B, block), movable(B, D)]),
+            [move_one(B, D), move_blocks],
+            if(some(B1, [isa(B1, block), status(B1, waiting), pos(B1) \= table]),
+               [move_one(B1, table), move_blocks],
+               [])) ]).
+
+method(m_move1(B, Dest), move_one(B, Dest), [], [get(B), put(B, Dest)]).
+
+method(m_get(B), get(B), [clear(B) = t],
+       [ if(pos(B) = table, [pickup(B)], [unstack(B, pos(B))]) ]).
+
+method(m_put(B, Dest), put(B, Dest), [holding = B],
+       [ if(Dest = table, [putdown(B)], [stack(B, Dest)]) ]).
+
