@@ -196,10 +196,10 @@ clause_pos(c(_, P, _, _), off(Off)) :- pos_from(P, Off).
 %  --------------------------------------------------------------- checking
 
 %  The environment the checks share.
-%  env(Types, Objects, SVs, Commands, Tasks, Rigid, Derived, Events)
+%  env(Types, Objects, SVs, Commands, Tasks, Rigid, Derived, Events, Subtypes, CmdTypes)
 %    Types: list of type names; Objects: Obj-Type; SVs: sv(N, A, ArgTypes, Range, Default)
 %    Commands, Tasks, Rigid, Derived, Events: lists of N/A.
-build_env(Decls, env(Types, Objs, SVs, Cmds, Tasks, Rigid, Derived, Events, Subs)) :-
+build_env(Decls, env(Types, Objs, SVs, Cmds, Tasks, Rigid, Derived, Events, Subs, CmdTypes)) :-
     findall(T, member(d(type/_, [T|_], _), Decls), Ts0),
     sort([object|Ts0], Types),
     findall(S-P, member(d(subtype/2, [S, P], _), Decls), Subs),
@@ -219,7 +219,21 @@ build_env(Decls, env(Types, Objs, SVs, Cmds, Tasks, Rigid, Derived, Events, Subs
     findall(N/A, ( member(d(rigid, H, _), Decls), functor(H, N, A) ), R0),
     sort(R0, Rigid),
     findall(N/A, ( member(d(derived/2, [H, _], _), Decls), callable(H), functor(H, N, A) ), Dr0),
-    sort(Dr0, Derived).
+    sort(Dr0, Derived),
+    Env0 = env(Types, Objs, SVs, Cmds, Tasks, Rigid, Derived, Events, Subs, []),
+    findall(N/K-Ty, command_arg_type(Decls, Env0, N, K, Ty), CT0),
+    sort(1, @<, CT0, CmdTypes).
+
+%  The type of argument K of command N: from a command/1 declaration that
+%  names types, or from the state variables its action model uses it in.
+command_arg_type(Decls, Env, N, K, Ty) :-
+    member(d(Kw, [H|Rest], _), Decls),
+    memberchk(Kw, [action/3, action/4, command/1]),
+    callable(H), H =.. [N|Args],
+    nth1(K, Args, X),
+    (   var(X) -> inferred_type(Env, X, Rest, Ty)
+    ;   atom(X), is_type(Env, X) -> Ty = X
+    ).
 
 check_decls(Decls, Diags) :-
     build_env(Decls, Env),
@@ -237,7 +251,7 @@ warn(C, Sub, Fmt, Args, diag(warning, F, Off, 0, Msg)) :-
 var_name(c(_, _, _, Vs), V, Name) :-
     (   member(N=X, Vs), X == V -> Name = N ; Name = '_' ).
 
-is_type(env(Ts, _, _, _, _, _, _, _, _), T) :- atom(T), memberchk(T, Ts).
+is_type(env(Ts, _, _, _, _, _, _, _, _, _), T) :- atom(T), memberchk(T, Ts).
 
 %  check_decl(+Decl, +Decls, +Env, -Diag) is nondet: each Diag found.
 check_decl(d(type/_, [T|Rest], C), _, _, D) :-
@@ -254,7 +268,7 @@ check_decl(d(state_var/_, [SV, R|Rest], C), Decls, Env, D) :-
         err(C, AT, "unknown type ~q in the arguments of state variable ~q", [AT, SV], D)
     ;   \+ valid_range(Env, R), err(C, R, "not a range: ~q (a type, number, integer, boolean, any, or a list of constants and types)", [R], D)
     ;   Rest = [V], \+ in_range(Env, V, R), err(C, V, "default value ~q is outside the range ~q", [V, R], D)
-    ;   functor(SV, N, A), Env = env(_, _, _, Cmds, Tasks, Rigid, Derived, _, _),
+    ;   functor(SV, N, A), Env = env(_, _, _, Cmds, Tasks, Rigid, Derived, _, _, _),
         member(Kind-L, [command-Cmds, task-Tasks, 'rigid relation'-Rigid, 'derived predicate'-Derived]),
         memberchk(N/A, L),
         err(C, SV, "~w/~w is declared as a state variable and is also a ~w", [N, A, Kind], D)
@@ -317,26 +331,26 @@ check_decl(d(task/_, [T|Time], C), _, Env, D) :-
     (   \+ ground(T) -> err(C, T, "a task of the problem must be ground: ~q", [T], D)
     ;   T = achieve(G) -> check_test(C, G, Env, D)
     ;   \+ callable(T) -> err(C, T, "not a task: ~q", [T], D)
-    ;   functor(T, N, A), Env = env(_, _, _, _, Tasks, _, _, _, _), \+ memberchk(N/A, Tasks)
+    ;   functor(T, N, A), Env = env(_, _, _, _, Tasks, _, _, _, _, _), \+ memberchk(N/A, Tasks)
     ->  unknown_task(C, T, Env, D)
     ;   Time = [Tm], \+ ( number(Tm), Tm >= 0 ) -> err(C, Tm, "an arrival time must be a number >= 0, not ~q", [Tm], D)
     ).
 check_decl(d(event/2, [E, Tm], C), _, Env, D) :-
     (   \+ ( ground(E), callable(E) ) -> err(C, E, "an event must be a ground term: ~q", [E], D)
-    ;   functor(E, N, A), Env = env(_, _, _, _, _, _, _, Events, _), \+ memberchk(N/A, Events)
+    ;   functor(E, N, A), Env = env(_, _, _, _, _, _, _, Events, _, _), \+ memberchk(N/A, Events)
     ->  warn(C, E, "no method refines event ~w/~w (Rae will report that it failed to address it)", [N, A], D)
     ;   \+ ( number(Tm), Tm >= 0 ) -> err(C, Tm, "an arrival time must be a number >= 0, not ~q", [Tm], D)
     ).
 check_decl(d(rigid, H, C), _, Env, D) :-
     functor(H, N, A),
-    Env = env(_, _, _, Cmds, Tasks, _, _, _, _),
+    Env = env(_, _, _, Cmds, Tasks, _, _, _, _, _),
     (   memberchk(N/A, Cmds) -> Kind = command
     ;   memberchk(N/A, Tasks) -> Kind = task
     ),
     err(C, H, "~w/~w is defined as a rigid relation and is also a ~w", [N, A, Kind], D).
 
 global_check(Decls, Env, D) :-
-    Env = env(_, Objs, _, _, _, _, _, _, _),
+    Env = env(_, Objs, _, _, _, _, _, _, _, _),
     member(d(type/2, [T, L], C), Decls), is_list(L), member(O, L), atom(O),
     memberchk(O-T2, Objs), T2 \== T,
     \+ subtype_of(Env, T, T2), \+ subtype_of(Env, T2, T),
@@ -373,24 +387,26 @@ occurs_in(V, T) :- term_variables(T, Vs), member(X, Vs), X == V, !.
 
 %  The type of a variable from its first use as an argument of a state variable.
 inferred_type(Env, V, Term, Type) :-
-    Env = env(_, _, SVs, _, _, _, _, _, _),
+    Env = env(_, _, SVs, _, _, _, _, _, _, CmdTypes),
     sub_term(S, Term), compound(S), compound_name_arguments(S, N, Args), length(Args, A),
-    memberchk(sv(N, A, ATs, _, _), SVs),
-    nth1(K, Args, X), X == V, nth1(K, ATs, Type), !.
+    (   memberchk(sv(N, A, ATs, _, _), SVs)
+    ->  nth1(K, Args, X), X == V, nth1(K, ATs, Type)
+    ;   nth1(K, Args, X), X == V, memberchk(N/K-Type, CmdTypes)
+    ), !.
 
-sv_decl(env(_, _, SVs, _, _, _, _, _, _), SV, Decl) :-
+sv_decl(env(_, _, SVs, _, _, _, _, _, _, _), SV, Decl) :-
     callable(SV), functor(SV, N, A), Decl = sv(N, A, _, _, _), memberchk(Decl, SVs).
 is_sv(Env, T) :- callable(T), sv_decl(Env, T, _).
 
 subtype_of(_, T, T).
 subtype_of(Env, S, T) :-
-    Env = env(_, _, _, _, _, _, _, _, Subs),
+    Env = env(_, _, _, _, _, _, _, _, Subs, _),
     member(S-P, Subs), subtype_of(Env, P, T).
 
 obj_isa(_, _, object) :- !.
 obj_isa(_, _, any) :- !.
 obj_isa(Env, O, T) :-
-    Env = env(_, Objs, _, _, _, _, _, _, _),
+    Env = env(_, Objs, _, _, _, _, _, _, _, _),
     member(O-T0, Objs), subtype_of(Env, T0, T), !.
 
 valid_range(_, R) :- var(R), !, fail.
@@ -415,7 +431,7 @@ in_range(_, V, T) :- V == T.
 
 check_command_head(C, H, Env, D) :-
     (   \+ callable(H) -> err(C, H, "a command must be an atom or a compound term, not ~q", [H], D)
-    ;   functor(H, N, A), Env = env(_, _, _, _, Tasks, _, _, _, _), memberchk(N/A, Tasks),
+    ;   functor(H, N, A), Env = env(_, _, _, _, Tasks, _, _, _, _, _), memberchk(N/A, Tasks),
         err(C, H, "~w/~w is both a command and a task refined by methods", [N, A], D)
     ).
 
@@ -428,7 +444,7 @@ check_target(C, T, Env, D) :-
     ).
 
 undeclared_sv(C, SV, Env, D) :-
-    functor(SV, N, A), Env = env(_, _, SVs, _, _, _, _, _, _),
+    functor(SV, N, A), Env = env(_, _, SVs, _, _, _, _, _, _, _),
     (   member(sv(N, A2, _, _, _), SVs), A2 \== A
     ->  err(C, SV, "arity mismatch: state variable ~w has arity ~w, used with ~w arguments", [N, A2, A], D)
     ;   err(C, SV, "undeclared state variable ~q", [SV], D)
@@ -436,7 +452,7 @@ undeclared_sv(C, SV, Env, D) :-
 
 unknown_task(C, T, Env, D) :-
     functor(T, N, A),
-    Env = env(_, _, SVs, Cmds, Tasks, _, _, _, _),
+    Env = env(_, _, SVs, Cmds, Tasks, _, _, _, _, _),
     (   ( member(N/A2, Cmds) ; member(N/A2, Tasks) ), A2 \== A
     ->  err(C, T, "arity mismatch: ~w/~w is used but ~w/~w is declared", [N, A, N, A2], D)
     ;   memberchk(sv(N, A, _, _, _), SVs)
@@ -466,7 +482,7 @@ check_test(C, T, _, D) :-
     \+ callable(T), !, err(C, T, "not a test: ~q", [T], D).
 check_test(C, T, Env, D) :-
     functor(T, N, A),
-    Env = env(_, _, SVs, Cmds, Tasks, Rigid, Derived, _, _),
+    Env = env(_, _, SVs, Cmds, Tasks, Rigid, Derived, _, _, _),
     (   memberchk(sv(N, A, _, _, _), SVs) -> T =.. [_|Args], member(X, Args), check_expr(C, X, Env, D)
     ;   ( memberchk(N/A, Rigid) ; memberchk(N/A, Derived) ; allowed_builtin(N/A) )
     ->  T =.. [_|Args], member(X, Args), check_expr(C, X, Env, D)
@@ -487,7 +503,7 @@ allowed_builtin(N/A) :-
 check_expr(_, X, _, _) :- \+ compound(X), !, fail.
 check_expr(C, X, Env, D) :-
     compound_name_arguments(X, N, Args), length(Args, A),
-    Env = env(_, _, SVs, Cmds, Tasks, _, _, _, _),
+    Env = env(_, _, SVs, Cmds, Tasks, _, _, _, _, _),
     (   \+ memberchk(sv(N, A, _, _, _), SVs), member(sv(N, A2, _, _, _), SVs), A2 \== A,
         err(C, X, "arity mismatch: state variable ~w has arity ~w, used with ~w arguments", [N, A2, A], D)
     ;   \+ memberchk(sv(N, A, _, _, _), SVs), ( memberchk(N/A, Cmds) ; memberchk(N/A, Tasks) ),
@@ -538,7 +554,7 @@ check_body(C, X := E, Env, D) :- !,
 check_body(C, S, _, D) :- \+ callable(S), !, err(C, S, "not a statement: ~q", [S], D).
 check_body(C, S, Env, D) :-
     functor(S, N, A),
-    Env = env(_, _, _, Cmds, Tasks, _, _, _, _),
+    Env = env(_, _, _, Cmds, Tasks, _, _, _, _, _),
     (   ( memberchk(N/A, Cmds) ; memberchk(N/A, Tasks) )
     ->  S =.. [_|Args], member(X, Args), check_expr(C, X, Env, D)
     ;   unknown_task(C, S, Env, D)
@@ -548,7 +564,7 @@ check_body(C, S, Env, D) :-
 
 assert_decls(Decls, D) :-
     build_env(Decls, Env),
-    Env = env(Types, Objs, SVs, Cmds, _, _, _, _, _),
+    Env = env(Types, Objs, SVs, Cmds, _, _, _, _, _, _),
     forall(member(T, Types), assertz(D:'$type'(T))),
     findall(O-T, ( member(O-T0, Objs), subtype_of(Env, T0, T) ), IsA0),
     findall(O-object, member(O-_, Objs), IsA1),

@@ -1,0 +1,134 @@
+"""The `rae` command: output, JSON schema, exit codes, limits, help examples."""
+import json
+import re
+import shlex
+
+import pytest
+
+from conftest import DOMAINS, ROOT
+
+LOOPS = """\
+type(robot, [r1]).
+state_var(n(robot), integer, 0).
+action(tick(R), [], [n(R) := n(R) + 1]).
+method(m_spin(R), spin(R), [], [while(true, [tick(R)])]).
+method(m_idle(R), idle(R), [], [while(true, [])]).
+method(m_deep(R), deep(R), [], [deep(R)]).
+method(m_count(R), count(R), [], [while(n(R) < 5, [tick(R)])]).
+"""
+
+
+def test_plan_json_schema(rae):
+    code, out, err = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["status"] == "solved"
+    assert d["plan"] == ["load(r1,c1,nil,p1,d1)", "move(r1,d1,d2)", "unload(r1,c1,c2,p2,d2)"]
+    assert d["tree"]["method"] == "m2_put_in_pile(r1,c1,p1,d1,p2,d2)"
+    assert d["tree"]["children"][1] == {"action": "load(r1,c1,nil,p1,d1)"}
+    assert set(d["stats"]) >= {"nodes", "backtracks", "seconds", "depth"}
+    assert d["valid"] is True
+
+
+def test_plan_readable(rae):
+    code, out, _ = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)")
+    assert code == 0
+    assert "status: solved" in out
+    assert "1. load(r1,c1,nil,p1,d1)" in out
+    assert "put_in_pile(c1,p2)  ⇐ m2_put_in_pile(r1,c1,p1,d1,p2,d2)" in out
+    assert "├─ uncover(c1)  ⇐ m1_uncover(c1)" in out
+
+
+def test_no_plan_exit_code(rae):
+    code, out, _ = rae("plan", DOMAINS / "fetch.pl", DOMAINS / "fetch_sensor_broken.pl", "--json")
+    assert code == 10
+    assert json.loads(out)["status"] == "no_plan"
+
+
+def test_dot_output(rae, tmp_path):
+    dot = tmp_path / "tree.dot"
+    code, _, _ = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)", "--dot", dot)
+    assert code == 0
+    text = dot.read_text()
+    assert text.startswith("digraph refinement {")
+    assert '"m2_put_in_pile(r1,c1,p1,d1,p2,d2)"' in text and "->" in text
+
+
+@pytest.fixture
+def loops(tmp_path):
+    f = tmp_path / "loops.pl"
+    f.write_text(LOOPS)
+    return f
+
+
+def test_endless_while_with_commands_hits_the_time_limit(rae, loops):
+    code, out, _ = rae("plan", loops, "--task", "spin(r1)", "--time-limit", "1", "--json")
+    assert code == 11
+    assert json.loads(out)["status"] == "time_limit"
+
+
+def test_endless_while_hits_the_node_limit(rae, loops):
+    code, out, _ = rae("plan", loops, "--task", "spin(r1)", "--node-limit", "500", "--json")
+    assert code == 12
+    assert json.loads(out)["status"] == "node_limit"
+
+
+def test_while_without_steps_does_not_hang(rae, loops):
+    code, _, err = rae("plan", loops, "--task", "idle(r1)", timeout=60)
+    assert code != 0 and "no step in 100000 iterations" in err
+
+
+def test_endless_recursion_hits_the_depth_limit(rae, loops):
+    code, out, _ = rae("plan", loops, "--task", "deep(r1)", "--depth-limit", "50", "--json")
+    assert code == 13
+    d = json.loads(out)
+    assert d["status"] == "depth_limit" and d["stats"]["depth"] == 50
+
+
+def test_bounded_while_with_arithmetic(rae, loops):
+    code, out, _ = rae("plan", loops, "--task", "count(r1)", "--json")
+    assert code == 0
+    assert json.loads(out)["plan"] == ["tick(r1)"] * 5
+
+
+def test_iterative_deepening_reports_depth_limit(rae, loops):
+    code, out, _ = rae("plan", loops, "--task", "deep(r1)", "--strategy", "id",
+                       "--depth-limit", "20", "--json")
+    assert code == 13
+
+
+def test_instances_command(rae):
+    code, out, _ = rae("instances", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)")
+    assert code == 0
+    assert out.strip() == "m2_put_in_pile(r1,c1,p1,d1,p2,d2)    C=c1, D=d1, D1=d2, P=p1, P1=p2, R=r1"
+    code, out, _ = rae("instances", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)", "--json")
+    assert json.loads(out)[0]["bindings"]["R"] == "r1"
+
+
+def test_bad_strategy_is_a_usage_error(rae):
+    code, _, err = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)",
+                       "--strategy", "bfs")
+    assert code == 2 and "unknown strategy" in err
+
+
+def help_examples():
+    from actor import cli
+    for cmd in cli.app.registered_commands:
+        doc = cmd.callback.__doc__ or ""
+        for m in re.finditer(r"Example: (rae .+)", doc):
+            yield m.group(1)
+
+
+@pytest.mark.parametrize("example", list(help_examples()))
+def test_help_examples_run(rae, example):
+    argv = shlex.split(example)[1:]
+    code, out, err = rae(*argv)
+    assert code == 0, err
+    assert "Traceback" not in err
+
+
+def test_generate_is_seeded(rae):
+    a = rae("generate", "blocks", "15", "--seed", "3")[1]
+    b = rae("generate", "blocks", "15", "--seed", "3")[1]
+    c = rae("generate", "blocks", "15", "--seed", "4")[1]
+    assert a == b and a != c

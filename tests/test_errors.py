@@ -1,0 +1,135 @@
+"""Bad input: one `file:line:col: error: message` line per problem, a
+non-zero exit, never a traceback."""
+import re
+import textwrap
+
+import pytest
+
+BASE = """\
+type(robot, [r1]).
+type(location, [l1, l2]).
+state_var(loc(robot), location).
+state_var(busy(robot), boolean, f).
+action(move(R, L), [loc(R) \\= L], [loc(R) := L]).
+method(m_go(R, L), go(R, L), [], [move(R, L)]).
+init(loc(r1), l1).
+"""
+
+# (id, text appended to BASE, expected line, expected message fragment)
+CASES = [
+    ("syntax", "method(m_x(R), x(R), [], [move(R, l1)).\n", 8, "syntax error"),
+    ("unknown-call", "method(m_y(R), y(R), [], [fly(R)]).\n", 8,
+     "unknown task or command fly/1"),
+    ("arity", "method(m_y(R), y(R), [], [move(R)]).\n", 8,
+     "arity mismatch: move/1 is used but move/2 is declared"),
+    ("task-no-method", "method(m_y(R), y(R), [], [go2(R, l1)]).\n", 8,
+     "unknown task or command go2/2"),
+    ("effect-undeclared", "action(jump(R), [], [height(R) := 3]).\n", 8,
+     "undeclared state variable height(_"),
+    ("init-range", "init(busy(r1), maybe).\n", 8, "value maybe of busy(r1) is outside its range"),
+    ("init-type", "init(loc(l1), l2).\n", 8, "l1 is not an object of type robot"),
+    ("init-undeclared", "init(color(r1), red).\n", 8, "undeclared state variable color(r1)"),
+    ("unbound-effect", "action(teleport(R), [], [loc(R) := L]).\n", 8,
+     "unbound variable L in the effects of teleport"),
+    ("duplicate-method", "method(m_go(R, L), go(R, L), [busy(R)], [move(R, L)]).\n", 8,
+     "duplicate method name m_go/2"),
+    ("test-unknown", "method(m_z(R), z(R), [flying(R)], []).\n", 8,
+     "unknown relation flying/1 in a test"),
+    ("sv-arity", "method(m_z(R), z(R), [loc(R, l1) = l2], []).\n", 8,
+     "arity mismatch: state variable loc has arity 1, used with 2 arguments"),
+    ("unknown-type", "state_var(color(robot), colour).\n", 8, "not a range: colour"),
+    ("bad-keyword", "method(m_q, q, []).\n", 8, "method/3: a method declaration takes 4 arguments"),
+    ("directive", ":- initialization(main).\n", 8, "directives are not allowed"),
+    ("unbound-param", "method(m_w(R, X), w(R), [], [move(R, l1)]).\n", 8,
+     "parameter X is bound neither by the task nor by the precondition"),
+    ("assign-undeclared", "method(m_v(R), v(R), [], [speed(R) := 2]).\n", 8,
+     "undeclared state variable speed(_"),
+    ("problem-task", "task(go(r1)).\n", 8, "arity mismatch: go/1 is used but go/2 is declared"),
+    ("bad-time", "task(go(r1, l2), soon).\n", 8, "an arrival time must be a number"),
+    ("sv-used-as-statement", "method(m_u(R), u(R), [], [busy(R)]).\n", 8,
+     "busy(_"),
+]
+
+
+@pytest.mark.parametrize("name,extra,line,fragment", CASES, ids=[c[0] for c in CASES])
+def test_bad_domain(rae, tmp_path, name, extra, line, fragment):
+    f = tmp_path / f"{name}.pl"
+    f.write_text(BASE + extra)
+    code, out, err = rae("check", f)
+    assert code == 20, (out, err)
+    assert "Traceback" not in err
+    lines = [l for l in err.splitlines() if ": error: " in l]
+    assert lines, err
+    assert any(l.startswith(f"{f}:{line}:") and fragment in l for l in lines), err
+    for l in lines:
+        assert re.match(rf"^{re.escape(str(f))}:\d+:\d+: error: .+", l), l
+
+
+def test_good_base_is_clean(rae, tmp_path):
+    f = tmp_path / "ok.pl"
+    f.write_text(BASE)
+    code, out, err = rae("check", f)
+    assert code == 0, err
+    assert "ok:" in out
+
+
+def test_column_points_at_the_culprit(rae, tmp_path):
+    f = tmp_path / "col.pl"
+    f.write_text(BASE + "method(m_y(R), y(R), [],\n       [move(R, l1), fly(R)]).\n")
+    code, _, err = rae("check", f)
+    assert code == 20
+    assert f"{f}:9:22: error: unknown task or command fly/1" in err
+
+
+def test_several_errors_each_on_its_own_line(rae, tmp_path):
+    f = tmp_path / "many.pl"
+    f.write_text(BASE + "init(busy(r1), maybe).\nmethod(m_y(R), y(R), [], [fly(R)]).\n"
+                 "oops(.\n")
+    code, _, err = rae("check", f)
+    assert code == 20
+    errors = [l for l in err.splitlines() if ": error: " in l]
+    assert len(errors) == 3, err
+    assert [int(l.split(":")[1]) for l in errors] == [8, 9, 10]
+
+
+def test_missing_file(rae, tmp_path):
+    code, _, err = rae("check", tmp_path / "nope.pl")
+    assert code == 20 and "no such file" in err and "Traceback" not in err
+
+
+def test_problem_file_errors_name_the_problem_file(rae, tmp_path):
+    d = tmp_path / "d.pl"
+    d.write_text(BASE)
+    p = tmp_path / "p.pl"
+    p.write_text("init(busy(r1), t).\ninit(loc(r1), mars).\n")
+    code, _, err = rae("plan", d, p, "--task", "go(r1,l2)")
+    assert code == 20
+    assert f"{p}:2:" in err and "mars" in err
+
+
+@pytest.mark.parametrize("task,fragment", [
+    ("go(r1", "bad task"),
+    ("fly(r1)", "unknown task fly/1"),
+    ("go(X, l1)", "must be ground"),
+])
+def test_bad_task(rae, tmp_path, task, fragment):
+    d = tmp_path / "d.pl"
+    d.write_text(BASE)
+    code, _, err = rae("plan", d, "--task", task)
+    assert code == 20, err
+    assert fragment in err and "Traceback" not in err
+
+
+def test_no_task_anywhere(rae, tmp_path):
+    d = tmp_path / "d.pl"
+    d.write_text(BASE)
+    code, _, err = rae("plan", d)
+    assert code == 20 and "no task given" in err
+
+
+def test_warning_does_not_fail(rae, tmp_path):
+    d = tmp_path / "d.pl"
+    d.write_text(BASE + "event(meteor(l1), 2).\n")
+    code, _, err = rae("check", d)
+    assert code == 0
+    assert ": warning: no method refines event meteor/1" in err

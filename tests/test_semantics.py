@@ -1,0 +1,173 @@
+"""SeRPE semantics: goals, concurrent, local assignment, backtracking,
+strategies; and the validator rejecting tampered plans."""
+import copy
+
+import pytest
+
+from actor import Status, TreeNode, load_domain
+from conftest import DOMAINS
+
+GOALS = """\
+type(robot, [r1]).
+type(location, [a, b, c, d]).
+state_var(loc(robot), location).
+state_var(seen(location), boolean, f).
+state_var(light, [on, off], off).
+action(go(R, L), [], [loc(R) := L, seen(L) := t]).
+action(switch, [], [light := on]).
+% the goal is reached after the second go: the body stops there
+method(m_tour(R), achieve(seen(b)), [], [go(R, a), go(R, b), go(R, c), go(R, d)]).
+% a goal method whose body ends without the goal: SeRPE backtracks to the next
+method(m_wrong(R), achieve(seen(d)), [], [go(R, a)]).
+method(m_right(R), achieve(seen(d)), [], [go(R, c), go(R, d)]).
+method(m_both, both, [], [concurrent([[switch], [go(r1, c)]]), achieve(light = on)]).
+% backtracking across a subtask: the first choice of where to go dead-ends later
+method(m_pick(R, L), pick(R), [isa(L, location)], [go(R, L)]).
+method(m_then(R), visit_then_check(R), [], [pick(R), check(R)]).
+method(m_check(R), check(R), [loc(R) = c], []).
+% local assignment, fresh in each iteration of the loop
+method(m_sweep(R), sweep(R), [],
+       [ while(some(L, seen(L) = f), [ Next := L, go(R, Next) ]) ]).
+init(loc(r1), a).
+"""
+
+
+@pytest.fixture(scope="module")
+def goals(tmp_path_factory):
+    f = tmp_path_factory.mktemp("g") / "goals.pl"
+    f.write_text(GOALS)
+    return load_domain(f)
+
+
+def test_goal_stops_early_when_it_holds(goals):
+    r = goals.plan("achieve(seen(b))")
+    assert r.plan == ["go(r1,a)", "go(r1,b)"]
+    assert r.valid
+
+
+def test_goal_unreached_at_the_end_fails_and_the_next_method_is_tried(goals):
+    r = goals.plan("achieve(seen(d))")
+    assert r.tree.method == "m_right(r1)"
+    assert r.plan == ["go(r1,c)", "go(r1,d)"]
+    assert r.stats.backtracks >= 1 and r.valid
+
+
+def test_goal_that_holds_needs_no_method(goals):
+    r = goals.plan("achieve(light = off)")
+    assert r.solved and r.plan == [] and r.tree.kind == "reached"
+
+
+def test_concurrent_is_planned_branch_after_branch(goals):
+    r = goals.plan("both")
+    assert r.plan == ["switch", "go(r1,c)"]
+    conc = r.tree.children[0]
+    assert conc.kind == "concurrent" and len(conc.branches) == 2
+    assert r.tree.children[1].kind == "reached"
+    assert r.valid
+
+
+def test_backtracking_into_an_earlier_subtask(goals):
+    r = goals.plan("visit_then_check(r1)")
+    assert r.plan == ["go(r1,c)"]
+    assert r.stats.backtracks == 2          # a and b were tried first
+    assert r.valid
+
+
+def test_local_assignment_is_fresh_in_every_iteration(goals):
+    r = goals.plan("sweep(r1)")
+    assert r.plan == ["go(r1,a)", "go(r1,b)", "go(r1,c)", "go(r1,d)"]
+
+
+def test_iterative_deepening_finds_the_shallower_refinement(tmp_path):
+    f = tmp_path / "deep.pl"
+    f.write_text("""
+type(robot, [r1]).
+state_var(steps(robot), integer, 0).
+action(step(R), [], [steps(R) := steps(R) + 1]).
+method(m_long(R, N), walk(R, N), [N > 0], [step(R), walk(R, N - 1)]).
+method(m_end(R, N), walk(R, N), [N =< 0], []).
+method(m_way1(R), go(R), [], [walk(R, 6)]).
+method(m_way2(R), go(R), [], [walk(R, 1)]).
+""")
+    dom = load_domain(f)
+    dfs = dom.plan("go(r1)")
+    ids = dom.plan("go(r1)", strategy="id")
+    assert len(dfs.plan) == 6 and len(ids.plan) == 1
+    assert dfs.valid and ids.valid
+    assert dom.plan("go(r1)", depth_limit=3).plan == ["step(r1)"]
+
+
+def test_command_without_model_cannot_be_planned_through(tmp_path):
+    f = tmp_path / "nomodel.pl"
+    f.write_text("""
+type(robot, [r1]).
+command(beep(robot)).
+method(m_b(R), b(R), [], [beep(R)]).
+""")
+    r = load_domain(f).plan("b(r1)")
+    assert r.status is Status.NO_PLAN
+
+
+def test_python_api_returns_data_classes():
+    dom = load_domain(DOMAINS / "containers.pl")
+    r = dom.plan("put_in_pile(c1,p2)")
+    assert isinstance(r.tree, TreeNode)
+    assert r.stats.nodes > 0 and r.stats.seconds >= 0
+    assert r.to_json()["tree"]["task"] == "put_in_pile(c1,p2)"
+
+
+@pytest.fixture(scope="module")
+def containers():
+    dom = load_domain(DOMAINS / "containers.pl")
+    return dom, dom.plan("put_in_pile(c3,p1)")
+
+
+def tampered(result, fn):
+    plan = list(result.plan)
+    trees = [copy.deepcopy(t) for t in result.trees]
+    fn(plan, trees)
+    return plan, trees
+
+
+@pytest.mark.parametrize("how,fragment", [
+    ("swap", "not applicable"),
+    ("drop", "not applicable"),
+    ("argument", "not applicable"),
+    ("extra", "not applicable"),
+    ("tree-method", "not an applicable method instance"),
+    ("tree-order", "the body runs"),
+    ("tree-leaves", "not the plan"),
+])
+def test_validator_rejects_tampered_plans(containers, how, fragment):
+    dom, good = containers
+    assert good.solved and dom.validate(good.plan, good.trees, "put_in_pile(c3,p1)") == []
+
+    def change(plan, trees):
+        root = trees[0]
+        if how == "swap":
+            plan[1], plan[2] = plan[2], plan[1]
+        elif how == "drop":
+            del plan[1]
+        elif how == "argument":
+            plan[-1] = plan[-1].replace("p1", "p3")
+        elif how == "extra":
+            plan.append("move(r1,d1,d1)")
+        elif how == "tree-method":
+            root.method = "m2_put_in_pile(r1,c3,p2,d2,p3,d2)"
+        elif how == "tree-order":
+            root.children[2], root.children[3] = root.children[3], root.children[2]
+        elif how == "tree-leaves":
+            plan[:] = plan[:-1]
+            plan.append("move(r1,d1,d2)")
+    plan, trees = tampered(good, change)
+    errors = dom.validate(plan, trees, "put_in_pile(c3,p1)")
+    assert errors and any(fragment in e for e in errors), errors
+
+
+@pytest.mark.parametrize("seed", range(1, 6))
+def test_generated_blocks_problems_plan_validly(tmp_path, seed):
+    from actor.generate import blocks_problem
+    p = tmp_path / f"b{seed}.pl"
+    p.write_text(blocks_problem(25, seed))
+    r = load_domain(DOMAINS / "blocks.pl", p).plan()
+    assert r.solved and r.valid, r.validation_errors
