@@ -14,6 +14,7 @@ from typing import Annotated, Optional
 
 import typer
 
+from . import jsonout
 from .domain import load_domain
 from .errors import DomainError, EngineError, RaeError
 from .render import result_text, tree_dot, tree_lines
@@ -104,7 +105,7 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
     if dot and result.trees:
         dot.write_text(tree_dot(result.trees))
     if json_out:
-        typer.echo(json.dumps(result.to_json()))
+        typer.echo(jsonout.dumps(result.to_json()))
     else:
         typer.echo(result_text(result))
     if result.valid is False:

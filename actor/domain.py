@@ -53,7 +53,7 @@ class Domain:
                                 prolog_string(json.dumps(opts)))
         result = PlanResult(
             status=Status(out["status"]), tasks=out["tasks"], plan=out["plan"],
-            trees=[TreeNode.from_json(t) for t in out["trees"]],
+            trees=[TreeNode.from_flat(t) for t in out["trees"]],
             stats=Stats(**out["stats"]))
         if validate and result.solved:
             result.validation_errors = self.validate(result.plan, result.trees, task)
@@ -67,7 +67,7 @@ class Domain:
         out = self._bridge.call(
             "rae_validate", self._atom(), prolog_string(task or ""),
             prolog_string(json.dumps(plan)),
-            prolog_string(json.dumps([t.to_json() for t in trees])))
+            prolog_string(json.dumps([t.to_flat() for t in trees])))
         return out["errors"]
 
 

@@ -4,28 +4,39 @@ from __future__ import annotations
 from .results import PlanResult, TreeNode
 
 
-def tree_lines(node: TreeNode, prefix: str = "", last: bool = True, root: bool = True) -> list[str]:
-    """An indented drawing of a refinement tree: task, then its method, then
-    the children of the method."""
+def tree_lines(node: TreeNode) -> list[str]:
+    """An indented drawing of a refinement tree: each task with the method
+    that refines it, then the children of the method (no recursion: trees
+    can be thousands of levels deep)."""
     lines: list[str] = []
-    branch = "" if root else ("└─ " if last else "├─ ")
-    child_prefix = prefix if root else prefix + ("   " if last else "│  ")
-    if node.kind == "action":
-        return [f"{prefix}{branch}{node.action}"]
-    if node.kind == "reached":
-        return [f"{prefix}{branch}{node.task}  (already holds)"]
-    if node.kind == "concurrent":
-        lines.append(f"{prefix}{branch}concurrent")
-        for i, b in enumerate(node.branches):
-            is_last = i == len(node.branches) - 1
-            lines.append(f"{child_prefix}{'└─ ' if is_last else '├─ '}branch {i + 1}")
-            bp = child_prefix + ("   " if is_last else "│  ")
-            for j, k in enumerate(b):
-                lines += tree_lines(k, bp, j == len(b) - 1, root=False)
-        return lines
-    lines.append(f"{prefix}{branch}{node.task}  ⇐ {node.method}")
-    for i, k in enumerate(node.children):
-        lines += tree_lines(k, child_prefix, i == len(node.children) - 1, root=False)
+    # (node, prefix for this line, prefix for its children, is root, label override)
+    stack: list = [(node, "", "", None)]
+    while stack:
+        n, prefix, child_prefix, label = stack.pop()
+        kids: list = []
+        if label is not None:
+            lines.append(prefix + label)
+            kids = n
+        elif n.kind == "action":
+            lines.append(prefix + n.action)
+        elif n.kind == "reached":
+            lines.append(prefix + f"{n.task}  (already holds)")
+        elif n.kind == "concurrent":
+            lines.append(prefix + "concurrent")
+            kids = [(f"branch {i + 1}", b) for i, b in enumerate(n.branches)]
+        else:
+            lines.append(prefix + f"{n.task}  ⇐ {n.method}")
+            kids = n.children
+        entries = []
+        for i, k in enumerate(kids):
+            last = i == len(kids) - 1
+            p = child_prefix + ("└─ " if last else "├─ ")
+            cp = child_prefix + ("   " if last else "│  ")
+            if isinstance(k, tuple):
+                entries.append((k[1], p, cp, k[0]))
+            else:
+                entries.append((k, p, cp, None))
+        stack.extend(reversed(entries))
     return lines
 
 
@@ -60,23 +71,29 @@ def tree_dot(trees: list[TreeNode]) -> str:
         lines.append(f"  {n} [label={q(label)}, shape={shape}];")
         return n
 
-    def visit(node: TreeNode) -> str:
-        if node.kind == "action":
-            return new(node.action, "plaintext")
-        if node.kind == "reached":
-            return new(f"{node.task} (holds)", "box")
-        if node.kind == "concurrent":
-            c = new("concurrent", "diamond")
-            for b in node.branches:
-                for k in b:
-                    lines.append(f"  {c} -> {visit(k)};")
-            return c
-        t = new(node.task, "box")
-        m = new(node.method, "ellipse")
-        lines.append(f"  {t} -> {m};")
-        for k in node.children:
-            lines.append(f"  {m} -> {visit(k)};")
-        return t
+    def visit(root: TreeNode) -> None:
+        stack: list = [(root, None)]
+        while stack:
+            node, parent = stack.pop()
+            if node.kind == "action":
+                me = new(node.action, "plaintext")
+                kids: list = []
+            elif node.kind == "reached":
+                me = new(f"{node.task} (holds)", "box")
+                kids = []
+            elif node.kind == "concurrent":
+                me = new("concurrent", "diamond")
+                kids = [k for b in node.branches for k in b]
+            else:
+                me = new(node.task, "box")
+                m = new(node.method, "ellipse")
+                lines.append(f"  {me} -> {m};")
+                kids = node.children
+                me_children = m
+            if parent is not None:
+                lines.append(f"  {parent} -> {me};")
+            anchor = me_children if node.kind == "method" else me
+            stack.extend((k, anchor) for k in reversed(kids))
 
     for tree in trees:
         visit(tree)

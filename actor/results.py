@@ -38,37 +38,105 @@ class TreeNode:
     action: Optional[str] = None
     branches: list[list["TreeNode"]] = field(default_factory=list)
 
-    @classmethod
-    def from_json(cls, d: dict) -> "TreeNode":
-        if "action" in d:
-            return cls(kind="action", action=d["action"])
-        if "concurrent" in d:
-            return cls(kind="concurrent",
-                       branches=[[cls.from_json(k) for k in b] for b in d["concurrent"]])
-        if d.get("reached"):
-            return cls(kind="reached", task=d["task"])
-        return cls(kind="method", task=d["task"], method=d["method"],
-                   bindings=dict(d.get("bindings", {})),
-                   children=[cls.from_json(k) for k in d.get("children", [])])
+    # Trees can be thousands of levels deep (a recursive task refined once
+    # per object), so nothing here recurses: explicit stacks throughout.
 
-    def to_json(self) -> dict:
+    @classmethod
+    def from_flat(cls, flat: list[dict]) -> "TreeNode":
+        """Rebuild a tree from the bridge's preorder node list."""
+        it = iter(flat)
+
+        def make(d: dict) -> tuple["TreeNode", list]:
+            k = d["k"]
+            if k == "a":
+                return cls(kind="action", action=d["action"]), []
+            if k == "r":
+                return cls(kind="reached", task=d["task"]), []
+            if k == "c":
+                node = cls(kind="concurrent", branches=[[] for _ in d["branches"]])
+                slots = [b for b, n in zip(node.branches, d["branches"]) for _ in range(n)]
+                return node, slots
+            node = cls(kind="method", task=d["task"], method=d["method"],
+                       bindings=dict(d.get("bindings", {})))
+            return node, [node.children] * d["n"]
+
+        root, slots = make(next(it))
+        pending = [list(reversed(slots))]  # stack of lists of child slots to fill
+        while pending:
+            if not pending[-1]:
+                pending.pop()
+                continue
+            slot = pending[-1].pop()
+            node, kid_slots = make(next(it))
+            slot.append(node)
+            if kid_slots:
+                pending.append(list(reversed(kid_slots)))
+        return root
+
+    def to_flat(self) -> list[dict]:
+        """The bridge's preorder node list."""
+        out: list[dict] = []
+        stack: list[TreeNode] = [self]
+        while stack:
+            n = stack.pop()
+            if n.kind == "action":
+                out.append({"k": "a", "action": n.action})
+            elif n.kind == "reached":
+                out.append({"k": "r", "task": n.task})
+            elif n.kind == "concurrent":
+                out.append({"k": "c", "branches": [len(b) for b in n.branches]})
+                stack.extend(reversed([k for b in n.branches for k in b]))
+            else:
+                out.append({"k": "m", "task": n.task, "method": n.method,
+                            "bindings": n.bindings, "n": len(n.children)})
+                stack.extend(reversed(n.children))
+        return out
+
+    def _own_json(self) -> dict:
         if self.kind == "action":
             return {"action": self.action}
         if self.kind == "concurrent":
-            return {"concurrent": [[k.to_json() for k in b] for b in self.branches]}
+            return {"concurrent": [[] for _ in self.branches]}
         if self.kind == "reached":
             return {"task": self.task, "method": None, "reached": True, "children": []}
         return {"task": self.task, "method": self.method, "bindings": self.bindings,
-                "children": [k.to_json() for k in self.children]}
+                "children": []}
+
+    def to_json(self) -> dict:
+        """The nested JSON form: task, method, bindings, children."""
+        root = self._own_json()
+        stack = [(self, root)]
+        while stack:
+            node, d = stack.pop()
+            if node.kind == "method":
+                targets = [(k, d["children"]) for k in node.children]
+            elif node.kind == "concurrent":
+                targets = [(k, d["concurrent"][i]) for i, b in enumerate(node.branches) for k in b]
+            else:
+                targets = []
+            for k, where in targets:
+                kd = k._own_json()
+                where.append(kd)
+                stack.append((k, kd))
+        return root
 
     def walk(self):
         """This node and all below it, depth first, in order."""
-        yield self
-        for k in self.children:
-            yield from k.walk()
-        for b in self.branches:
-            for k in b:
-                yield from k.walk()
+        stack = [self]
+        while stack:
+            n = stack.pop()
+            yield n
+            stack.extend(reversed(n.children))
+            stack.extend(reversed([k for b in n.branches for k in b]))
+
+    def depth(self) -> int:
+        best, stack = 0, [(self, 1)]
+        while stack:
+            n, d = stack.pop()
+            best = max(best, d)
+            stack.extend((k, d + 1) for k in n.children)
+            stack.extend((k, d + 1) for b in n.branches for k in b)
+        return best
 
 
 @dataclass

@@ -23,12 +23,8 @@ call from Python is one query with one answer. Errors are caught here and
 come back as `{"error": ...}`: nothing ever reaches the tracer.
 
 Terms cross the bridge as text in Prolog syntax, written with ~q
-(`load(r1,c1,nil,p1,d1)`); a refinement tree is a JSON object:
-
-    {"task": T, "method": M, "bindings": {"R": V, ...}, "children": [...]}
-    {"action": A}
-    {"task": T, "method": null, "reached": true, "children": []}
-    {"concurrent": [[...], [...]]}
+(`load(r1,c1,nil,p1,d1)`); refinement trees as flat preorder node lists
+(see tree_flat/2), so that deep trees need no deep recursion in Python.
 */
 
 :- set_prolog_flag(debug_on_error, false).
@@ -117,7 +113,7 @@ plan_(D, TaskText, OptsJSON, Dict) :-
     serpe_plan(D, S0, Tasks, Opts, result(Status, Plan, Trees, _, stats(N, B, Secs, MaxD))),
     status_text(Status, St),
     maplist(term_text, Plan, PlanT),
-    maplist(tree_json, Trees, TreesJ),
+    maplist(tree_flat, Trees, TreesJ),
     maplist(term_text, Tasks, TasksT),
     Dict = _{status: St, tasks: TasksT, plan: PlanT, trees: TreesJ,
              stats: _{nodes: N, backtracks: B, seconds: Secs, depth: MaxD}}.
@@ -134,29 +130,49 @@ status_text(limit(time), time_limit).
 status_text(limit(nodes), node_limit).
 status_text(limit(depth), depth_limit).
 
-tree_json(node(T, inst(H, _, _, Bs), Kids), _{task: TT, method: HT, bindings: BD, children: KJ}) :- !,
-    term_text(T, TT), term_text(H, HT),
-    findall(K-V, ( member(K=V0, Bs), term_text(V0, V) ), KVs),
-    dict_pairs(BD, _, KVs),
-    maplist(tree_json, Kids, KJ).
-tree_json(action(A), _{action: AT}) :- !, term_text(A, AT).
-tree_json(reached(T), _{task: TT, method: null, reached: true, children: []}) :- !, term_text(T, TT).
-tree_json(concurrent(Bs), _{concurrent: BJ}) :- !,
-    maplist(maplist(tree_json), Bs, BJ).
+%  Trees cross the bridge flat, in preorder, so that a tree thousands of
+%  levels deep needs no deep recursion in Python or JSON:
+%    {"k":"m", "task":T, "method":M, "bindings":{..}, "n":NumberOfChildren}
+%    {"k":"a", "action":A}    {"k":"r", "task":T}
+%    {"k":"c", "branches":[NumberOfNodesInBranch1, ...]}  then the branches' nodes
+tree_flat(Tree, Flat) :- phrase(flat(Tree), Flat).
 
-json_tree(J, Tree) :-
-    (   get_dict(action, J, AT) -> parse_text(AT, A), Tree = action(A)
-    ;   get_dict(concurrent, J, BJ) -> maplist(maplist(json_tree), BJ, Bs), Tree = concurrent(Bs)
-    ;   get_dict(task, J, TT), parse_text(TT, T),
-        (   get_dict(reached, J, true) -> Tree = reached(T)
-        ;   get_dict(method, J, MT), MT \== null, parse_text(MT, M),
-            ( get_dict(children, J, KJ) -> true ; KJ = [] ),
-            maplist(json_tree, KJ, Kids),
-            Tree = node(T, M, Kids)
-        )
-    ->  true
-    ;   throw(bad_input("not a refinement tree node"))
-    ).
+flat(node(T, inst(H, _, _, Bs), Kids)) --> !,
+    { term_text(T, TT), term_text(H, HT),
+      findall(K-V, ( member(K=V0, Bs), term_text(V0, V) ), KVs),
+      dict_pairs(BD, _, KVs), length(Kids, N) },
+    [_{k: m, task: TT, method: HT, bindings: BD, n: N}],
+    flat_list(Kids).
+flat(action(A)) --> !, { term_text(A, AT) }, [_{k: a, action: AT}].
+flat(reached(T)) --> !, { term_text(T, TT) }, [_{k: r, task: TT}].
+flat(concurrent(Bs)) --> !,
+    { maplist(length, Bs, Ns) },
+    [_{k: c, branches: Ns}],
+    flat_branches(Bs).
+
+flat_list([]) --> [].
+flat_list([K|Ks]) --> flat(K), flat_list(Ks).
+flat_branches([]) --> [].
+flat_branches([B|Bs]) --> flat_list(B), flat_branches(Bs).
+
+%  The inverse: a flat tree (nodes given by Python) to a tree term.
+flat_tree(Flat, Tree) :-
+    (   unflat(Tree, Flat, []) -> true ; throw(bad_input("not a refinement tree")) ).
+
+unflat(Tree) --> [J], unflat_node(J, Tree).
+unflat_node(J, Tree) -->
+    (   { get_dict(k, J, K) } -> [] ; { throw(bad_input("not a refinement tree node")) } ),
+    unflat_kind(K, J, Tree).
+unflat_kind("a", J, action(A)) --> !, { parse_text(J.action, A) }.
+unflat_kind("r", J, reached(T)) --> !, { parse_text(J.task, T) }.
+unflat_kind("m", J, node(T, M, Kids)) --> !,
+    { parse_text(J.task, T), parse_text(J.method, M), N = J.n },
+    unflat_n(N, Kids).
+unflat_kind("c", J, concurrent(Bs)) --> !, unflat_branches(J.branches, Bs).
+unflat_n(0, []) --> !, [].
+unflat_n(N, [K|Ks]) --> { N > 0, N1 is N - 1 }, unflat(K), unflat_n(N1, Ks).
+unflat_branches([], []) --> [].
+unflat_branches([N|Ns], [B|Bs]) --> unflat_n(N, B), unflat_branches(Ns, Bs).
 
 parse_text(Text, T) :-
     catch(read_domain_term(Text, T, []), _, ( format(string(M), "cannot read ~w", [Text]), throw(bad_input(M)) )).
@@ -182,7 +198,7 @@ validate_(D, TaskText, PlanJSON, TreesJSON, _{valid: V, errors: Es}) :-
     json_text_term(PlanJSON, PlanT),
     maplist(parse_text, PlanT, Plan),
     json_text_dict(TreesJSON, TreesJ),
-    maplist(json_tree, TreesJ, Trees),
+    maplist(flat_tree, TreesJ, Trees),
     domain_initial_state(D, S0),
     validate_plan(D, S0, Tasks, Plan, Trees, Es),
     ( Es == [] -> V = true ; V = false ).
