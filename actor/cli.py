@@ -136,7 +136,7 @@ def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = Non
 
 
 @app.command()
-def generate(kind: Annotated[str, typer.Argument(help="blocks")],
+def generate(kind: Annotated[str, typer.Argument(help="blocks or containers")],
              size: Annotated[int, typer.Argument(help="Number of objects.")],
              seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
              out: Annotated[Optional[Path], typer.Option("-o", "--out", help="Output file.")] = None,
@@ -151,7 +151,7 @@ def generate(kind: Annotated[str, typer.Argument(help="blocks")],
         _fail(f"error: unknown generator {kind!r}; known: {', '.join(GENERATORS)}", 2)
     if size < 1:
         _fail("error: the size must be at least 1", 2)
-    text = GENERATORS[kind](size, seed)
+    text = GENERATORS[kind](size, seed, out.resolve().parent if out else None)
     if out:
         out.write_text(text)
     else:

@@ -1,7 +1,10 @@
 """Generators of scalable problems for benchmarks (seeded)."""
 from __future__ import annotations
 
+import os
 import random
+from pathlib import Path
+from typing import Optional
 
 
 def random_towers(blocks: list[str], rng: random.Random) -> dict[str, str]:
@@ -19,13 +22,17 @@ def random_towers(blocks: list[str], rng: random.Random) -> dict[str, str]:
     return on
 
 
-def blocks_problem(n: int, seed: int = 0) -> str:
-    """A blocks-world problem for domains/blocks.pl with n blocks: random
-    initial towers and random goal towers, every block's goal given."""
+def blocks_layout(n: int, seed: int = 0) -> tuple[list[str], dict[str, str], dict[str, str]]:
+    """Blocks b1..bn, a random initial and a random goal arrangement."""
     rng = random.Random(seed)
     blocks = [f"b{i}" for i in range(1, n + 1)]
-    init = random_towers(blocks, rng)
-    goal = random_towers(blocks, rng)
+    return blocks, random_towers(blocks, rng), random_towers(blocks, rng)
+
+
+def blocks_problem(n: int, seed: int = 0, out_dir: Optional[Path] = None) -> str:
+    """A blocks-world problem for domains/blocks.pl with n blocks: random
+    initial towers and random goal towers, every block's goal given."""
+    blocks, init, goal = blocks_layout(n, seed)
     covered = set(init.values())
     lines = [f"% blocks world, {n} blocks, seed {seed} (rae generate blocks {n} --seed {seed})",
              f"type(block, [{', '.join(blocks)}]).", "init(holding, nil)."]
@@ -37,4 +44,42 @@ def blocks_problem(n: int, seed: int = 0) -> str:
     return "\n".join(lines) + "\n"
 
 
-GENERATORS = {"blocks": blocks_problem}
+MODEL = Path(__file__).resolve().parent.parent / "domains" / "containers" / "model.pl"
+
+
+def containers_problem(n: int, seed: int = 0, out_dir: Optional[Path] = None) -> str:
+    """A containers problem (the notes' model, domains/containers/model.pl)
+    with n containers in piles at three docks on a ring, one robot, and a
+    task put_in_pile for every container, to a random pile. The model is
+    included by a path relative to `out_dir` (absolute without it)."""
+    model = os.path.relpath(MODEL, out_dir) if out_dir else str(MODEL)
+    rng = random.Random(seed)
+    docks = ["d1", "d2", "d3"]
+    piles = [f"p{i}" for i in range(1, max(6, (n + 3) // 4) + 1)]
+    conts = [f"c{i}" for i in range(1, n + 1)]
+    stacks: dict[str, list[str]] = {p: [] for p in piles}
+    for c in conts:
+        stacks[rng.choice(piles)].append(c)  # bottom first
+    lines = [f"% containers, {n} containers, seed {seed} (rae generate containers {n} --seed {seed})",
+             "type(robot, [r1]).",
+             f"type(container, [{', '.join(conts)}]).",
+             f"type(pile, [{', '.join(piles)}]).",
+             "type(dock, [d1, d2, d3]).",
+             f"include('{model}').",
+             "link(d1, d2). link(d2, d3). link(d3, d1).",
+             "adj(X, Y) :- link(X, Y) ; link(Y, X)."]
+    lines += [f"at({p}, {docks[i % 3]})." for i, p in enumerate(piles)]
+    lines += ["init(loc(r1), d1).", "init(cargo(r1), nil).", "init(occupied(d1), t).",
+              "init(occupied(d2), f).", "init(occupied(d3), f)."]
+    for p, cs in stacks.items():
+        lines.append(f"init(top({p}), {cs[-1] if cs else 'nil'}).")
+        for i, c in enumerate(cs):
+            lines.append(f"init(pile({c}), {p}). init(pos({c}), {cs[i - 1] if i else 'nil'}).")
+    order = conts[:]
+    rng.shuffle(order)
+    for c in order:
+        lines.append(f"task(put_in_pile({c}, {rng.choice(piles)})).")
+    return "\n".join(lines) + "\n"
+
+
+GENERATORS = {"blocks": blocks_problem, "containers": containers_problem}

@@ -37,21 +37,20 @@ derived(status(B, waiting),
 derived(movable(B, table), status(B, move_to_table)).
 derived(movable(B, C), [status(B, move_to_block), goal_pos(B, C)]).
 
-% move_blocks: the first block (in declaration order) that can go to its
-% final place goes there; else a waiting block goes to the table; else done.
+% move_blocks: the first clear block (in declaration order) that can go to
+% its final place goes there; else a clear waiting block not on the table
+% goes to the table; else nothing needs moving. (GTPyhop: m_moveblocks.)
 method(m_moveblocks, move_blocks,
        [],
-       [ if(some(B-D, [isa(B, block), movable(B, D)]),
-            [move_one(B, D), move_blocks],
-            if(some(B1, [isa(B1, block), status(B1, waiting), pos(B1) \= table]),
-               [move_one(B1, table), move_blocks],
+       [ if(some(B-D, [isa(B, block), clear(B) = t, movable(B, D)]),
+            [take(B), put(B, D), move_blocks],
+            if(some(B1, [isa(B1, block), clear(B1) = t, status(B1, waiting),
+                         pos(B1) \= table]),
+               [take(B1), put(B1, table), move_blocks],
                [])) ]).
 
-method(m_move1(B, Dest), move_one(B, Dest), [], [get(B), put(B, Dest)]).
-
-method(m_get(B), get(B), [clear(B) = t],
+method(m_take(B), take(B), [clear(B) = t],
        [ if(pos(B) = table, [pickup(B)], [unstack(B, pos(B))]) ]).
 
 method(m_put(B, Dest), put(B, Dest), [holding = B],
        [ if(Dest = table, [putdown(B)], [stack(B, Dest)]) ]).
-

@@ -22,6 +22,7 @@ A domain (and a problem) is a file of Prolog terms. Declarations:
     derived(Head, Test).
     init(StateVar, Value).                world(StateVar, Value).
     task(Task).   task(Task, Time).       event(Event, Time).
+    include(File).                        (read File here, path relative)
 
 Every other clause (fact or rule) defines a rigid relation. Files are read
 with read_term/3 keeping positions, every clause is checked, and only a
@@ -62,20 +63,61 @@ new_module(D) :-
 %  ---------------------------------------------------------------- reading
 
 %  A clause read: c(Term, Pos, File, VarNames).
-read_files([], [], [], []).
-read_files([File|Files], Clauses, [File-Text|Texts], Diags) :-
+read_files(Files, Clauses, Texts, Diags) :-
+    read_files(Files, [], Clauses, Texts, Diags).
+
+%  Seen: the absolute paths being read, against include cycles.
+read_files([], _, [], [], []).
+read_files([File|Files], Seen, Clauses, Texts, Diags) :-
+    read_file(File, Seen, Cs, T, Ds),
+    read_files(Files, Seen, Clauses1, Texts1, Diags1),
+    append(Cs, Clauses1, Clauses),
+    append(T, Texts1, Texts),
+    append(Ds, Diags1, Diags).
+
+read_file(File, Seen, Clauses, [File-Text|Texts], Diags) :-
     (   exists_file(File)
     ->  read_file_to_string(File, Text, [encoding(utf8)]),
         setup_call_cleanup(
             open_string(Text, In),
-            read_terms(In, File, Cs, Ds),
-            close(In))
-    ;   Text = "", Cs = [],
-        Ds = [diag(error, File, 0, 0, "cannot read file: no such file")]
+            read_terms(In, File, Cs0, Ds0),
+            close(In)),
+        absolute_file_name(File, Abs),
+        includes(Cs0, File, [Abs|Seen], Clauses, Texts, Ds1),
+        append(Ds0, Ds1, Diags)
+    ;   Text = "", Clauses = [], Texts = [],
+        Diags = [diag(error, File, 0, 0, "cannot read file: no such file")]
+    ).
+
+%  include(File) reads File (relative to the including file) in its place.
+includes([], _, _, [], [], []).
+includes([C|Cs], From, Seen, Clauses, Texts, Diags) :-
+    (   C = c(include(F), _, _, _)
+    ->  clause_pos(C, Off),
+        (   \+ ( atom(F) ; string(F) )
+        ->  Clauses = Clauses1, Texts = Texts1,
+            Diags = [diag(error, From, Off, 0, "include/1 takes a file name")|Diags1]
+        ;   file_directory_name(From, Dir),
+            directory_file_path(Dir, F, Path0),
+            (   is_absolute_file_name(F) -> Path = F ; Path = Path0 ),
+            absolute_file_name(Path, Abs),
+            (   memberchk(Abs, Seen)
+            ->  Clauses = Clauses1, Texts = Texts1,
+                format(string(M), "~w includes itself", [F]),
+                Diags = [diag(error, From, Off, 0, M)|Diags1]
+            ;   exists_file(Path)
+            ->  read_file(Path, Seen, ICs, ITexts, IDs),
+                append(ICs, Clauses1, Clauses),
+                append(ITexts, Texts1, Texts),
+                append(IDs, Diags1, Diags)
+            ;   Clauses = Clauses1, Texts = Texts1,
+                format(string(M), "cannot include ~w: no such file", [F]),
+                Diags = [diag(error, From, Off, 0, M)|Diags1]
+            )
+        )
+    ;   Clauses = [C|Clauses1], Texts = Texts1, Diags = Diags1
     ),
-    read_files(Files, Clauses1, Texts, Diags1),
-    append(Cs, Clauses1, Clauses),
-    append(Ds, Diags1, Diags).
+    includes(Cs, From, Seen, Clauses1, Texts1, Diags1).
 
 read_terms(In, File, Cs, Ds) :-
     catch(read_term(In, T, [subterm_positions(P), variable_names(Vs),
