@@ -158,6 +158,56 @@ def generate(kind: Annotated[str, typer.Argument(help="blocks or containers")],
         typer.echo(text, nl=False)
 
 
+@app.command()
+def act(domain: DomainArg, problem: ProblemArg = None,
+        seed: Annotated[int, typer.Option(help="Seed of the simulated platform.")] = 0,
+        runs: Annotated[int, typer.Option(help="Batch: this many runs, seeds seed, seed+1, ...")] = 1,
+        trace: Annotated[Optional[Path], typer.Option(help="Write the trace as JSON lines.")] = None,
+        json_out: JsonOpt = False,
+        quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No live view.")] = False,
+        max_ticks: Annotated[int, typer.Option(help="Stop a run after this many ticks.")] = 100_000,
+        ) -> None:
+    """Act with Rae on the simulated platform: the problem's tasks and events.
+
+    Example: rae act domains/fetch.pl domains/fetch_unknown.pl --seed 7 --quiet
+    """
+    from .rae import Rae
+    from .trace import TraceWriter, batch_summary, batch_text, run_text
+
+    if runs < 1:
+        _fail("error: --runs must be at least 1", 2)
+    dom = _load(domain, problem)
+    results = []
+    sink = trace.open("w") if trace else None
+    try:
+        if runs == 1:
+            live = None if (quiet or json_out) else sys.stdout
+            r = Rae(dom, seed=seed, on_trace=TraceWriter(sink, live))
+            results.append(r.run(max_ticks=max_ticks))
+        else:
+            with typer.progressbar(range(runs), label="acting", file=sys.stderr) as bar:
+                for i in bar:
+                    r = Rae(dom, seed=seed + i, on_trace=TraceWriter(sink, None) if sink else None)
+                    results.append(r.run(max_ticks=max_ticks))
+    except RaeError as e:
+        _engine_error(e)
+    finally:
+        if sink:
+            sink.close()
+    if runs == 1:
+        res = results[0]
+        if json_out:
+            typer.echo(jsonout.dumps(res.to_json()))
+        else:
+            typer.echo(run_text(res))
+        raise typer.Exit(0 if res.success_ratio == 1.0 else 1)
+    summary = batch_summary(results)
+    if json_out:
+        typer.echo(jsonout.dumps({**summary, "per_run": [r.to_json() for r in results]}))
+    else:
+        typer.echo(batch_text(summary))
+
+
 def main() -> None:
     try:
         app()

@@ -1,6 +1,9 @@
 % The fetch domain of the notes (section 3.2): a robot fetches a container
 % whose position may be unknown, searching locations it has not viewed yet.
-% Problems: fetch_known.pl, fetch_sensor_broken.pl.
+% Problems: fetch_known.pl, fetch_unknown.pl, fetch_sensor_broken.pl,
+% fetch_sensor_fails.pl, fetch_emergency.pl. Variants that add methods:
+% fetch_goals.pl (fetch through the goal pos(C) \= unknown) and
+% fetch_two_searches.pl (a second way to search).
 
 type(robot, [r1]).
 type(container, [c1, c2, c3]).
@@ -36,10 +39,13 @@ action(address_emergency(R, L, I),
        [loc(R) = L],
        [addressed(I) := t, emergency_handling(R) := f]).
 
-% fetch(R, C): bring container C onto robot R.
+% fetch(R, C): bring container C onto robot R. The robot is a resource:
+% while one stack drives it, another waits (or preempts, if its priority
+% is higher); it is released when the method's element ends.
 method(m_fetch(R, C), fetch(R, C),
        [],
-       [ if(pos(C) = unknown,
+       [ acquire(R),
+         if(pos(C) = unknown,
             [search(R, C)],
             if(loc(R) = pos(C),
                [take(R, C, pos(C))],
@@ -54,13 +60,6 @@ method(m_search(R, C), search(R, C),
               if(pos(C) = L, [take(R, C, L)], [search(R, C)]) ],
             [fail]) ]).
 
-% The goal-directed variant of fetch from the notes' "Goals" slide.
-method(m_fetch_goal(R, C), fetch(R, C),
-       [],
-       [ achieve(pos(C) \= unknown),
-         if(loc(R) \= pos(C), [move_to(R, pos(C))]),
-         take(R, C, pos(C)) ]).
-
 % m-find-where: a method for the goal pos(C) \= unknown.
 method(m_find_where(R, C), achieve(pos(C) \= unknown),
        [],
@@ -71,7 +70,14 @@ method(m_find_where(R, C), achieve(pos(C) \= unknown),
 % precondition (any robot not already handling an emergency).
 method(m_emergency(R, L, I), event(emergency(L, I)),
        [emergency_handling(R) = f],
-       [ emergency_handling(R) := t,
+       [ acquire(R),
+         emergency_handling(R) := t,
          if(load(R) \= nil, [put(R, load(R), loc(R))]),
          move_to(R, L),
          address_emergency(R, L, I) ]).
+
+% The simulated platform (used by `rae act`): perceiving at L reveals the
+% containers the world has at L; an emergency outranks fetching.
+sense(perceive(_, L), pos(C), [pos(C) = L]).
+priority(event(emergency(_, _)), 10).
+duration(move_to(_, _), 2).

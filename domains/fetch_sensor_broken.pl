@@ -9,4 +9,4 @@ init(pos(c3), loc2).
 init(sensor(r1), broken).
 world(pos(c2), loc3).
 task(fetch(r1, c2)).
-event(emergency(loc2, i1), 3).
+

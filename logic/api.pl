@@ -4,7 +4,11 @@
             rae_instances/3,     % +D, +TaskText, -Out
             rae_validate/5,      % +D, +TaskText, +PlanJSON, +TreesJSON, -Out
             rae_describe/2,      % +D, -Out
-            rae_unload/1         % +D
+            rae_unload/1,        % +D
+            rae_actor_new/2, rae_actor_free/2, rae_actor_candidates/4, rae_actor_push/5,
+            rae_actor_push_branch/5, rae_actor_step/4, rae_actor_holds/3,
+            rae_actor_observe/3, rae_actor_drop/3, rae_actor_inputs/2, rae_actor_state/3,
+            rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -15,6 +19,7 @@
 :- use_module(refine).
 :- use_module(serpe).
 :- use_module(validate).
+:- use_module(rae).
 
 /** <module> The bridge to Python
 
@@ -220,3 +225,90 @@ describe_(D, _{types: NT, objects: NO, state_vars: NS, commands: NC, actions: NA
     aggregate_all(count, D:'$init'(_, _), NI),
     aggregate_all(count, D:'$task'(_, _, _), NPT),
     aggregate_all(count, D:'$event'(_, _), NE).
+
+%  ------------------------------------------------------------ acting (Rae)
+
+rae_actor_new(D, Out) :- reply(actor_new_(D), Out).
+actor_new_(D, _{actor: A}) :- actor_new(D, A).
+
+rae_actor_free(A, Out) :- reply(actor_free_(A), Out).
+actor_free_(A, _{ok: true}) :- actor_free(A).
+
+rae_actor_candidates(A, TaskText, TriedJSON, Out) :-
+    reply(actor_candidates_(A, TaskText, TriedJSON), Out).
+actor_candidates_(A, TaskText, TriedJSON, _{candidates: Hs}) :-
+    parse_text(TaskText, Task),
+    json_text_term(TriedJSON, TriedT), maplist(parse_text, TriedT, Tried),
+    actor_candidates(A, Task, Tried, Heads),
+    maplist(term_text, Heads, Hs).
+
+rae_actor_push(A, Id, TaskText, HeadText, Out) :-
+    reply(actor_push_(A, Id, TaskText, HeadText), Out).
+actor_push_(A, Id, TaskText, HeadText, _{ok: Ok}) :-
+    parse_text(TaskText, Task), parse_text(HeadText, Head),
+    ( actor_push(A, Id, Task, Head) -> Ok = true ; Ok = false ).
+
+rae_actor_push_branch(A, Id, Parent, K, Out) :- reply(actor_push_branch_(A, Id, Parent, K), Out).
+actor_push_branch_(A, Id, Parent, K, _{ok: true}) :- actor_push_branch(A, Id, Parent, K).
+
+rae_actor_step(A, Id, GoalsJSON, Out) :- reply(actor_step_(A, Id, GoalsJSON), Out).
+actor_step_(A, Id, GoalsJSON, Dict) :-
+    json_text_term(GoalsJSON, GoalsT),
+    findall(G-T, ( member(json(KVs), GoalsT), memberchk(id=G, KVs), memberchk(goal=GT, KVs),
+                   parse_text(GT, T) ), Goals),
+    actor_step(A, Id, Goals, Result),
+    step_dict(Result, Dict).
+
+step_dict(goal_reached(G), _{kind: goal_reached, element: G}) :- !.
+step_dict(done, _{kind: done}) :- !.
+step_dict(fail, _{kind: fail}) :- !.
+step_dict(assign(SV, V), _{kind: assign, var: SVT, value: VT}) :- !, term_text(SV, SVT), term_text(V, VT).
+step_dict(command(C), _{kind: command, command: CT}) :- !, term_text(C, CT).
+step_dict(task(T), _{kind: task, task: TT}) :- !, term_text(T, TT).
+step_dict(achieve(G), _{kind: goal, task: TT, goal: GT}) :- !,
+    term_text(achieve(G), TT), term_text(G, GT).
+step_dict(concurrent(N), _{kind: concurrent, branches: N}) :- !.
+step_dict(acquire(R), _{kind: acquire, resource: RT}) :- !, term_text(R, RT).
+step_dict(release(R), _{kind: release, resource: RT}) :- !, term_text(R, RT).
+
+rae_actor_holds(A, TestText, Out) :- reply(actor_holds_(A, TestText), Out).
+actor_holds_(A, TestText, _{holds: H}) :-
+    parse_text(TestText, T), ( actor_holds(A, T) -> H = true ; H = false ).
+
+rae_actor_observe(A, PairsJSON, Out) :- reply(actor_observe_(A, PairsJSON), Out).
+actor_observe_(A, PairsJSON, _{ok: true}) :-
+    json_text_term(PairsJSON, PT),
+    findall(SV-V, ( member([SVT, VT], PT), parse_text(SVT, SV), parse_text(VT, V) ), Pairs),
+    actor_observe(A, Pairs).
+
+rae_actor_drop(A, Id, Out) :- reply(actor_drop_(A, Id), Out).
+actor_drop_(A, Id, _{ok: true}) :- actor_drop(A, Id).
+
+rae_actor_inputs(A, Out) :- reply(actor_inputs_(A), Out).
+actor_inputs_(A, _{inputs: Is}) :-
+    actor_inputs(A, Inputs),
+    findall(_{kind: K, term: TT, time: Tm, priority: P},
+            ( member(input(K, T, Tm, P), Inputs),
+              ( K == event -> term_text(event(T), TT) ; term_text(T, TT) ) ), Is).
+
+rae_actor_state(A, Which, Out) :- reply(actor_state_(A, Which), Out).
+actor_state_(A, Which, _{state: Ps}) :-
+    state_pairs(db(A, Which), Pairs),
+    findall([SVT, VT], ( member(SV-V, Pairs), term_text(SV, SVT), term_text(V, VT) ), Ps).
+
+pairs_json(Pairs, Js) :-
+    findall([SVT, VT], ( member(SV-V, Pairs), term_text(SV, SVT), term_text(V, VT) ), Js).
+
+rae_sim_start(A, CmdText, U, Out) :- reply(sim_start_(A, CmdText, U), Out).
+sim_start_(A, CmdText, U, _{ticks: T, outcome: O}) :-
+    parse_text(CmdText, Cmd),
+    sim_start(A, Cmd, U, start(T, Outcome)),
+    ( Outcome == ok -> O = ok ; Outcome = failure(Why), O = Why ).
+
+rae_sim_finish(A, CmdText, Out) :- reply(sim_finish_(A, CmdText), Out).
+sim_finish_(A, CmdText, _{observations: Js}) :-
+    parse_text(CmdText, Cmd), sim_finish(A, Cmd, Obs), pairs_json(Obs, Js).
+
+rae_sim_exogenous(A, Time, Out) :- reply(sim_exogenous_(A, Time), Out).
+sim_exogenous_(A, Time, _{observations: Js}) :-
+    sim_exogenous(A, Time, Obs), pairs_json(Obs, Js).

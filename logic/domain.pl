@@ -588,6 +588,8 @@ check_body(C, concurrent(Bs), Env, D) :- !,
     (   \+ is_list(Bs) -> err(C, Bs, "concurrent/1 takes a list of branches", [], D)
     ;   member(B, Bs), check_body(C, B, Env, D)
     ).
+check_body(C, acquire(R), Env, D) :- !, check_expr(C, R, Env, D).
+check_body(C, release(R), Env, D) :- !, check_expr(C, R, Env, D).
 check_body(C, X := E, Env, D) :- !,
     (   var(X) -> check_expr(C, E, Env, D)
     ;   \+ is_sv(Env, X) -> undeclared_sv(C, X, Env, D)

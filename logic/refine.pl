@@ -25,6 +25,8 @@ statement that Rae and SeRPE must act on:
   - achieve(G)        a goal
   - assign(SV, V)     a state assignment (the caller updates ξ / s)
   - concurrent(Bs)    a list of branches (each a statement or a list)
+  - acquire(R)        take resource R for this refinement stack (Rae);
+    release(R)        give it back. Planning treats both as no-ops.
   - fail              the body fails
   - done              the body has ended
 
@@ -114,6 +116,10 @@ stmt_step(X := E, Rest, D, S, _, Step, Code) :- !,
 stmt_step(fail, _, _, _, _, fail, []) :- !.
 stmt_step(achieve(G), Rest, _, _, _, achieve(G), Rest) :- !.
 stmt_step(concurrent(Bs), Rest, _, _, _, concurrent(Bs), Rest) :- !.
+stmt_step(acquire(R), Rest, D, S, _, Step, Rest) :- !,
+    ( eval_once(D, S, R, V) -> Step = acquire(V) ; Step = fail ).
+stmt_step(release(R), Rest, D, S, _, Step, Rest) :- !,
+    ( eval_once(D, S, R, V) -> Step = release(V) ; Step = fail ).
 stmt_step(Call, Rest, D, S, _, Step, Code) :-
     (   eval_ground_args(D, S, Call, A)
     ->  (   functor(A, Nm, Ar), D:'$command'(Nm, Ar)

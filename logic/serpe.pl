@@ -160,6 +160,10 @@ ptf_step(achieve(G), Code, Task, Ctx, S0, Depth, S, P0, P, [Tree|Kids]) :-
 ptf_step(concurrent(Bs), Code, Task, Ctx, S0, Depth, S, P0, P, [concurrent(BKids)|Kids]) :-
     branches(Bs, Ctx, S0, Depth, S1, P0, P1, BKids),
     progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
+ptf_step(acquire(_), Code, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
+    progress_to_finish(Code, Task, Ctx, S0, Depth, S, P0, P, Kids).
+ptf_step(release(_), Code, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
+    progress_to_finish(Code, Task, Ctx, S0, Depth, S, P0, P, Kids).
 % ptf_step(fail, ...) has no clause: the body fails.
 
 branches([], _, S, _, S, P, P, []).

@@ -11,6 +11,7 @@
             action_model/5,            % +D, +A, -Pre, -Eff, -Cost
             action_applicable/3,       % +D, +S, +A
             gamma/5,                   % +D, +S0, +A, -S, -Cost
+            gamma_assignments/4,       % +D, +S0, +A, -Pairs
             isa/3                      % +D, ?Object, ?Type
           ]).
 :- use_module(library(assoc)).
@@ -24,6 +25,12 @@ an inner AVL tree from the ground state-variable term to its value. Reads
 and updates cost O(log n); a state is a persistent value, so SeRPE keeps
 every state it passes through without copying it, and backtracking simply
 returns to an older state.
+
+A second representation, `db(M, K)`, keeps the values as facts
+`M:'$sv_value'(K, Hash, SV, V)` of a module M: it is the state of an
+acting session (Rae's ξ, the simulated world), updated in place between
+calls from Python. state_assign/4 on it is destructive (not undone on
+backtracking), so search works on `state/1` values only.
 
 A state variable with no entry takes its declared default (if any), so a
 domain need not list, say, `view(r1, l) = f` for every location.
@@ -46,6 +53,9 @@ put_pair(SV-V, S0, S) :- state_assign(S0, SV, V, S).
 
 %! state_pairs(+S, -Pairs) is det.
 %  All explicit entries of S in standard order of their state variables.
+state_pairs(db(M, K), Pairs) :- !,
+    findall(SV-V, M:'$sv_value'(K, _, SV, V), Pairs0),
+    msort(Pairs0, Pairs).
 state_pairs(state(T), Pairs) :-
     assoc_to_values(T, Inner),
     foldl(inner_pairs, Inner, Pairs, []).
@@ -53,6 +63,11 @@ inner_pairs(A, P0, P) :- assoc_to_list(A, L), append(L, P, P0).
 
 %! state_assign(+S0, +SV, +V, -S) is det.
 %  S is S0 with ground state variable SV set to V.
+state_assign(db(M, K), SV, V, S) :- !,
+    S = db(M, K),
+    term_hash(SV, H),
+    retractall(M:'$sv_value'(K, H, SV, _)),
+    assertz(M:'$sv_value'(K, H, SV, V)).
 state_assign(state(T0), SV, V, state(T)) :-
     functor(SV, N, A),
     (   get_assoc(N/A, T0, I0) -> true ; empty_assoc(I0) ),
@@ -70,6 +85,18 @@ state_var_term(D, T) :-
 %  SV has value V in S. A partly instantiated SV enumerates the matching
 %  state variables: over the objects of its argument types when it has a
 %  default, else over the explicit entries of S.
+state_var_value(D, db(M, K), SV, V) :- !,
+    functor(SV, N, A),
+    D:'$sv'(N, A, ArgTypes, _, Default),
+    (   ground(SV)
+    ->  term_hash(SV, H),
+        (   M:'$sv_value'(K, H, SV, V0) -> V = V0 ; Default = default(V) )
+    ;   Default = default(_), enumerable(D, SV, ArgTypes)
+    ->  enumerate_args(D, SV, ArgTypes),
+        term_hash(SV, H),
+        (   M:'$sv_value'(K, H, SV, V0) -> V = V0 ; Default = default(V) )
+    ;   M:'$sv_value'(K, _, SV, V)
+    ).
 state_var_value(D, state(T), SV, V) :-
     functor(SV, N, A),
     D:'$sv'(N, A, ArgTypes, _, Default),
@@ -217,6 +244,13 @@ gamma(D, S0, A, S, Cost) :-
     effects(Eff, D, S0, Assigns),
     foldl(assign_pair, Assigns, S0, S),
     once(eval(D, S0, Cost0, Cost)).
+
+%! gamma_assignments(+D, +S0, +A, -Pairs) is semidet.
+%  Pairs (SV-V) are the assignments γ(S0, A) makes.
+gamma_assignments(D, S0, A, Assigns) :-
+    action_model(D, A, Pre, Eff, _),
+    holds_once(D, S0, Pre), !,
+    effects(Eff, D, S0, Assigns).
 
 effects([], _, _, []).
 effects([E|Es], D, S, As) :- effect(E, D, S, As, As1), effects(Es, D, S, As1).

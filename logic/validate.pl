@@ -111,6 +111,11 @@ run_step(concurrent(Bs), Code, Task, Kids, D, S0, S, L0, L, Head) :- !,
     branches(Bs, BKids, D, S0, S1, L0, L1, Head),
     run(Code, Task, Rest, D, S1, S, L1, L, Head).
 
+run_step(acquire(_), Code, Task, Kids, D, S0, S, L0, L, Head) :- !,
+    run(Code, Task, Kids, D, S0, S, L0, L, Head).
+run_step(release(_), Code, Task, Kids, D, S0, S, L0, L, Head) :- !,
+    run(Code, Task, Kids, D, S0, S, L0, L, Head).
+
 sub_tree(T, Kids, Rest, D, S0, S, L0, L, Head) :-
     (   Kids = [K|Rest] -> tree(K, T, D, S0, S, L0, L)
     ;   invalid("~q: the tree lacks the refinement of ~q", [Head, T])

@@ -1,0 +1,206 @@
+:- module(rae,
+          [ actor_new/2,          % +D, -A
+            actor_free/1,         % +A
+            actor_candidates/4,   % +A, +Task, +Tried, -Heads
+            actor_push/4,         % +A, +Id, +Task, +Head
+            actor_push_branch/4,  % +A, +Id, +Parent, +K
+            actor_step/4,         % +A, +Id, +Goals, -Result
+            actor_holds/2,        % +A, +Test
+            actor_observe/2,      % +A, +Pairs
+            actor_drop/2,         % +A, +Id
+            actor_inputs/2,       % +A, -Inputs
+            sim_start/4,          % +A, +Command, +U, -Start
+            sim_finish/3,         % +A, +Command, -Observations
+            sim_exogenous/3       % +A, +Time, -Observations
+          ]).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(state).
+:- use_module(refine).
+
+/** <module> The logic of an acting session: Rae's ξ and the simulated world
+
+Rae itself (the Agenda, the refinement stacks, Retry, the input stream, the
+clock) runs in Python (actor/rae.py). Every question it asks about the
+domain is answered here, one call per step:
+
+  - Instances(M, τ, ξ) \ tried                          actor_candidates/4
+  - push (τ, m, nil, tried): keep the body of m          actor_push/4
+  - Progress: the goals of the stack, then nextstep      actor_step/4
+  - ξ ← observations of the platform                     actor_observe/2
+
+An acting session is a module A (`rae_actor_N`) holding the domain D
+(`'$domain'(D)`), the belief ξ as the state `db(A, xi)`, the simulated true
+world as `db(A, world)`, and the code still to run of each refinement-stack
+element (`'$code'(Id, Code)`: the continuation, with the method's
+bindings). The simulated platform's behaviour comes from the domain's rigid
+relations, all optional:
+
+    duration(Command, Ticks)            default 1
+    failure_probability(Command, P)     chance that a triggered command fails
+    fails_if(Command, Test)             the command fails when Test holds in the world
+    sense(Command, StateVar, Test)      after Command, ξ learns the world's
+                                        value of each StateVar for which Test holds
+    exogenous(Time, StateVar, Value)    the world changes at Time (ξ observes it)
+    priority(TaskOrEvent, P)            the priority of its stack (default 0)
+
+A command also fails when its action model's precondition does not hold in
+the world; when it succeeds, its model's effects are applied to the world
+and observed by the actor.
+*/
+
+:- dynamic actor_counter/1.
+actor_counter(0).
+
+%! actor_new(+D, -A) is det.
+%  A new acting session over domain D: ξ from init/2, the world from
+%  init/2 overridden by world/2.
+actor_new(D, A) :-
+    with_mutex(rae_actor, ( retract(actor_counter(N0)), N is N0 + 1, assertz(actor_counter(N)) )),
+    format(atom(A), 'rae_actor_~d', [N]),
+    set_module(A:class(temporary)),
+    dynamic(A:'$sv_value'/4), dynamic(A:'$code'/2), dynamic(A:'$branch'/3),
+    assertz(A:'$domain'(D)),
+    forall(D:'$init'(SV, V), state_assign(db(A, xi), SV, V, _)),
+    forall(D:'$init'(SV, V), state_assign(db(A, world), SV, V, _)),
+    forall(D:'$world'(SV, V), state_assign(db(A, world), SV, V, _)).
+
+%! actor_free(+A) is det.
+actor_free(A) :-
+    forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$domain'/1]),
+           ( P = N/Ar, functor(H, N, Ar), retractall(A:H) )).
+
+domain_of(A, D) :- A:'$domain'(D), !.
+
+%! actor_candidates(+A, +Task, +Tried, -Heads) is det.
+%  Heads are the method instances in Instances(M, Task, ξ) not in Tried,
+%  in method order.
+actor_candidates(A, Task, Tried, Heads) :-
+    domain_of(A, D),
+    findall(H, ( candidate(D, Task, db(A, xi), inst(H, _, _, _)),
+                 \+ ( member(T, Tried), T =@= H ) ), Heads).
+
+%! actor_push(+A, +Id, +Task, +Head) is semidet.
+%  Element Id refines Task with the instance Head, applicable in ξ now;
+%  its code is the body of Head.
+actor_push(A, Id, Task, Head) :-
+    domain_of(A, D),
+    candidate(D, Task, db(A, xi), inst(H, _, Body, _)), H =@= Head, !,
+    retractall(A:'$code'(Id, _)),
+    assertz(A:'$code'(Id, [Body])).
+
+%! actor_push_branch(+A, +Id, +Parent, +K) is det.
+%  Element Id runs branch K of the concurrent statement element Parent met.
+actor_push_branch(A, Id, Parent, K) :-
+    A:'$branch'(Parent, K, Code), !,
+    assertz(A:'$code'(Id, Code)).
+
+%! actor_step(+A, +Id, +Goals, -Result) is det.
+%  One Progress step of the stack whose top element is Id. Goals lists
+%  GoalId-Test for the goal elements of the stack, bottom first: when one
+%  holds in ξ, Result is goal_reached(GoalId). Otherwise Result is the next
+%  step of the code of Id (see body_step/5); an assignment is made to ξ
+%  here, a concurrent statement keeps its branches for
+%  actor_push_branch/4.
+actor_step(A, Id, Goals, Result) :-
+    domain_of(A, D),
+    Xi = db(A, xi),
+    (   member(G-Test, Goals), holds_once(D, Xi, Test)
+    ->  Result = goal_reached(G)
+    ;   A:'$code'(Id, Code0)
+    ->  body_step(D, Xi, Code0, Step, Code),
+        retractall(A:'$code'(Id, _)),
+        assertz(A:'$code'(Id, Code)),
+        step_result(Step, A, Id, Result)
+    ;   Result = done
+    ).
+
+step_result(assign(SV, V), A, _, assign(SV, V)) :- !,
+    state_assign(db(A, xi), SV, V, _).
+step_result(concurrent(Bs), A, Id, concurrent(N)) :- !,
+    retractall(A:'$branch'(Id, _, _)),
+    forall(nth1(K, Bs, B), assertz(A:'$branch'(Id, K, [B]))),
+    length(Bs, N).
+step_result(Step, _, _, Step).
+
+%! actor_holds(+A, +Test) is semidet.
+actor_holds(A, Test) :- domain_of(A, D), holds_once(D, db(A, xi), Test).
+
+%! actor_observe(+A, +Pairs) is det.
+%  ξ takes the observed values (SV-V pairs).
+actor_observe(A, Pairs) :-
+    forall(member(SV-V, Pairs), state_assign(db(A, xi), SV, V, _)).
+
+%! actor_drop(+A, +Id) is det.
+actor_drop(A, Id) :-
+    retractall(A:'$code'(Id, _)),
+    retractall(A:'$branch'(Id, _, _)).
+
+%! actor_inputs(+A, -Inputs) is det.
+%  The input stream of the problem: input(Kind, Term, Time, Priority), in
+%  order of arrival (tasks in file order at equal times).
+actor_inputs(A, Inputs) :-
+    domain_of(A, D),
+    findall(Time-O-input(task, T, Time, P),
+            ( D:'$task'(T, Time, O), priority(D, T, P) ), Ts),
+    findall(Time-0-input(event, E, Time, P),
+            ( D:'$event'(E, Time), priority(D, event(E), P0),
+              ( P0 =:= 0 -> priority(D, E, P) ; P = P0 ) ), Es),
+    append(Ts, Es, All0),
+    msort(All0, All),
+    findall(I, member(_-_-I, All), Inputs).
+
+priority(D, T, P) :-
+    (   rigid(D, priority(T, P0)) -> P = P0 ; P = 0 ).
+
+rigid(D, Goal) :-
+    functor(Goal, N, Ar), functor(H, N, Ar),
+    predicate_property(D:H, defined), !,
+    once(D:Goal).
+
+%! sim_start(+A, +Command, +U, -Start) is det.
+%  The simulated platform starts Command; U in [0,1) is the random draw of
+%  this trigger. Start is start(Ticks, ok) or start(Ticks, failure(Why)).
+sim_start(A, Cmd, U, start(Ticks, Outcome)) :-
+    domain_of(A, D),
+    W = db(A, world),
+    (   rigid(D, duration(Cmd, T0)) -> Ticks = T0 ; Ticks = 1 ),
+    (   fails_if_holds(D, W, Cmd)
+    ->  Outcome = failure(fails_if)
+    ;   action_model(D, Cmd, _, _, _), \+ action_applicable(D, W, Cmd)
+    ->  Outcome = failure(precondition)
+    ;   rigid(D, failure_probability(Cmd, P)), U < P
+    ->  Outcome = failure(chance)
+    ;   Outcome = ok
+    ).
+
+fails_if_holds(D, W, Cmd) :-
+    predicate_property(D:fails_if(_, _), defined),
+    D:fails_if(Cmd, Test),
+    holds_once(D, W, Test), !.
+
+%! sim_finish(+A, +Command, -Observations) is det.
+%  Command has succeeded: its model's effects change the world, and the
+%  actor observes them and what sense/3 reveals (SV-V pairs).
+sim_finish(A, Cmd, Obs) :-
+    domain_of(A, D),
+    W = db(A, world),
+    (   gamma_assignments(D, W, Cmd, Pairs) -> true ; Pairs = [] ),
+    forall(member(SV-V, Pairs), state_assign(W, SV, V, _)),
+    (   predicate_property(D:sense(_, _, _), defined)
+    ->  findall(SV-V, ( D:sense(Cmd, SV, Test), holds(D, W, Test), ground(SV),
+                        state_var_value(D, W, SV, V) ), Sensed)
+    ;   Sensed = []
+    ),
+    append(Pairs, Sensed, Obs0),
+    list_to_set(Obs0, Obs).
+
+%! sim_exogenous(+A, +Time, -Observations) is det.
+%  The exogenous changes of the world at Time; the actor observes them.
+sim_exogenous(A, Time, Obs) :-
+    domain_of(A, D),
+    (   predicate_property(D:exogenous(_, _, _), defined)
+    ->  findall(SV-V, D:exogenous(Time, SV, V), Obs),
+        forall(member(SV-V, Obs), state_assign(db(A, world), SV, V, _))
+    ;   Obs = []
+    ).
