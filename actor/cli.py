@@ -136,7 +136,7 @@ def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = Non
 
 
 @app.command()
-def generate(kind: Annotated[str, typer.Argument(help="blocks or containers")],
+def generate(kind: Annotated[str, typer.Argument(help="blocks, containers or deliveries")],
              size: Annotated[int, typer.Argument(help="Number of objects.")],
              seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
              out: Annotated[Optional[Path], typer.Option("-o", "--out", help="Output file.")] = None,

@@ -82,4 +82,31 @@ def containers_problem(n: int, seed: int = 0, out_dir: Optional[Path] = None) ->
     return "\n".join(lines) + "\n"
 
 
-GENERATORS = {"blocks": blocks_problem, "containers": containers_problem}
+DELIVERIES = Path(__file__).resolve().parent.parent / "domains" / "deliveries" / "model.pl"
+
+
+def deliveries_problem(n: int, seed: int = 0, out_dir: Optional[Path] = None) -> str:
+    """An acting problem for domains/deliveries/model.pl: n delivery tasks
+    arriving over time (one every tick or two), max(2, n // 25) robots,
+    containers at random locations."""
+    rng = random.Random(seed)
+    model = os.path.relpath(DELIVERIES, out_dir) if out_dir else str(DELIVERIES)
+    robots = [f"r{i}" for i in range(1, max(2, n // 25) + 1)]
+    locs = [f"l{i}" for i in range(1, 11)]
+    conts = [f"c{i}" for i in range(1, n + 1)]
+    lines = [f"% deliveries, {n} tasks, seed {seed} (rae generate deliveries {n} --seed {seed})",
+             f"type(robot, [{', '.join(robots)}]).",
+             f"type(container, [{', '.join(conts)}]).",
+             f"type(location, [{', '.join(locs)}]).",
+             f"include('{model}')."]
+    lines += [f"init(loc({r}), {rng.choice(locs)})." for r in robots]
+    lines += [f"init(pos({c}), {rng.choice(locs)})." for c in conts]
+    t = 0
+    for c in conts:
+        lines.append(f"task(deliver({c}, {rng.choice(locs)}), {t}).")
+        t += rng.choice([0, 1, 2])
+    return "\n".join(lines) + "\n"
+
+
+GENERATORS = {"blocks": blocks_problem, "containers": containers_problem,
+              "deliveries": deliveries_problem}

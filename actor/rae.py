@@ -349,9 +349,11 @@ class Rae:
         return [{"id": e.id, "goal": e.goal} for e in stack.elements if e.kind == "goal"]
 
     def _progress(self, stack: Stack) -> bool:
-        if stack.state != "active" or not stack.elements:
+        if stack.state not in ("active", "suspended") or not stack.elements:
             return False
         top = stack.top
+        if stack.state == "suspended" and top.command is None:
+            return False           # a suspended stack only sees its running command end
         if top.blocked_on is not None:
             if not self._acquire(stack, top, top.blocked_on):
                 return False
@@ -371,6 +373,8 @@ class Rae:
             self.session.observe(obs)
             self._emit("command_finished", stack, command=text,
                        observations=[list(o) for o in obs])
+            if stack.state == "suspended":
+                return True
         res = self.session.step(top.id, self._goals(stack))
         kind = res["kind"]
         if kind == "goal_reached":
@@ -559,9 +563,15 @@ class Rae:
             return True
         other, other_el = holder
         if stack.priority > other.family.priority:
+            # The victim stops before its next step; a command it is running
+            # ends first, so that two stacks never drive the resource at once.
+            if "preempted:" + res not in other.suspended_for:
+                self._suspend(other.family, f"preempted:{res}")
+                self._emit("preempting", stack, resource=res, victim=other.family.id)
+            if self._family_running(other.family):
+                return False
             self._preempted.setdefault(res, []).append((other, other_el))
             other_el.resources.remove(res)
-            self._suspend(other, f"preempted:{res}")
             self.resources[res] = (stack, el)
             el.resources.append(res)
             self._emit("preempted", stack, resource=res, victim=other.id)
@@ -569,6 +579,10 @@ class Rae:
         if el.blocked_on is None:
             self._emit("waiting", stack, resource=res, holder=other.id)
         return False
+
+    def _family_running(self, root: Stack) -> bool:
+        return any(e.command is not None for s in self.agenda if s.family is root
+                   for e in s.elements)
 
     def _release(self, res: str, stack: Stack) -> None:
         holder = self.resources.pop(res, None)
@@ -584,7 +598,7 @@ class Rae:
                 continue
             self.resources[res] = (other, other_el)
             other_el.resources.append(res)
-            self._resume(other, f"preempted:{res}")
+            self._resume(other.family, f"preempted:{res}")
             break
 
     def _suspend(self, stack: Stack, why: str) -> None:

@@ -37,8 +37,8 @@ def describe(ev: dict) -> str:
         detail = f"{ev['var']} := {ev['value']}"
     elif k == "task_failed":
         detail = ev.get("message", ev.get("task", ""))
-    elif k in ("acquired", "released", "waiting", "preempted"):
-        detail = ev["resource"] + (f" (from stack {ev['victim']})" if k == "preempted" else "")
+    elif k in ("acquired", "released", "waiting", "preempted", "preempting"):
+        detail = ev["resource"] + (f" (from stack {ev['victim']})" if k in ("preempted", "preempting") else "")
     elif k in ("suspended", "resumed"):
         detail = ev.get("reason", "")
     else:

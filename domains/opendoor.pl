@@ -89,3 +89,16 @@ method(m3_throw_wide(R, D, O), throw_wide(R, D),
        [ grasp(R, O), slide(R, O, full) ]).
 
 init(loc(r1), hall).
+
+% When the door is stuck, pulling fails; a person can be asked to help,
+% which any door kind allows (the fallback a Retry of unlatch finds).
+state_var(stuck(door), boolean, f).
+action(call_for_help(_R, D), [],
+       [latch(D) := unlatched, door_status(D) := cracked, stuck(D) := f]).
+method(m4_unlatch(R, D), unlatch(R, D),
+       [door_kind(D, rotate), door_status(D) = closed],
+       [ if(grasping(R) \= nil, [ungrasp(R, grasping(R))]), call_for_help(R, D) ]).
+
+% The simulated platform: pulling or pushing a stuck door fails.
+fails_if(pull(R, _), [grasping(R) = O, handle(D, O), stuck(D) = t]).
+fails_if(push(R, _), [grasping(R) = O, handle(D, O), stuck(D) = t]).

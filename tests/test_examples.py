@@ -50,7 +50,7 @@ def test_fetch_known_versus_unknown_with_broken_sensor():
 
 
 def test_instances_in_method_order():
-    dom = load_domain(DOMAINS / "fetch.pl", DOMAINS / "fetch_unknown.pl")
+    dom = load_domain(DOMAINS / "fetch_goals.pl", DOMAINS / "fetch_unknown.pl")
     got = [i.method for i in dom.instances("fetch(r1,c2)")]
     assert got == ["m_fetch(r1,c2)", "m_fetch_goal(r1,c2)"]
     assert [i.method for i in dom.instances("search(r1,c2)")] == ["m_search(r1,c2)"]
