@@ -2,13 +2,19 @@
 
 pyswip is safe from one thread only, so every Prolog call in a process goes
 through one worker thread, which also initialises SWI-Prolog and cleans it
-up at exit. Calls are string queries to the predicates of `logic/api.pl`,
-each returning one JSON document as a string; errors are caught inside
-Prolog and come back as `{"error": ...}`.
+up at exit. Calls go to the predicates of `logic/api.pl`: each takes atoms, numbers
+and strings (text in Prolog syntax, parsed with the domain operators) and
+returns one JSON document as a string; errors are caught inside Prolog and
+come back as `{"error": ...}`. A call is made through SWI-Prolog's foreign
+interface directly (open a query on the predicate, read the answer as
+text): pyswip's generic query() parses the goal and converts every binding,
+which costs three times as much as the work of a small call.
 """
 from __future__ import annotations
 
 import atexit
+import ctypes as _ctypes
+import functools
 import json
 import queue
 import threading
@@ -18,6 +24,10 @@ from typing import Any, Callable
 from .errors import EngineError
 
 LOGIC_DIR = Path(__file__).resolve().parent.parent / "logic"
+
+
+class Atom(str):
+    """An argument passed to Prolog as an atom (a module name, say)."""
 
 
 def prolog_string(text: str) -> str:
@@ -44,6 +54,7 @@ class PrologBridge:
         self._jobs: queue.Queue = queue.Queue()
         self._thread = threading.Thread(target=self._work, name="prolog", daemon=True)
         self._thread.start()
+        self._preds: dict = {}
         self._prolog = self._run(self._start)
         atexit.register(self._cleanup)
 
@@ -93,22 +104,89 @@ class PrologBridge:
         except Exception:
             pass
 
-    def call(self, predicate: str, *args: str) -> dict:
-        """Call `api:predicate(Args..., Out)` with string arguments and
-        return the decoded JSON answer. Raises EngineError on `{"error"}`."""
-        goal = f"api:{predicate}({', '.join(args + ('Out',))})"
+    def run_in_engine(self, fn: Callable[[], Any]) -> Any:
+        """Run `fn` on the engine's thread, so that the calls it makes need no
+        hand-off between threads (a hand-off costs ~60-100 µs here, a small
+        query ~12 µs). Rae runs its loop this way."""
+        return self._run(fn)
 
-        def query():
-            answers = list(self._prolog.query(goal, maxresult=1))
-            if not answers:
-                raise EngineError(f"the logic engine failed on {predicate}")
-            out = answers[0]["Out"]
-            return out.decode() if isinstance(out, bytes) else str(out)
-
-        answer = json.loads(self._run(query))
+    def call(self, predicate: str, *args) -> dict:
+        """Call `api:predicate(Args..., Out)` and return the decoded JSON
+        answer. Arguments: Atom, int, float, or str (a Prolog string).
+        Raises EngineError on `{"error": ...}`."""
+        answer = json.loads(self._run(lambda: self._ffi_call(predicate, args)))
         if isinstance(answer, dict) and "error" in answer:
             raise EngineError(answer["error"], answer.get("kind", "error"))
         return answer
 
-    def call_void(self, goal: str) -> None:
-        self._run(lambda: list(self._prolog.query(goal, maxresult=1)))
+    def _ffi_call(self, predicate: str, args: tuple) -> str:
+        from pyswip import core
+
+        f = _ffi()
+        pred = self._preds.get((predicate, len(args)))
+        if pred is None:
+            pred = core.PL_predicate(predicate.encode(), len(args) + 1, b"api")
+            self._preds[(predicate, len(args))] = pred
+        fid = core.PL_open_foreign_frame()
+        try:
+            t0 = core.PL_new_term_refs(len(args) + 1)
+            for i, a in enumerate(args):
+                t = t0 + i
+                if isinstance(a, Atom):
+                    f.put_atom(t, a.encode())
+                elif isinstance(a, bool):
+                    f.put_atom(t, b"true" if a else b"false")
+                elif isinstance(a, int):
+                    f.put_int64(t, a)
+                elif isinstance(a, float):
+                    f.put_float(t, a)
+                else:
+                    b = str(a).encode()
+                    f.put_string(t, len(b), b)
+            qid = core.PL_open_query(None, core.PL_Q_NODEBUG | core.PL_Q_CATCH_EXCEPTION, pred, t0)
+            try:
+                if not core.PL_next_solution(qid):
+                    raise EngineError(f"the logic engine failed on {predicate}")
+                out = _ctypes.c_char_p()
+                size = _ctypes.c_size_t()
+                if not f.get_nchars(t0 + len(args), _ctypes.byref(size), _ctypes.byref(out),
+                                    _CVT_STRING | _REP_UTF8 | _BUF_STACK):
+                    raise EngineError(f"{predicate} gave no text")
+                return _ctypes.string_at(out, size.value).decode("utf-8")
+            finally:
+                core.PL_cut_query(qid)
+        finally:
+            core.PL_discard_foreign_frame(fid)
+
+
+_CVT_STRING = 0x0002
+_REP_UTF8 = 0x00100000
+_BUF_STACK = 0x00010000
+
+
+@functools.lru_cache(maxsize=1)
+def _ffi():
+    """The few foreign-interface functions pyswip does not declare as we need them."""
+    from pyswip import core
+
+    lib = core._lib
+
+    class F:
+        pass
+
+    f = F()
+    f.put_atom = lib.PL_put_atom_chars
+    f.put_atom.argtypes = [_ctypes.c_size_t, _ctypes.c_char_p]
+    f.put_string = lib.PL_put_string_nchars
+    f.put_string.argtypes = [_ctypes.c_size_t, _ctypes.c_size_t, _ctypes.c_char_p]
+    f.put_int64 = lib.PL_put_int64
+    f.put_int64.argtypes = [_ctypes.c_size_t, _ctypes.c_int64]
+    f.put_float = lib.PL_put_float
+    f.put_float.argtypes = [_ctypes.c_size_t, _ctypes.c_double]
+    f.get_nchars = lib.PL_get_nchars
+    f.get_nchars.argtypes = [_ctypes.c_size_t, _ctypes.POINTER(_ctypes.c_size_t),
+                             _ctypes.POINTER(_ctypes.c_char_p), _ctypes.c_uint]
+    f.get_nchars.restype = _ctypes.c_int
+    for fn in (f.put_atom, f.put_string, f.put_int64, f.put_float):
+        fn.restype = _ctypes.c_int
+    return f

@@ -5,7 +5,7 @@ import json
 from pathlib import Path
 from typing import Optional, Union
 
-from .bridge import PrologBridge, prolog_string
+from .bridge import Atom, PrologBridge
 from .errors import Diagnostic, DomainError, RaeError
 from .results import Instance, PlanResult, Stats, Status, TreeNode
 
@@ -26,8 +26,8 @@ class Domain:
         self.warnings = [d for d in diagnostics if d.severity == "warning"]
         self._bridge = bridge
 
-    def _atom(self) -> str:
-        return f"'{self.module}'"
+    def _atom(self) -> Atom:
+        return Atom(self.module)
 
     def describe(self) -> dict:
         """Counts of what the domain declares, and its tasks."""
@@ -36,7 +36,7 @@ class Domain:
     def instances(self, task: str) -> list[Instance]:
         """Instances(M, τ, s0): the applicable method instances for `task` in
         the initial state, in method order."""
-        out = self._bridge.call("rae_instances", self._atom(), prolog_string(task))
+        out = self._bridge.call("rae_instances", self._atom(), task)
         return [Instance(method=i["method"], bindings=i["bindings"]) for i in out["instances"]]
 
     def plan(self, task: Optional[str] = None, *, strategy: str = "dfs",
@@ -49,8 +49,8 @@ class Domain:
             raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
         opts = {"strategy": strategy, "time_limit": time_limit,
                 "node_limit": node_limit, "depth_limit": depth_limit}
-        out = self._bridge.call("rae_plan", self._atom(), prolog_string(task or ""),
-                                prolog_string(json.dumps(opts)))
+        out = self._bridge.call("rae_plan", self._atom(), task or "",
+                                json.dumps(opts))
         result = PlanResult(
             status=Status(out["status"]), tasks=out["tasks"], plan=out["plan"],
             trees=[TreeNode.from_flat(t) for t in out["trees"]],
@@ -65,9 +65,9 @@ class Domain:
         """The validator's findings on `plan` with its refinement `trees` for
         `task` (or the problem's tasks) from the initial state; [] if valid."""
         out = self._bridge.call(
-            "rae_validate", self._atom(), prolog_string(task or ""),
-            prolog_string(json.dumps(plan)),
-            prolog_string(json.dumps([t.to_flat() for t in trees])))
+            "rae_validate", self._atom(), task or "",
+            json.dumps(plan),
+            json.dumps([t.to_flat() for t in trees]))
         return out["errors"]
 
 
@@ -77,7 +77,7 @@ def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
     Raises DomainError with every diagnostic when a file has errors."""
     files = [str(Path(domain))] + ([str(Path(problem))] if problem else [])
     bridge = PrologBridge.get()
-    out = bridge.call("rae_load", prolog_string(json.dumps(files)))
+    out = bridge.call("rae_load", json.dumps(files))
     diags = [Diagnostic(d["severity"], d["file"], d["line"], d["col"], d["message"])
              for d in out["diagnostics"]]
     if out["domain"] is None:

@@ -17,7 +17,6 @@ import random
 from dataclasses import dataclass, field
 from typing import Optional, Protocol
 
-from .bridge import prolog_string
 from .errors import RaeError
 
 
@@ -70,10 +69,11 @@ class SimulatedPlatform:
         self._rng = random.Random(seed)
         self._runs: dict[int, CommandRun] = {}
         self._next = 1
+        self._exogenous_times: Optional[set] = None
 
     def trigger(self, command: str, now: int) -> int:
         u = self._rng.random()
-        out = self._s.call("rae_sim_start", prolog_string(command), repr(u))
+        out = self._s.call("rae_sim_start", command, u)
         ticks = max(1, int(out["ticks"]))
         h = self._next
         self._next += 1
@@ -86,7 +86,7 @@ class SimulatedPlatform:
             raise RaeError(f"unknown command handle {handle}")
         if run.status is CommandStatus.RUNNING and now >= run.ends:
             if run.outcome == "ok":
-                out = self._s.call("rae_sim_finish", prolog_string(run.command))
+                out = self._s.call("rae_sim_finish", run.command)
                 run.observations = [tuple(p) for p in out["observations"]]
                 run.status = CommandStatus.DONE
             else:
@@ -101,7 +101,11 @@ class SimulatedPlatform:
         return self._runs[handle].observations
 
     def exogenous(self, now: int) -> list[Observation]:
-        out = self._s.call("rae_sim_exogenous", str(now))
+        if self._exogenous_times is None:
+            self._exogenous_times = set(self._s.call("rae_sim_exogenous_times")["times"])
+        if now not in self._exogenous_times:
+            return []
+        out = self._s.call("rae_sim_exogenous", now)
         return [tuple(p) for p in out["observations"]]
 
     def cancel(self, handle: int) -> None:

@@ -52,7 +52,7 @@ import enum
 from dataclasses import dataclass, field
 from typing import Callable, Optional, Protocol
 
-from .bridge import PrologBridge, prolog_string
+from .bridge import Atom, PrologBridge
 from .domain import Domain
 from .errors import EngineError, RaeError
 from .platform import CommandStatus, Platform, SimulatedPlatform
@@ -65,44 +65,46 @@ class ActingSession:
     def __init__(self, domain: Domain):
         self.domain = domain
         self._bridge: PrologBridge = domain._bridge
-        self.name = self._bridge.call("rae_actor_new", f"'{domain.module}'")["actor"]
+        self.name = self._bridge.call("rae_actor_new", Atom(domain.module))["actor"]
 
-    def call(self, predicate: str, *args: str) -> dict:
-        return self._bridge.call(predicate, f"'{self.name}'", *args)
+    def call(self, predicate: str, *args) -> dict:
+        return self._bridge.call(predicate, Atom(self.name), *args)
 
     def candidates(self, task: str, tried: list[str]) -> list[str]:
         import json
-        return self.call("rae_actor_candidates", prolog_string(task),
-                         prolog_string(json.dumps(tried)))["candidates"]
+        return self.call("rae_actor_candidates", task,
+                         json.dumps(tried))["candidates"]
 
     def push(self, eid: int, task: str, method: str) -> bool:
-        return self.call("rae_actor_push", str(eid), prolog_string(task),
-                         prolog_string(method))["ok"]
+        return self.call("rae_actor_push", eid, task,
+                         method)["ok"]
 
     def push_branch(self, eid: int, parent: int, k: int) -> None:
-        self.call("rae_actor_push_branch", str(eid), str(parent), str(k))
+        self.call("rae_actor_push_branch", eid, parent, k)
 
-    def step(self, eid: int, goals: list[dict]) -> dict:
+    def step(self, eid: int, goals: list[dict], observations=()) -> dict:
+        """ξ takes the observations, then one Progress step of element eid."""
         import json
-        return self.call("rae_actor_step", str(eid), prolog_string(json.dumps(goals)))
+        return self.call("rae_actor_step", eid, json.dumps(goals),
+                         json.dumps([list(o) for o in observations]))
 
     def holds(self, test: str) -> bool:
-        return self.call("rae_actor_holds", prolog_string(test))["holds"]
+        return self.call("rae_actor_holds", test)["holds"]
 
     def observe(self, pairs: list[tuple[str, str]]) -> None:
         import json
         if pairs:
-            self.call("rae_actor_observe", prolog_string(json.dumps([list(p) for p in pairs])))
+            self.call("rae_actor_observe", json.dumps([list(p) for p in pairs]))
 
     def drop(self, eid: int) -> None:
-        self.call("rae_actor_drop", str(eid))
+        self.call("rae_actor_drop", eid)
 
     def inputs(self) -> list[dict]:
         return self.call("rae_actor_inputs")["inputs"]
 
     def state(self, which: str = "xi") -> dict[str, str]:
         """ξ ("xi") or the simulated world ("world") as {state variable: value}."""
-        return {sv: v for sv, v in self.call("rae_actor_state", which)["state"]}
+        return {sv: v for sv, v in self.call("rae_actor_state", Atom(which))["state"]}
 
     def free(self) -> None:
         self.call("rae_actor_free")
@@ -146,7 +148,7 @@ class TaskRecord:
         return None if self.ended is None else self.ended - self.arrived
 
 
-@dataclass
+@dataclass(eq=False)
 class Element:
     """A refinement-stack element (τ, m, i, tried); i is the code kept in the
     logic engine under `id`."""
@@ -163,7 +165,7 @@ class Element:
     resources: list[str] = field(default_factory=list)
 
 
-@dataclass
+@dataclass(eq=False)
 class Stack:
     """A refinement stack of the Agenda."""
 
@@ -241,6 +243,7 @@ class Rae:
         self.resources: dict[str, tuple[Stack, Element]] = {}
         self._preempted: dict[str, list[tuple[Stack, Element]]] = {}
         self._ids = 0
+        self.steps = 0
         self._inputs: list[dict] = []
         if problem_inputs:
             for i in self.session.inputs():
@@ -303,6 +306,9 @@ class Rae:
 
     def step(self) -> bool:
         """One iteration of Rae's loop; returns whether anything happened."""
+        return self.session._bridge.run_in_engine(self._step)
+
+    def _step(self) -> bool:
         obs = self.platform.exogenous(self.now)
         if obs:
             self.session.observe(obs)
@@ -310,7 +316,7 @@ class Rae:
         self._read_inputs()
         busy = False
         for stack in sorted(self.agenda, key=lambda s: (-s.priority, s.id)):
-            if stack.finished or stack not in self.agenda:
+            if stack.finished:
                 continue
             try:
                 busy |= self._progress(stack)
@@ -325,13 +331,16 @@ class Rae:
         """Run until the Agenda and the input stream are empty (quiescence).
         Stacks that can no longer progress (deadlocked or left suspended)
         fail with a message; `max_ticks` bounds the run."""
+        return self.session._bridge.run_in_engine(lambda: self._run(max_ticks))
+
+    def _run(self, max_ticks: int) -> RunResult:
         idle = 0
         while self.agenda or self._inputs:
             if self.now >= max_ticks:
                 for s in list(self.agenda):
                     self._end_family(s, "failed", f"stopped at the tick limit {max_ticks}")
                 break
-            busy = self.step()
+            busy = self._step()
             idle = 0 if busy or self._inputs else idle + 1
             if idle > 3:
                 for s in list(self.agenda):
@@ -370,12 +379,15 @@ class Rae:
                 self._retry(stack)
                 return True
             obs = self.platform.observations(h)
-            self.session.observe(obs)
             self._emit("command_finished", stack, command=text,
                        observations=[list(o) for o in obs])
             if stack.state == "suspended":
+                self.session.observe(obs)
                 return True
-        res = self.session.step(top.id, self._goals(stack))
+        else:
+            obs = []
+        self.steps += 1
+        res = self.session.step(top.id, self._goals(stack), obs)
         kind = res["kind"]
         if kind == "goal_reached":
             self._goal_reached(stack, res["element"])

@@ -5,10 +5,11 @@
             rae_validate/5,      % +D, +TaskText, +PlanJSON, +TreesJSON, -Out
             rae_describe/2,      % +D, -Out
             rae_unload/1,        % +D
+            rae_ping/1,          % -Out
             rae_actor_new/2, rae_actor_free/2, rae_actor_candidates/4, rae_actor_push/5,
-            rae_actor_push_branch/5, rae_actor_step/4, rae_actor_holds/3,
+            rae_actor_push_branch/5, rae_actor_step/5, rae_actor_holds/3,
             rae_actor_observe/3, rae_actor_drop/3, rae_actor_inputs/2, rae_actor_state/3,
-            rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3
+            rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -38,7 +39,44 @@ Terms cross the bridge as text in Prolog syntax, written with ~q
 reply(G, Out) :-
     catch(( call(G, Dict) -> true ; Dict = _{error: "internal failure"} ),
           E, error_dict(E, Dict)),
-    with_output_to(string(Out), json_write_dict(current_output, Dict, [width(0)])).
+    with_output_to(string(Out), write_json(Dict)).
+
+%  A small JSON writer: the library's json_write_dict/3 is general and
+%  costs several times more on the small answers of the bridge.
+write_json(D) :- is_dict(D), !,
+    dict_pairs(D, _, Pairs),
+    put_char('{'), write_pairs(Pairs), put_char('}').
+write_json(L) :- is_list(L), !,
+    put_char('['), write_items(L), put_char(']').
+write_json(S) :- string(S), !, write_json_string(S).
+write_json(N) :- number(N), !,
+    (   float(N), \+ N =:= N -> write(null)        % NaN
+    ;   write(N)
+    ).
+write_json(true) :- !, write(true).
+write_json(false) :- !, write(false).
+write_json(null) :- !, write(null).
+write_json(A) :- atom(A), !, atom_string(A, S), write_json_string(S).
+write_json(T) :- format(string(S), "~q", [T]), write_json_string(S).
+
+write_pairs([]).
+write_pairs([K-V|Ps]) :-
+    atom_string(K, KS), write_json_string(KS), put_char(':'), write_json(V),
+    ( Ps == [] -> true ; put_char(','), write_pairs(Ps) ).
+
+write_items([]).
+write_items([X|Xs]) :- write_json(X), ( Xs == [] -> true ; put_char(','), write_items(Xs) ).
+
+write_json_string(S) :-
+    put_char('"'),
+    string_codes(S, Cs),
+    maplist(write_json_code, Cs),
+    put_char('"').
+
+write_json_code(0'") :- !, write('\\"').
+write_json_code(0'\\) :- !, write('\\\\').
+write_json_code(C) :- C < 0x20, !, format("\\u~|~`0t~16r~4+", [C]).
+write_json_code(C) :- put_code(C).
 
 error_dict(bad_input(Msg), _{error: Msg, kind: bad_input}) :- !.
 error_dict(error(limit(loop, W), _), _{error: Msg, kind: limit}) :- !,
@@ -55,7 +93,9 @@ message_to_codes(E, Msg) :-
           _, format(string(Msg), "~q", [E])).
 
 json_text_term(Text, T) :-
-    atom_string(A, Text), atom_json_term(A, T, [value_string_as(string)]).
+    (   Text == "[]" -> T = []
+    ;   atom_string(A, Text), atom_json_term(A, T, [value_string_as(string)])
+    ).
 json_text_dict(Text, T) :-
     atom_string(A, Text), atom_json_dict(A, T, [value_string_as(string)]).
 
@@ -73,6 +113,11 @@ atom_string_(A, S) :- atom_string(A, S).
 
 diag_dict(diag(S, F, L, C, M), _{severity: S, file: F, line: L, col: C, message: M, text: T}) :-
     diagnostic_text(diag(S, F, L, C, M), T).
+
+%! rae_ping(-Out) is det.
+%  The cheapest call: measures the bridge itself.
+rae_ping(Out) :- reply(ping_, Out).
+ping_(_{}).
 
 rae_unload(D) :-
     (   current_module(D) -> catch(destroy_module(D), _, true) ; true ).
@@ -251,8 +296,9 @@ actor_push_(A, Id, TaskText, HeadText, _{ok: Ok}) :-
 rae_actor_push_branch(A, Id, Parent, K, Out) :- reply(actor_push_branch_(A, Id, Parent, K), Out).
 actor_push_branch_(A, Id, Parent, K, _{ok: true}) :- actor_push_branch(A, Id, Parent, K).
 
-rae_actor_step(A, Id, GoalsJSON, Out) :- reply(actor_step_(A, Id, GoalsJSON), Out).
-actor_step_(A, Id, GoalsJSON, Dict) :-
+rae_actor_step(A, Id, GoalsJSON, ObsJSON, Out) :- reply(actor_step_(A, Id, GoalsJSON, ObsJSON), Out).
+actor_step_(A, Id, GoalsJSON, ObsJSON, Dict) :-
+    actor_observe_(A, ObsJSON, _),
     json_text_term(GoalsJSON, GoalsT),
     findall(G-T, ( member(json(KVs), GoalsT), memberchk(id=G, KVs), memberchk(goal=GT, KVs),
                    parse_text(GT, T) ), Goals),
@@ -308,6 +354,14 @@ sim_start_(A, CmdText, U, _{ticks: T, outcome: O}) :-
 rae_sim_finish(A, CmdText, Out) :- reply(sim_finish_(A, CmdText), Out).
 sim_finish_(A, CmdText, _{observations: Js}) :-
     parse_text(CmdText, Cmd), sim_finish(A, Cmd, Obs), pairs_json(Obs, Js).
+
+rae_sim_exogenous_times(A, Out) :- reply(sim_exogenous_times_(A), Out).
+sim_exogenous_times_(A, _{times: Ts}) :-
+    rae:domain_of(A, D),
+    (   predicate_property(D:exogenous(_, _, _), defined)
+    ->  findall(T, D:exogenous(T, _, _), Ts0), sort(Ts0, Ts)
+    ;   Ts = []
+    ).
 
 rae_sim_exogenous(A, Time, Out) :- reply(sim_exogenous_(A, Time), Out).
 sim_exogenous_(A, Time, _{observations: Js}) :-
