@@ -96,6 +96,10 @@ class ActingSession:
         if pairs:
             self.call("rae_actor_observe", json.dumps([list(p) for p in pairs]))
 
+    def hold(self, resource: str, owner: int) -> None:
+        """Resource is held by stack `owner` (0: free), for `free(R)` tests."""
+        self.call("rae_actor_hold", resource, owner)
+
     def drop(self, eid: int) -> None:
         self.call("rae_actor_drop", eid)
 
@@ -317,6 +321,9 @@ class Rae:
         busy = False
         for stack in sorted(self.agenda, key=lambda s: (-s.priority, s.id)):
             if stack.finished:
+                continue
+            if stack.elements and stack.elements[-1].blocked_on is not None and \
+                    self._still_blocked(stack, stack.elements[-1].blocked_on):
                 continue
             try:
                 busy |= self._progress(stack)
@@ -568,6 +575,8 @@ class Rae:
     def _acquire(self, stack: Stack, el: Element, res: str) -> bool:
         holder = self.resources.get(res)
         if holder is None or holder[0].family is stack.family:
+            if holder is None:
+                self.session.hold(res, stack.family.id)
             self.resources[res] = (stack, el)
             if res not in el.resources:
                 el.resources.append(res)
@@ -585,12 +594,19 @@ class Rae:
             self._preempted.setdefault(res, []).append((other, other_el))
             other_el.resources.remove(res)
             self.resources[res] = (stack, el)
+            self.session.hold(res, stack.family.id)
             el.resources.append(res)
             self._emit("preempted", stack, resource=res, victim=other.id)
             return True
         if el.blocked_on is None:
             self._emit("waiting", stack, resource=res, holder=other.id)
         return False
+
+    def _still_blocked(self, stack: Stack, res: str) -> bool:
+        """A stack waiting for `res` that has no reason to try again yet."""
+        holder = self.resources.get(res)
+        return (holder is not None and holder[0].family is not stack.family
+                and stack.priority <= holder[0].family.priority)
 
     def _family_running(self, root: Stack) -> bool:
         return any(e.command is not None for s in self.agenda if s.family is root
@@ -599,6 +615,7 @@ class Rae:
     def _release(self, res: str, stack: Stack) -> None:
         holder = self.resources.pop(res, None)
         if holder is not None:
+            self.session.hold(res, 0)
             _, el = holder
             if res in el.resources:
                 el.resources.remove(res)
@@ -610,6 +627,7 @@ class Rae:
                 continue
             self.resources[res] = (other, other_el)
             other_el.resources.append(res)
+            self.session.hold(res, other.family.id)
             self._resume(other.family, f"preempted:{res}")
             break
 

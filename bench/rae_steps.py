@@ -42,17 +42,23 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tasks", type=int, default=500)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--repeat", type=int, default=5, help="runs; the median is reported")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         p = Path(tmp) / "deliveries.pl"
         p.write_text(deliveries_problem(args.tasks, args.seed))
         dom = load_domain(p)
         bridge = PrologBridge.get()
-        rae = Rae(dom, seed=args.seed)
-        with CountingBridge(bridge) as counter:
-            t0 = time.perf_counter()
-            result = rae.run()
-            secs = time.perf_counter() - t0
+        rates = []
+        for _ in range(args.repeat):
+            rae = Rae(dom, seed=args.seed)
+            with CountingBridge(bridge) as counter:
+                t0 = time.perf_counter()
+                result = rae.run()
+                secs = time.perf_counter() - t0
+            rates.append(rae.steps / secs)
+        rates.sort()
+        median = rates[len(rates) // 2]
     n = 2000
     t0 = time.perf_counter()
     bridge.run_in_engine(lambda: [bridge.call("rae_ping") for _ in range(n)])
@@ -66,7 +72,8 @@ def main() -> None:
           f"{len(result.trace)} trace events")
     print(f"Progress steps        {rae.steps}")
     print(f"seconds               {secs:.3f}")
-    print(f"steps per second      {rae.steps / secs:,.0f}   (target >= 5,000)")
+    print(f"steps per second      {median:,.0f} median of {args.repeat} runs "
+          f"(min {rates[0]:,.0f}, max {rates[-1]:,.0f}; target >= 5,000)")
     print(f"bridge calls per step {counter.calls / max(rae.steps, 1):.2f}")
     print(f"bridge round trip     {in_engine:.1f} us from the engine thread (how Rae calls), "
           f"{cross:.1f} us from another thread")

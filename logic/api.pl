@@ -8,7 +8,7 @@
             rae_ping/1,          % -Out
             rae_actor_new/2, rae_actor_free/2, rae_actor_candidates/4, rae_actor_push/5,
             rae_actor_push_branch/5, rae_actor_step/5, rae_actor_holds/3,
-            rae_actor_observe/3, rae_actor_drop/3, rae_actor_inputs/2, rae_actor_state/3,
+            rae_actor_observe/3, rae_actor_drop/3, rae_actor_hold/4, rae_actor_inputs/2, rae_actor_state/3,
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2
           ]).
 :- use_module(library(http/json)).
@@ -69,8 +69,10 @@ write_items([X|Xs]) :- write_json(X), ( Xs == [] -> true ; put_char(','), write_
 
 write_json_string(S) :-
     put_char('"'),
-    string_codes(S, Cs),
-    maplist(write_json_code, Cs),
+    (   split_string(S, "\"\\\n\t\r", "", [_])     % nothing to escape
+    ->  write(S)
+    ;   string_codes(S, Cs), maplist(write_json_code, Cs)
+    ),
     put_char('"').
 
 write_json_code(0'") :- !, write('\\"').
@@ -327,6 +329,9 @@ actor_observe_(A, PairsJSON, _{ok: true}) :-
     findall(SV-V, ( member([SVT, VT], PT), parse_text(SVT, SV), parse_text(VT, V) ), Pairs),
     actor_observe(A, Pairs).
 
+rae_actor_hold(A, RText, Owner, Out) :- reply(actor_hold_(A, RText, Owner), Out).
+actor_hold_(A, RText, Owner, _{ok: true}) :- parse_text(RText, R), actor_hold(A, R, Owner).
+
 rae_actor_drop(A, Id, Out) :- reply(actor_drop_(A, Id), Out).
 actor_drop_(A, Id, _{ok: true}) :- actor_drop(A, Id).
 
@@ -358,7 +363,7 @@ sim_finish_(A, CmdText, _{observations: Js}) :-
 rae_sim_exogenous_times(A, Out) :- reply(sim_exogenous_times_(A), Out).
 sim_exogenous_times_(A, _{times: Ts}) :-
     rae:domain_of(A, D),
-    (   predicate_property(D:exogenous(_, _, _), defined)
+    (   current_predicate(D:exogenous/3)
     ->  findall(T, D:exogenous(T, _, _), Ts0), sort(Ts0, Ts)
     ;   Ts = []
     ).

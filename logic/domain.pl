@@ -514,6 +514,7 @@ check_test(C, some(_, X), Env, D) :- !, check_test(C, X, Env, D).
 check_test(C, forall(X, Y), Env, D) :- !, ( check_test(C, X, Env, D) ; check_test(C, Y, Env, D) ).
 check_test(_, true, _, _) :- !, fail.
 check_test(_, false, _, _) :- !, fail.
+check_test(C, free(R), Env, D) :- !, check_expr(C, R, Env, D).
 check_test(C, isa(X, T), Env, D) :- !,
     (   \+ is_type(Env, T) -> err(C, T, "unknown type ~q", [T], D) ; check_expr(C, X, Env, D) ).
 check_test(C, T, Env, D) :-

@@ -8,6 +8,7 @@
             actor_holds/2,        % +A, +Test
             actor_observe/2,      % +A, +Pairs
             actor_drop/2,         % +A, +Id
+            actor_hold/3,         % +A, +Resource, +Owner
             actor_inputs/2,       % +A, -Inputs
             sim_start/4,          % +A, +Command, +U, -Start
             sim_finish/3,         % +A, +Command, -Observations
@@ -60,6 +61,7 @@ actor_new(D, A) :-
     format(atom(A), 'rae_actor_~d', [N]),
     set_module(A:class(temporary)),
     dynamic(A:'$sv_value'/4), dynamic(A:'$code'/2), dynamic(A:'$branch'/3),
+    dynamic(A:'$cand'/3), dynamic(A:'$held'/2),
     assertz(A:'$domain'(D)),
     forall(D:'$init'(SV, V), state_assign(db(A, xi), SV, V, _)),
     forall(D:'$init'(SV, V), state_assign(db(A, world), SV, V, _)),
@@ -67,7 +69,7 @@ actor_new(D, A) :-
 
 %! actor_free(+A) is det.
 actor_free(A) :-
-    forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$domain'/1]),
+    forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$cand'/3, '$held'/2, '$domain'/1]),
            ( P = N/Ar, functor(H, N, Ar), retractall(A:H) )).
 
 domain_of(A, D) :- A:'$domain'(D), !.
@@ -77,15 +79,24 @@ domain_of(A, D) :- A:'$domain'(D), !.
 %  in method order.
 actor_candidates(A, Task, Tried, Heads) :-
     domain_of(A, D),
-    findall(H, ( candidate(D, Task, db(A, xi), inst(H, _, _, _)),
-                 \+ ( member(T, Tried), T =@= H ) ), Heads).
+    findall(H-Body, ( candidate(D, Task, db(A, xi), inst(H, _, Body, _)),
+                      \+ ( member(T, Tried), T =@= H ) ), Cands),
+    retractall(A:'$cand'(_, _, _)),
+    forall(member(H-Body, Cands), assertz(A:'$cand'(Task, H, Body))),
+    findall(H, member(H-_, Cands), Heads).
 
 %! actor_push(+A, +Id, +Task, +Head) is semidet.
 %  Element Id refines Task with the instance Head, applicable in ξ now;
 %  its code is the body of Head.
+%  The candidates of the last actor_candidates/4 call are kept with their
+%  bodies (ξ has not changed since, within one Progress step); otherwise
+%  the instance is derived again.
 actor_push(A, Id, Task, Head) :-
-    domain_of(A, D),
-    candidate(D, Task, db(A, xi), inst(H, _, Body, _)), H =@= Head, !,
+    (   A:'$cand'(T, H, Body), T =@= Task, H =@= Head
+    ->  true
+    ;   domain_of(A, D),
+        candidate(D, Task, db(A, xi), inst(H, _, Body, _)), H =@= Head
+    ), !,
     retractall(A:'$code'(Id, _)),
     assertz(A:'$code'(Id, [Body])).
 
@@ -131,6 +142,12 @@ actor_holds(A, Test) :- domain_of(A, D), holds_once(D, db(A, xi), Test).
 actor_observe(A, Pairs) :-
     forall(member(SV-V, Pairs), state_assign(db(A, xi), SV, V, _)).
 
+%! actor_hold(+A, +Resource, +Owner) is det.
+%  Resource is held by stack Owner (0: by none); `free(R)` tests read it.
+actor_hold(A, R, Owner) :-
+    retractall(A:'$held'(R, _)),
+    (   Owner == 0 -> true ; assertz(A:'$held'(R, Owner)) ).
+
 %! actor_drop(+A, +Id) is det.
 actor_drop(A, Id) :-
     retractall(A:'$code'(Id, _)),
@@ -153,9 +170,11 @@ actor_inputs(A, Inputs) :-
 priority(D, T, P) :-
     (   rigid(D, priority(T, P0)) -> P = P0 ; P = 0 ).
 
+%  A rigid relation of the domain, if it defines one (current_predicate/1
+%  does not consult the autoloader, so a missing relation costs nothing).
 rigid(D, Goal) :-
-    functor(Goal, N, Ar), functor(H, N, Ar),
-    predicate_property(D:H, defined), !,
+    functor(Goal, N, Ar),
+    current_predicate(D:N/Ar), !,
     once(D:Goal).
 
 %! sim_start(+A, +Command, +U, -Start) is det.
@@ -175,7 +194,7 @@ sim_start(A, Cmd, U, start(Ticks, Outcome)) :-
     ).
 
 fails_if_holds(D, W, Cmd) :-
-    predicate_property(D:fails_if(_, _), defined),
+    current_predicate(D:fails_if/2),
     D:fails_if(Cmd, Test),
     holds_once(D, W, Test), !.
 
@@ -187,7 +206,7 @@ sim_finish(A, Cmd, Obs) :-
     W = db(A, world),
     (   gamma_assignments(D, W, Cmd, Pairs) -> true ; Pairs = [] ),
     forall(member(SV-V, Pairs), state_assign(W, SV, V, _)),
-    (   predicate_property(D:sense(_, _, _), defined)
+    (   current_predicate(D:sense/3)
     ->  findall(SV-V, ( D:sense(Cmd, SV, Test), holds(D, W, Test), ground(SV),
                         state_var_value(D, W, SV, V) ), Sensed)
     ;   Sensed = []
@@ -199,7 +218,7 @@ sim_finish(A, Cmd, Obs) :-
 %  The exogenous changes of the world at Time; the actor observes them.
 sim_exogenous(A, Time, Obs) :-
     domain_of(A, D),
-    (   predicate_property(D:exogenous(_, _, _), defined)
+    (   current_predicate(D:exogenous/3)
     ->  findall(SV-V, D:exogenous(Time, SV, V), Obs),
         forall(member(SV-V, Obs), state_assign(db(A, world), SV, V, _))
     ;   Obs = []

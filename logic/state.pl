@@ -167,7 +167,8 @@ arith(abs, 1). arith(**, 2). arith(^, 2). arith(sqrt, 1).
 %  Test is true in S. Tests: lists and `,` (conjunction), `;`
 %  (disjunction), `\+`/`not` (negation), `some(Vars, T)` (existential;
 %  the witness stays bound), `forall(Cond, T)`, comparisons `= \= < > =<
-%  >= =:= =\=` between expressions, `isa(X, Type)`, a boolean state
+%  >= =:= =\=` between expressions, `isa(X, Type)`, `free(R)` (no
+%  refinement stack holds resource R; always true in planning), a boolean state
 %  variable (true when its value is `t`), a derived predicate, or a rigid
 %  relation (a predicate of the domain, called with evaluated arguments).
 holds(_, _, T) :- var(T), !, throw(error(instantiation_error, test)).
@@ -185,6 +186,8 @@ holds(D, S, X = Y) :- !, eval(D, S, X, V), eval(D, S, Y, V).
 holds(D, S, X \= Y) :- !,
     eval(D, S, X, VX), eval(D, S, Y, VY), VX \= VY.
 holds(D, S, isa(X, T)) :- !, eval(D, S, X, V), D:'$isa'(V, T).
+holds(D, S, free(R)) :- !,                  % resource R is held by no stack (Rae)
+    (   S = db(M, _) -> eval(D, S, R, V), \+ M:'$held'(V, _) ; true ).
 holds(D, S, T) :-
     compound(T), compound_name_arguments(T, Op, [X, Y]), compare_op(Op), !,
     eval(D, S, X, VX), eval(D, S, Y, VY),

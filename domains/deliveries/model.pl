@@ -12,10 +12,18 @@ action(take(R, C, L), [load(R) = nil, loc(R) = L, pos(C) = L],
        [load(R) := C, pos(C) := R]).
 action(put(R, C, L), [loc(R) = L, pos(C) = R], [load(R) := nil, pos(C) := L]).
 
-% deliver(C, L): any free robot brings C to L; the robot is held for the
-% whole delivery, so deliveries by one robot never interleave.
+% deliver(C, L): a robot brings C to L; the robot is held for the whole
+% delivery, so deliveries by one robot never interleave. A robot no other
+% stack holds is preferred (free/1); else the first robot, waited for.
+method(m_deliver_free(R, C, L), deliver(C, L),
+       [pos(C) \= L, isa(R, robot), free(R)],
+       [ acquire(R),
+         if(loc(R) \= pos(C), [move_to(R, pos(C))]),
+         take(R, C, pos(C)),
+         if(loc(R) \= L, [move_to(R, L)]),
+         put(R, C, L) ]).
 method(m_deliver(R, C, L), deliver(C, L),
-       [pos(C) \= L, isa(R, robot), load(R) = nil],
+       [pos(C) \= L, isa(R, robot)],
        [ acquire(R),
          if(loc(R) \= pos(C), [move_to(R, pos(C))]),
          take(R, C, pos(C)),
