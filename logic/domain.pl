@@ -22,6 +22,10 @@ A domain (and a problem) is a file of Prolog terms. Declarations:
     derived(Head, Test).
     init(StateVar, Value).                world(StateVar, Value).
     task(Task).   task(Task, Time).       event(Event, Time).
+    goal(Test).                           (must hold at the end of a plan)
+    parameters(lifted).                   (HDDL: method parameters that the task
+                                           and precondition leave unbound are
+                                           bound by later steps)
     include(File).                        (read File here, path relative)
 
 Every other clause (fact or rule) defines a rigid relation. Files are read
@@ -204,6 +208,7 @@ keyword(type, [1, 2]). keyword(subtype, [2]). keyword(state_var, [2, 3]).
 keyword(action, [3, 4]). keyword(command, [1]). keyword(method, [4]).
 keyword(derived, [2]). keyword(init, [2]). keyword(world, [2]).
 keyword(task, [1, 2]). keyword(event, [2]).
+keyword(goal, [1]). keyword(parameters, [1]).
 
 classify([], [], []).
 classify([C|Cs], Ds, Es) :-
@@ -383,6 +388,10 @@ check_decl(d(event/2, [E, Tm], C), _, Env, D) :-
     ->  warn(C, E, "no method refines event ~w/~w (Rae will report that it failed to address it)", [N, A], D)
     ;   \+ ( number(Tm), Tm >= 0 ) -> err(C, Tm, "an arrival time must be a number >= 0, not ~q", [Tm], D)
     ).
+check_decl(d(goal/1, [G], C), _, Env, D) :- check_test(C, G, Env, D).
+check_decl(d(parameters/1, [P], C), _, _, D) :-
+    \+ memberchk(P, [lifted, ground]),
+    err(C, P, "parameters/1 takes lifted or ground, not ~q", [P], D).
 check_decl(d(rigid, H, C), _, Env, D) :-
     functor(H, N, A),
     Env = env(_, _, _, Cmds, Tasks, _, _, _, _, _),
@@ -622,7 +631,8 @@ assert_decls(Decls, D) :-
 
 ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
-                      '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2]),
+                      '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
+                      '$goal'/1, '$lifted'/0]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.
@@ -657,6 +667,8 @@ assert_decl(d(method/4, [H0, T, Pre, Body], C), Env, D) :- !,
     ),
     assertz(D:'$method'(Kind, Target, H, Pre, Body, Types, Bindings)).
 assert_decl(d(derived/2, [H, T], _), _, D) :- !, assertz(D:'$derived'(H, T)).
+assert_decl(d(goal/1, [G], _), _, D) :- !, assertz(D:'$goal'(G)).
+assert_decl(d(parameters/1, [lifted], _), _, D) :- !, assertz(D:'$lifted').
 assert_decl(d(init/2, [SV, V], _), _, D) :- !, assertz(D:'$init'(SV, V)).
 assert_decl(d(world/2, [SV, V], _), _, D) :- !, assertz(D:'$world'(SV, V)).
 assert_decl(d(task/1, [T], C), _, D) :- !, clause_pos(C, off(O)), assertz(D:'$task'(T, 0, O)).

@@ -44,7 +44,8 @@ method_name(inst(H, _, _, _), H).
 %  Instance is an applicable instance of a method for Task in S, in the
 %  domain's method order, each distinct instance once. Parameters not
 %  fixed by Task are bound by the precondition or, if still unbound,
-%  enumerated over the objects of their types.
+%  enumerated over the objects of their types; in a domain with
+%  `parameters(lifted)` they stay unbound, for later steps to bind.
 candidate(D, Task, S, Inst) :-
     Inst = inst(Head, _, _, _),
     distinct(Head, candidate_(D, Task, S, Inst)).
@@ -53,7 +54,7 @@ candidate_(D, Task, S, inst(Head, Task, Body, Bindings)) :-
     task_key(Task, Kind, T),
     D:'$method'(Kind, T, Head, Pre, Body, Types, Bindings),
     holds(D, S, Pre),
-    bind_params(Types, D, Head).
+    (   D:'$lifted' -> true ; bind_params(Types, D, Head) ).
 
 task_key(achieve(G), goal, G) :- !.
 task_key(event(E), event, E) :- !.

@@ -5,6 +5,7 @@
 :- use_module(library(option)).
 :- use_module(state).
 :- use_module(refine).
+:- use_module(library(assoc)).
 
 /** <module> SeRPE, the Sequential Refinement Planning Engine
 
@@ -105,7 +106,8 @@ id_search(Bound, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, 
         id_search(Bound1, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S)
     ).
 
-serpe_tasks([], _, S, S, P, P, []).
+serpe_tasks([], ctx(D, _, _, _, _), S, S, P, P, []) :-
+    forall(D:'$goal'(G), holds_once(D, S, G)).
 serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
     serpe(Ctx, S0, T, 0, S1, P0, P1, Tree),
     serpe_tasks(Ts, Ctx, S1, S, P1, P, Trees).
@@ -148,7 +150,10 @@ ptf_step(assign(X, V), Code, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
     progress_to_finish(Code, Task, Ctx, S1, Depth, S, P0, P, Kids).
 ptf_step(command(A), Code, Task, Ctx, S0, Depth, S, [A|P1], P, [action(A)|Kids]) :-
     Ctx = ctx(D, _, _, _, _),
-    gamma(D, S0, A, S1, _),
+    (   ground(A)
+    ->  gamma(D, S0, A, S1, _)
+    ;   gamma_binding(D, S0, A, S1)      % lifted: the precondition binds A
+    ),
     count_node(Ctx),
     progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
 ptf_step(task(T), Code, Task, Ctx, S0, Depth, S, P0, P, [Tree|Kids]) :-
@@ -170,6 +175,17 @@ branches([], _, S, _, S, P, P, []).
 branches([B|Bs], Ctx, S0, Depth, S, P0, P, [K|Ks]) :-
     progress_to_finish([B], branch, Ctx, S0, Depth, S1, P0, P1, K),
     branches(Bs, Ctx, S1, Depth, S, P1, P, Ks).
+
+%  A command with unbound arguments (lifted parameters): each way its
+%  precondition holds is a choice.
+gamma_binding(D, S0, A, S) :-
+    action_model(D, A, Pre, Eff, _),
+    holds(D, S0, Pre),
+    ground(A),
+    state:effects(Eff, D, S0, Assigns),
+    foldl(assign_pair, Assigns, S0, S).
+
+assign_pair(X-V, S0, S) :- state_assign(S0, X, V, S).
 
 count_node(ctx(_, _, NL, Deadline, Counters)) :-
     arg(1, Counters, N0), N is N0 + 1, nb_setarg(1, Counters, N),

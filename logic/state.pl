@@ -12,7 +12,8 @@
             action_applicable/3,       % +D, +S, +A
             gamma/5,                   % +D, +S0, +A, -S, -Cost
             gamma_assignments/4,       % +D, +S0, +A, -Pairs
-            isa/3                      % +D, ?Object, ?Type
+            isa/3,                     % +D, ?Object, ?Type
+            effects/4                  % +Effects, +D, +S, -Assigns
           ]).
 :- use_module(library(assoc)).
 :- use_module(library(lists)).
@@ -127,6 +128,53 @@ enum_args([X|Xs], [T|Ts], D) :-
     (   var(X) -> D:'$isa'(X, T) ; true ),
     enum_args(Xs, Ts, D).
 
+%  true_entries(+D, +S, ?SV): SV (partly bound) has the value t in S. For
+%  a state variable whose default is not t, only the explicit entries can
+%  be t, so only they are visited.
+true_entries(D, S, SV) :-
+    functor(SV, N, A),
+    D:'$sv'(N, A, _, _, Default),
+    (   Default == default(t)
+    ->  state_var_value(D, S, SV, t)
+    ;   S = state(T)
+    ->  get_assoc(N/A, T, I), matching(SV, I, t)
+    ;   state_var_value(D, S, SV, t)
+    ).
+
+%  matching(?Pattern, +AVL, ?V): the entries of an inner AVL tree whose key
+%  unifies with Pattern, visiting only the subtrees whose keys can: keys
+%  are in standard order, so the bound leading arguments of Pattern bound
+%  the search.
+matching(P, I, V) :-
+    P =.. [_|Args],
+    leading_bound(Args, Prefix),
+    (   Prefix == []
+    ->  gen_assoc(P, I, V)
+    ;   match_avl(I, P, Prefix, V)
+    ).
+
+leading_bound([], []).
+leading_bound([X|Xs], P) :- ( var(X) -> P = [] ; P = [X|P1], leading_bound(Xs, P1) ).
+
+match_avl(t, _, _, _) :- !, fail.
+match_avl(t(K, V0, _, L, R), P, Prefix, V) :-
+    K =.. [_|KArgs],
+    compare_prefix(Prefix, KArgs, Order),
+    (   Order == (<)                      % the pattern's keys are all left of K
+    ->  match_avl(L, P, Prefix, V)
+    ;   Order == (>)
+    ->  match_avl(R, P, Prefix, V)
+    ;   (   match_avl(L, P, Prefix, V)
+        ;   K = P, V0 = V
+        ;   match_avl(R, P, Prefix, V)
+        )
+    ).
+
+compare_prefix([], _, =).
+compare_prefix([X|Xs], [K|Ks], O) :-
+    compare(O0, X, K),
+    (   O0 == (=) -> compare_prefix(Xs, Ks, O) ; O = O0 ).
+
 %! isa(+D, ?Object, ?Type) is nondet.
 isa(D, O, T) :- D:'$isa'(O, T).
 
@@ -197,7 +245,11 @@ holds(D, S, T) :-
     ).
 holds(D, S, T) :-
     state_var_term(D, T), !,
-    eval(D, S, T, t).
+    (   ground(T)
+    ->  eval(D, S, T, t)
+    ;   eval_args(D, S, T, T1),
+        true_entries(D, S, T1)
+    ).
 holds(D, S, T) :-
     functor(T, N, A), functor(H, N, A), D:'$derived'(H, _), !,
     eval_args(D, S, T, T1),

@@ -17,7 +17,8 @@ Checks a plan and its refinement trees without the search code:
      children the tree lists (commands applicable, subtasks refined by
      their subtrees, goals reached), and a goal holds where its refinement
      ends;
-  3. the actions at the leaves of the trees, in order, are the plan.
+  3. the actions at the leaves of the trees, in order, are the plan;
+  4. the problem's goal/1, if any, holds at the end.
 
 Trees use the form SeRPE produces (node/3, action/1, reached/1,
 concurrent/1); the method of a node may be an inst/4 or just its head.
@@ -36,7 +37,15 @@ validate_plan(D, S0, Tasks, Plan, Trees, Errors) :-
         )
     ;   E2 = ["there is not one refinement tree per task"], E3 = []
     ),
-    append([E1, E2, E3], Errors).
+    (   E1 == [], replay_final(Plan, D, S0, SF),
+        D:'$goal'(G), \+ holds_once(D, SF, G)
+    ->  format(string(GM), "the goal ~q does not hold at the end of the plan", [G]), E4 = [GM]
+    ;   E4 = []
+    ),
+    append([E1, E2, E3, E4], Errors).
+
+replay_final([], _, S, S).
+replay_final([A|As], D, S0, S) :- gamma(D, S0, A, S1, _), replay_final(As, D, S1, S).
 
 replay([], _, _, _, []).
 replay([A|As], K, D, S0, Errors) :-
@@ -62,7 +71,7 @@ tree(reached(achieve(G)), Task, D, S0, S, L, L) :- !,
 tree(node(T, M, Kids), Task, D, S0, S, L0, L) :- !,
     (   T =@= Task -> true ; invalid("a tree node refines ~q where ~q is expected", [T, Task]) ),
     (   M = inst(Head, _, _, _) -> true ; Head = M ),
-    (   candidate(D, Task, S0, inst(H, _, Body, _)), H =@= Head
+    (   ground(Head), candidate(D, Task, S0, inst(Head, _, Body, _))
     ->  true
     ;   invalid("~q is not an applicable method instance for ~q in its state", [Head, Task])
     ),

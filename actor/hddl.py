@@ -1,0 +1,709 @@
+"""HDDL (total order) to the rae-logic domain language.
+
+Reads an HDDL domain and problem (the planning competition's hierarchical
+format), checks them, and writes one domain file of ours:
+
+- types, constants and objects become `type/2` and `subtype/2`;
+- a predicate some action changes becomes a boolean state variable with
+  default `f` (so the initial state lists only true atoms); a predicate no
+  action changes becomes a rigid relation: indexed Prolog facts;
+- an action becomes an action model: its precondition as a test (positive
+  literals first, so that they bind the parameters, then type checks, then
+  negative literals and (in)equalities, which are only tested once ground),
+  its effects as assignments, deletes before adds (an add wins, as in
+  HDDL);
+- an abstract task is a task; a method becomes a method whose body is its
+  subtasks in their (total) order; method parameters the task and the
+  precondition do not bind stay unbound until a later step binds them
+  (`parameters(lifted)`), as HDDL's semantics says;
+- the problem's initial task network becomes `task/1` facts in order, its
+  `:goal` a `goal/1` that must hold at the end.
+
+Names are made into Prolog atoms (lower case, other characters as `_`, a
+suffix where that collides with another name or a reserved word); the
+original names are kept as `hddl_symbol/2` facts, so that a plan can be
+printed in the competition's format. Malformed input is reported as
+`file:line:col: error: message`; unsupported features (partial order,
+conditional effects, numeric fluents, `either` types) by name.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional, Union
+
+from .errors import Diagnostic, DomainError
+
+RESERVED = {
+    # declarations and statements of the domain language
+    "type", "subtype", "state_var", "action", "command", "method", "derived", "init", "world",
+    "task", "event", "include", "goal", "parameters", "if", "while", "achieve", "concurrent",
+    "acquire", "release", "fail", "true", "false", "not", "some", "forall", "isa", "free",
+    "hddl_symbol", "t", "f", "nil", "unknown", "object", "any", "number", "integer", "boolean",
+    # Prolog builtins a rigid relation must not redefine
+    "atom", "atomic", "number", "var", "nonvar", "compound", "callable", "is_list", "ground",
+    "length", "member", "memberchk", "append", "last", "nth0", "nth1", "reverse", "msort", "sort",
+    "between", "succ", "plus", "is", "call", "once", "ignore", "findall", "forall", "aggregate_all",
+    "assert", "asserta", "assertz", "retract", "write", "print", "format", "halt", "catch",
+    "throw", "functor", "arg", "copy_term", "tab", "nl", "read", "repeat", "dif", "freeze",
+    "string", "text", "float", "integer", "abs", "max", "min", "delete", "select", "subtract",
+    "union", "intersection", "permutation", "flatten", "sum_list", "max_list", "min_list",
+    "numlist", "exclude", "include", "partition", "maplist", "foldl", "atom_length", "char_code",
+    "atom_chars", "atom_codes", "number_codes", "sub_atom", "atom_concat", "term_to_atom",
+    "setof", "bagof", "keysort", "pairs_keys_values", "tab", "get_char", "put_char", "apply",
+    "table", "dynamic", "discontiguous", "initialization", "module", "use_module", "ensure_loaded",
+    "consult", "op", "current_op", "clause", "abolish", "erase", "recorda", "recordz", "recorded",
+    "flag", "succ_or_fail", "tab", "time", "statistics", "garbage_collect", "shell", "open",
+    "close", "see", "seen", "tell", "told", "char_type", "code_type", "upcase_atom", "term_string",
+}
+
+
+class HddlError(Exception):
+    def __init__(self, file: str, line: int, col: int, message: str):
+        self.diag = Diagnostic("error", file, line, col, message)
+        super().__init__(str(self.diag))
+
+
+# ----------------------------------------------------------------- reading
+
+@dataclass
+class Sym:
+    text: str
+    line: int
+    col: int
+
+    @property
+    def low(self) -> str:
+        return self.text.lower()
+
+
+@dataclass
+class SList:
+    items: list
+    line: int
+    col: int
+
+
+Node = Union[Sym, SList]
+
+
+def read_sexprs(text: str, file: str) -> list[Node]:
+    """The S-expressions of an HDDL file, with positions."""
+    stack: list[SList] = []
+    top: list[Node] = []
+    line, col, i, n = 1, 1, 0, len(text)
+    while i < n:
+        c = text[i]
+        if c == "\n":
+            line, col, i = line + 1, 1, i + 1
+            continue
+        if c in " \t\r\f":
+            i, col = i + 1, col + 1
+            continue
+        if c == ";":
+            while i < n and text[i] != "\n":
+                i += 1
+            continue
+        if c == "(":
+            stack.append(SList([], line, col))
+            i, col = i + 1, col + 1
+            continue
+        if c == ")":
+            if not stack:
+                raise HddlError(file, line, col, "unexpected ')'")
+            done = stack.pop()
+            (stack[-1].items if stack else top).append(done)
+            i, col = i + 1, col + 1
+            continue
+        j = i
+        while j < n and text[j] not in " \t\r\n\f();":
+            j += 1
+        sym = Sym(text[i:j], line, col)
+        (stack[-1].items if stack else top).append(sym)
+        col += j - i
+        i = j
+    if stack:
+        s = stack[-1]
+        raise HddlError(file, s.line, s.col, "this '(' is never closed")
+    return top
+
+
+# ----------------------------------------------------------------- model
+
+@dataclass
+class Literal:
+    positive: bool
+    pred: str
+    args: list[str]          # variables ("?x") or constants
+
+
+@dataclass
+class Action:
+    name: str
+    params: list[tuple[str, str]]
+    pre: Optional[Node]
+    eff: Optional[Node]
+    node: Node
+
+
+@dataclass
+class Method:
+    name: str
+    params: list[tuple[str, str]]
+    task: tuple[str, list[str]]
+    pre: Optional[Node]
+    subtasks: list[tuple[str, list[str]]]
+    node: Node
+
+
+@dataclass
+class Model:
+    file: str
+    types: dict[str, str] = field(default_factory=dict)           # type -> parent
+    constants: dict[str, str] = field(default_factory=dict)       # object -> type
+    predicates: dict[str, list[str]] = field(default_factory=dict)
+    tasks: dict[str, list[str]] = field(default_factory=dict)
+    actions: dict[str, Action] = field(default_factory=dict)
+    methods: list[Method] = field(default_factory=list)
+
+
+@dataclass
+class Problem:
+    file: str
+    objects: dict[str, str] = field(default_factory=dict)
+    init: list[tuple[str, list[str]]] = field(default_factory=list)
+    htn: list[tuple[str, list[str]]] = field(default_factory=list)
+    goal: Optional[Node] = None
+
+
+class Reader:
+    def __init__(self, file: str):
+        self.file = file
+
+    def err(self, node: Node, msg: str) -> HddlError:
+        return HddlError(self.file, node.line, node.col, msg)
+
+    def sym(self, node: Node, what: str) -> str:
+        if not isinstance(node, Sym):
+            raise self.err(node, f"expected {what}, found a list")
+        return node.low
+
+    def lst(self, node: Node, what: str) -> SList:
+        if not isinstance(node, SList):
+            raise self.err(node, f"expected {what}, found {node.text!r}")
+        return node
+
+    def typed_list(self, items: list[Node], what: str) -> list[tuple[str, str]]:
+        """`a b - t c` -> [(a, t), (b, t), (c, object)]."""
+        out: list[tuple[str, str]] = []
+        pending: list[str] = []
+        i = 0
+        while i < len(items):
+            it = items[i]
+            if isinstance(it, Sym) and it.text == "-":
+                if i + 1 >= len(items):
+                    raise self.err(it, f"'-' without a type in the {what}")
+                t = items[i + 1]
+                if isinstance(t, SList):
+                    head = t.items[0].low if t.items and isinstance(t.items[0], Sym) else ""
+                    if head == "either":
+                        raise self.err(t, "unsupported feature: either types")
+                    raise self.err(t, f"expected a type in the {what}")
+                for p in pending:
+                    out.append((p, t.low))
+                pending = []
+                i += 2
+                continue
+            pending.append(self.sym(it, f"a name in the {what}"))
+            i += 1
+        out += [(p, "object") for p in pending]
+        return out
+
+    def atom(self, node: Node, what: str) -> tuple[str, list[str]]:
+        lst = self.lst(node, what)
+        if not lst.items:
+            raise self.err(node, f"empty {what}")
+        return (self.sym(lst.items[0], f"the name of a {what}"),
+                [self.sym(a, f"an argument of a {what}") for a in lst.items[1:]])
+
+    def keyed(self, items: list[Node], start: int, owner: Node) -> dict[str, Node]:
+        out: dict[str, Node] = {}
+        i = start
+        while i < len(items):
+            k = items[i]
+            if not (isinstance(k, Sym) and k.text.startswith(":")):
+                raise self.err(k, "expected a keyword such as :parameters")
+            if i + 1 >= len(items):
+                raise self.err(k, f"{k.text} has no value")
+            out[k.low] = items[i + 1]
+            i += 2
+        return out
+
+    def define(self, nodes: list[Node], kind: str) -> SList:
+        if len(nodes) != 1:
+            where = nodes[1] if len(nodes) > 1 else None
+            if where is None:
+                raise HddlError(self.file, 1, 1, "empty file: expected (define ...)")
+            raise self.err(where, "expected one (define ...) in the file")
+        d = self.lst(nodes[0], "(define ...)")
+        if not d.items or not isinstance(d.items[0], Sym) or d.items[0].low != "define":
+            raise self.err(d, "expected (define ...)")
+        if len(d.items) < 2:
+            raise self.err(d, f"expected (define ({kind} NAME) ...)")
+        head = self.lst(d.items[1], f"({kind} NAME)")
+        if not head.items or self.sym(head.items[0], kind) != kind:
+            raise self.err(head, f"expected ({kind} NAME): is this a {kind} file?")
+        return d
+
+    def domain(self, text: str) -> Model:
+        d = self.define(read_sexprs(text, self.file), "domain")
+        m = Model(self.file)
+        for sec in d.items[2:]:
+            s = self.lst(sec, "a section such as (:types ...)")
+            if not s.items:
+                raise self.err(s, "empty section")
+            key = self.sym(s.items[0], "a section keyword")
+            if key == ":requirements":
+                continue
+            if key == ":types":
+                for name, parent in self.typed_list(s.items[1:], "types"):
+                    m.types[name] = parent
+            elif key == ":constants":
+                m.constants.update(dict(self.typed_list(s.items[1:], "constants")))
+            elif key == ":predicates":
+                for p in s.items[1:]:
+                    pl = self.lst(p, "a predicate (name ?arg - type ...)")
+                    name = self.sym(pl.items[0], "a predicate name")
+                    m.predicates[name] = [t for _, t in self.typed_list(pl.items[1:], "predicate")]
+            elif key == ":functions":
+                raise self.err(s, "unsupported feature: numeric fluents (:functions)")
+            elif key == ":task":
+                name = self.sym(s.items[1], "a task name")
+                kv = self.keyed(s.items, 2, s)
+                params = self.typed_list(self.lst(kv[":parameters"], "parameters").items,
+                                         "parameters") if ":parameters" in kv else []
+                m.tasks[name] = [t for _, t in params]
+            elif key == ":method":
+                m.methods.append(self.method(s))
+            elif key == ":action":
+                a = self.action(s)
+                m.actions[a.name] = a
+            else:
+                raise self.err(s.items[0], f"unsupported domain section {key}")
+        return m
+
+    def params(self, kv: dict, owner: Node) -> list[tuple[str, str]]:
+        if ":parameters" not in kv:
+            return []
+        return self.typed_list(self.lst(kv[":parameters"], "parameters").items, "parameters")
+
+    def action(self, s: SList) -> Action:
+        name = self.sym(s.items[1], "an action name")
+        kv = self.keyed(s.items, 2, s)
+        return Action(name, self.params(kv, s), kv.get(":precondition"), kv.get(":effect"), s)
+
+    def subtask_list(self, node: Node, ordering: Optional[Node], owner: str) -> list:
+        """Subtasks in their total order: [(name, args)]."""
+        lst = self.lst(node, "subtasks")
+        items = lst.items
+        if items and isinstance(items[0], Sym) and items[0].low == "and":
+            items = items[1:]
+        elif items and isinstance(items[0], Sym):
+            items = [lst]              # a single subtask, written bare
+        subs: list[tuple[Optional[str], tuple[str, list[str]], Node]] = []
+        for it in items:
+            il = self.lst(it, "a subtask")
+            if len(il.items) == 2 and isinstance(il.items[0], Sym) and isinstance(il.items[1], SList):
+                subs.append((il.items[0].low, self.atom(il.items[1], "subtask"), il))
+            else:
+                subs.append((None, self.atom(il, "subtask"), il))
+        if ordering is None:
+            return [s[1] for s in subs]
+        ol = self.lst(ordering, "an ordering")
+        pairs = ol.items[1:] if ol.items and isinstance(ol.items[0], Sym) and \
+            ol.items[0].low == "and" else ([ol] if ol.items else [])
+        ids = [s[0] for s in subs]
+        edges: list[tuple[str, str]] = []
+        for p in pairs:
+            pl = self.lst(p, "(< task1 task2)")
+            if len(pl.items) != 3 or self.sym(pl.items[0], "<") not in ("<", ">"):
+                raise self.err(pl, "expected (< task1 task2) in the ordering")
+            a, b = self.sym(pl.items[1], "a subtask id"), self.sym(pl.items[2], "a subtask id")
+            if pl.items[0].text == ">":
+                a, b = b, a
+            for x, node in ((a, pl.items[1]), (b, pl.items[2])):
+                if x not in ids:
+                    raise self.err(node, f"unknown subtask id {x} in the ordering of {owner}")
+            edges.append((a, b))
+        # Kahn's algorithm; a total order has exactly one choice at each step
+        order: list[str] = []
+        preds = {i: {a for a, b in edges if b == i} for i in ids}
+        left = list(ids)
+        while left:
+            ready = [i for i in left if not (preds[i] - set(order))]
+            if len(ready) != 1:
+                what = "a cycle" if not ready else "partial order"
+                raise self.err(ordering, f"unsupported feature: {what} in the subtasks of {owner}"
+                               if ready else f"the ordering of {owner} has a cycle")
+            order.append(ready[0])
+            left.remove(ready[0])
+        by_id = {s[0]: s[1] for s in subs}
+        return [by_id[i] for i in order]
+
+    def method(self, s: SList) -> Method:
+        name = self.sym(s.items[1], "a method name")
+        kv = self.keyed(s.items, 2, s)
+        if ":task" not in kv:
+            raise self.err(s, f"method {name} has no :task")
+        task = self.atom(kv[":task"], "task")
+        sub_node = None
+        for k in (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks"):
+            if k in kv:
+                sub_node = kv[k]
+                ordered = k.startswith(":ordered")
+        if ":constraints" in kv:
+            raise self.err(kv[":constraints"], "unsupported feature: method constraints")
+        if sub_node is None:
+            subtasks: list = []
+        else:
+            subtasks = self.subtask_list(sub_node, None if ordered else kv.get(":ordering"), name)
+            if not ordered and ":ordering" not in kv and len(subtasks) > 1:
+                raise self.err(sub_node, f"unsupported feature: partial order in the subtasks "
+                                         f"of {name} (no :ordering)")
+        return Method(name, self.params(kv, s), task, kv.get(":precondition"), subtasks, s)
+
+    def problem(self, text: str) -> Problem:
+        d = self.define(read_sexprs(text, self.file), "problem")
+        p = Problem(self.file)
+        for sec in d.items[2:]:
+            s = self.lst(sec, "a section such as (:objects ...)")
+            if not s.items:
+                raise self.err(s, "empty section")
+            key = self.sym(s.items[0], "a section keyword")
+            if key in (":domain", ":requirements"):
+                continue
+            if key == ":objects":
+                p.objects.update(dict(self.typed_list(s.items[1:], "objects")))
+            elif key == ":init":
+                for a in s.items[1:]:
+                    al = self.lst(a, "an initial fact")
+                    if al.items and isinstance(al.items[0], Sym) and al.items[0].low == "not":
+                        continue   # closed world: a negative initial fact says nothing
+                    if al.items and isinstance(al.items[0], Sym) and al.items[0].low == "=":
+                        raise self.err(al, "unsupported feature: numeric initial values")
+                    p.init.append(self.atom(al, "initial fact"))
+            elif key == ":htn":
+                kv = self.keyed(s.items, 1, s)
+                if ":parameters" in kv and self.lst(kv[":parameters"], "parameters").items:
+                    raise self.err(kv[":parameters"], "unsupported feature: parameters of the "
+                                                      "initial task network")
+                sub, ordered = None, False
+                for k in (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks"):
+                    if k in kv:
+                        sub, ordered = kv[k], k.startswith(":ordered")
+                if sub is not None:
+                    p.htn = self.subtask_list(sub, None if ordered else kv.get(":ordering"),
+                                              "the initial task network")
+                    if not ordered and ":ordering" not in kv and len(p.htn) > 1:
+                        raise self.err(sub, "unsupported feature: partial order in the initial "
+                                            "task network")
+            elif key == ":goal":
+                p.goal = s.items[1] if len(s.items) > 1 else None
+            elif key == ":constraints":
+                raise self.err(s, "unsupported feature: :constraints")
+            else:
+                raise self.err(s.items[0], f"unsupported problem section {key}")
+        return p
+
+
+# ------------------------------------------------------------- translating
+
+class Names:
+    """HDDL names to Prolog atoms and variables, kept reversible."""
+
+    def __init__(self):
+        self.atoms: dict[str, str] = {}
+        self.used: set[str] = set(RESERVED)
+        self.original: dict[str, str] = {}
+
+    def atom(self, name: str) -> str:
+        if name in self.atoms:
+            return self.atoms[name]
+        base = re.sub(r"[^a-z0-9_]", "_", name.lower())
+        if not base or not base[0].isalpha():
+            base = "h" + base
+        a, k = base, 1
+        while a in self.used:
+            k += 1
+            a = f"{base}_{k}"
+        self.used.add(a)
+        self.atoms[name] = a
+        self.original[a] = name
+        return a
+
+    @staticmethod
+    def var(name: str) -> str:
+        return "V_" + re.sub(r"[^A-Za-z0-9_]", "_", name.lstrip("?"))
+
+
+class Translator:
+    def __init__(self, model: Model, problem: Problem, dom_reader: Reader, prob_reader: Reader):
+        self.m, self.p = model, problem
+        self.rd, self.rp = dom_reader, prob_reader
+        self.n = Names()
+        changed: set[str] = set()
+        for a in model.actions.values():
+            for lit in self.effect_literals(a.eff, a):
+                changed.add(lit.pred)
+        self.fluents = changed
+        self.objects: dict[str, str] = {**model.constants, **problem.objects}
+
+    # terms
+    def arg(self, x: str, vars_: dict, node: Node, reader: Reader) -> str:
+        if x.startswith("?"):
+            if x not in vars_:
+                raise reader.err(node, f"unknown variable {x}")
+            return vars_[x]
+        if x not in self.objects:
+            raise reader.err(node, f"unknown object or constant {x}")
+        return self.n.atom(x)
+
+    def pred_term(self, pred: str, args: list[str], vars_, node, reader) -> str:
+        if pred not in self.m.predicates:
+            raise reader.err(node, f"unknown predicate {pred}")
+        if len(args) != len(self.m.predicates[pred]):
+            raise reader.err(node, f"{pred} takes {len(self.m.predicates[pred])} arguments, "
+                                   f"given {len(args)}")
+        name = self.n.atom(pred)
+        if not args:
+            return name
+        return f"{name}({', '.join(self.arg(a, vars_, node, reader) for a in args)})"
+
+    # formulas -> (positives, negatives): lists of test texts
+    def formula(self, node: Optional[Node], vars_: dict, reader: Reader, owner: str,
+                pos: list, neg: list) -> None:
+        if node is None:
+            return
+        lst = reader.lst(node, "a formula")
+        if not lst.items:
+            return
+        head = reader.sym(lst.items[0], "a formula")
+        args = lst.items[1:]
+        if head == "and":
+            for a in args:
+                self.formula(a, vars_, reader, owner, pos, neg)
+        elif head == "not":
+            if len(args) != 1:
+                raise reader.err(lst, "not takes one formula")
+            inner = reader.lst(args[0], "a formula")
+            ih = reader.sym(inner.items[0], "a formula") if inner.items else ""
+            if ih == "=":
+                a, b = [self.arg(reader.sym(x, "a term"), vars_, x, reader) for x in inner.items[1:3]]
+                neg.append(f"{a} \\= {b}")
+            elif ih in self.m.predicates:
+                neg.append(f"\\+ {self.pred_term(ih, [reader.sym(x, 'a term') for x in inner.items[1:]], vars_, inner, reader)}")
+            else:
+                p2, n2 = [], []
+                self.formula(args[0], vars_, reader, owner, p2, n2)
+                neg.append(f"\\+ [{', '.join(p2 + n2)}]")
+        elif head == "=":
+            if len(args) != 2:
+                raise reader.err(lst, "= takes two terms")
+            a, b = [self.arg(reader.sym(x, "a term"), vars_, x, reader) for x in args]
+            neg.append(f"{a} == {b}" if False else f"{a} = {b}")
+        elif head in ("or", "imply"):
+            parts = []
+            for k, a in enumerate(args):
+                p2, n2 = [], []
+                self.formula(a, vars_, reader, owner, p2, n2)
+                t = f"[{', '.join(p2 + n2)}]"
+                parts.append(f"\\+ {t}" if head == "imply" and k == 0 else t)
+            neg.append("(" + " ; ".join(parts) + ")")
+        elif head in ("forall", "exists"):
+            if len(args) != 2:
+                raise reader.err(lst, f"{head} takes a variable list and a formula")
+            qvars = reader.typed_list(reader.lst(args[0], "variables").items, head)
+            inner_vars = dict(vars_)
+            binds = []
+            for v, t in qvars:
+                inner_vars[v] = Names.var(v) + f"_{len(inner_vars)}"
+                binds.append(f"isa({inner_vars[v]}, {self.type_atom(t, args[0], reader)})")
+            p2, n2 = [], []
+            self.formula(args[1], inner_vars, reader, owner, p2, n2)
+            body = f"[{', '.join(p2 + n2)}]"
+            cond = f"[{', '.join(binds)}]"
+            neg.append(f"forall({cond}, {body})" if head == "forall" else f"some(_, [{', '.join(binds + p2 + n2)}])")
+        elif head == "when":
+            raise reader.err(lst, f"unsupported feature: conditional effects (when) in {owner}")
+        elif head in self.m.predicates:
+            pos.append(self.pred_term(head, [reader.sym(x, "a term") for x in args], vars_, lst, reader))
+        else:
+            raise reader.err(lst.items[0], f"unknown predicate {head} in {owner}")
+
+    def effect_literals(self, node: Optional[Node], a: Action) -> list[Literal]:
+        out: list[Literal] = []
+        rd = self.rd
+
+        def walk(n: Node):
+            lst = rd.lst(n, "an effect")
+            if not lst.items:
+                return
+            head = rd.sym(lst.items[0], "an effect")
+            if head == "and":
+                for x in lst.items[1:]:
+                    walk(x)
+            elif head == "not":
+                inner = rd.lst(lst.items[1], "an effect")
+                name, args = rd.atom(inner, "effect")
+                out.append(Literal(False, name, args))
+            elif head in ("when", "forall"):
+                raise rd.err(lst, f"unsupported feature: {'conditional' if head == 'when' else 'universal'} "
+                                  f"effects ({head}) in action {a.name}")
+            elif head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
+                raise rd.err(lst, f"unsupported feature: numeric effects ({head}) in action {a.name}")
+            else:
+                name, args = rd.atom(lst, "effect")
+                if name not in self.m.predicates:
+                    raise rd.err(lst, f"unknown predicate {name} in the effects of {a.name}")
+                out.append(Literal(True, name, args))
+        if node is not None:
+            walk(node)
+        return out
+
+    def type_atom(self, t: str, node: Node, reader: Reader) -> str:
+        if t != "object" and t not in self.m.types:
+            raise reader.err(node, f"unknown type {t}")
+        return "object" if t == "object" else self.n.atom(t)
+
+    def params(self, params, node, reader) -> tuple[dict, list[tuple[str, str]]]:
+        vars_, typed = {}, []
+        for v, t in params:
+            if v in vars_:
+                raise reader.err(node, f"parameter {v} is declared twice")
+            vars_[v] = Names.var(v)
+            typed.append((vars_[v], self.type_atom(t, node, reader)))
+        return vars_, typed
+
+    def call(self, name: str, args: list[str], vars_, node, reader, what: str) -> str:
+        if name in self.m.tasks:
+            arity = len(self.m.tasks[name])
+        elif name in self.m.actions:
+            arity = len(self.m.actions[name].params)
+        else:
+            raise reader.err(node, f"unknown task or action {name} in {what}")
+        if len(args) != arity:
+            raise reader.err(node, f"{name} takes {arity} arguments, given {len(args)} in {what}")
+        a = self.n.atom(name)
+        return f"{a}({', '.join(self.arg(x, vars_, node, reader) for x in args)})" if args else a
+
+    def translate(self) -> str:
+        m, p, n = self.m, self.p, self.n
+        out = [f"% Imported from {Path(m.file).name} and {Path(p.file).name} by `rae import`.",
+               "% HDDL semantics: method parameters are bound by the task, the precondition",
+               "% or a later step.", "parameters(lifted).", ""]
+        # types
+        for t in list(m.types) + [t for t in set(self.objects.values()) if t not in m.types]:
+            if t != "object" and t not in m.types:
+                raise self.rp.err(SList([], 1, 1), f"unknown type {t}")
+        for t, parent in m.types.items():
+            if t == "object":
+                continue
+            objs = [n.atom(o) for o, ot in self.objects.items() if ot == t]
+            out.append(f"type({n.atom(t)}, [{', '.join(objs)}]).")
+            if parent != "object":
+                if parent not in m.types:
+                    raise self.rd.err(SList([], 1, 1), f"unknown type {parent}")
+                out.append(f"subtype({n.atom(t)}, {n.atom(parent)}).")
+        plain = [n.atom(o) for o, ot in self.objects.items() if ot == "object"]
+        if plain:
+            out.append(f"type(hddl_object, [{', '.join(plain)}]).")
+        out.append("")
+        # predicates
+        for pred, types in m.predicates.items():
+            ts = [self.type_atom(t, SList([], 1, 1), self.rd) for t in types]
+            if pred in self.fluents:
+                sv = f"{n.atom(pred)}({', '.join(ts)})" if ts else n.atom(pred)
+                out.append(f"state_var({sv}, boolean, f).")
+        out.append("")
+        # actions
+        for a in m.actions.values():
+            vars_, typed = self.params(a.params, a.node, self.rd)
+            pos, neg = [], []
+            self.formula(a.pre, vars_, self.rd, f"action {a.name}", pos, neg)
+            pre = pos + [f"isa({v}, {t})" for v, t in typed if t != "object"] + neg
+            lits = self.effect_literals(a.eff, a)
+            eff = []
+            for lit in sorted(lits, key=lambda l: l.positive):   # deletes first: adds win
+                term = self.pred_term(lit.pred, lit.args, vars_, a.node, self.rd)
+                eff.append(f"{term} := {'t' if lit.positive else 'f'}")
+            head = f"{n.atom(a.name)}({', '.join(vars_.values())})" if vars_ else n.atom(a.name)
+            out.append(f"action({head},\n       [{', '.join(pre)}],\n       [{', '.join(eff)}]).")
+        out.append("")
+        # methods
+        for me in m.methods:
+            vars_, typed = self.params(me.params, me.node, self.rd)
+            tname, targs = me.task
+            if tname not in m.tasks:
+                if tname in m.actions:
+                    raise self.rd.err(me.node, f"method {me.name} refines {tname}, an action")
+                raise self.rd.err(me.node, f"method {me.name} refines the unknown task {tname}")
+            task = self.call(tname, targs, vars_, me.node, self.rd, f"method {me.name}")
+            pos, neg = [], []
+            self.formula(me.pre, vars_, self.rd, f"method {me.name}", pos, neg)
+            pre_vars = set(re.findall(r"\bV_\w+", " ".join(pos + neg)))
+            task_vars = set(re.findall(r"\bV_\w+", task))
+            checks = [f"isa({v}, {t})" for v, t in typed
+                      if v in pre_vars and t != "object" and v not in task_vars]
+            pre = pos + checks + neg
+            body = [self.call(s, a, vars_, me.node, self.rd, f"method {me.name}") for s, a in me.subtasks]
+            hparams = [f"{v}:{t}" for v, t in typed]
+            head = f"{n.atom(me.name)}({', '.join(hparams)})" if hparams else n.atom(me.name)
+            out.append(f"method({head},\n       {task},\n       [{', '.join(pre)}],\n"
+                       f"       [{', '.join(body)}]).")
+        out.append("")
+        # problem
+        for pred, args in p.init:
+            if pred not in m.predicates:
+                raise self.rp.err(SList([], 1, 1), f"unknown predicate {pred} in :init")
+            term = self.pred_term(pred, args, {}, SList([], 1, 1), self.rp)
+            out.append(f"init({term}, t)." if pred in self.fluents else f"{term}.")
+        # a static predicate with no true fact still needs a definition
+        for pred in m.predicates:
+            if pred not in self.fluents and not any(q == pred for q, _ in p.init):
+                arity = len(m.predicates[pred])
+                args = ", ".join("_" for _ in range(arity))
+                out.append(f"{n.atom(pred)}({args}) :- fail." if arity else f"{n.atom(pred)} :- fail.")
+        out.append("")
+        for name, args in p.htn:
+            out.append(f"task({self.call(name, args, {}, SList([], 1, 1), self.rp, 'the initial task network')}).")
+        if p.goal is not None:
+            pos, neg = [], []
+            self.formula(p.goal, {}, self.rp, "the goal", pos, neg)
+            out.append(f"goal([{', '.join(pos + neg)}]).")
+        out.append("")
+        for a, orig in sorted(n.original.items()):
+            out.append(f"hddl_symbol({a}, '{orig}').")
+        return "\n".join(out) + "\n"
+
+
+def translate_files(domain: Union[str, Path], problem: Union[str, Path]) -> str:
+    """Our domain-language text for an HDDL domain and problem.
+    Raises DomainError with a file:line:col diagnostic on bad input."""
+    try:
+        dr, pr = Reader(str(domain)), Reader(str(problem))
+        try:
+            dtext = Path(domain).read_text()
+        except OSError as e:
+            raise HddlError(str(domain), 0, 0, f"cannot read file: {e.strerror}")
+        try:
+            ptext = Path(problem).read_text()
+        except OSError as e:
+            raise HddlError(str(problem), 0, 0, f"cannot read file: {e.strerror}")
+        model = dr.domain(dtext)
+        prob = pr.problem(ptext)
+        return Translator(model, prob, dr, pr).translate()
+    except HddlError as e:
+        raise DomainError([e.diag]) from None
+    except (IndexError, KeyError) as e:  # a structure the reader did not expect
+        raise DomainError([Diagnostic("error", str(domain), 0, 0, f"malformed HDDL: {e}")]) from None
