@@ -89,6 +89,8 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
          node_limit: Annotated[Optional[int], typer.Option(help="Refinement-tree nodes.")] = None,
          depth_limit: Annotated[Optional[int], typer.Option(help="Refinement depth.")] = None,
          dot: Annotated[Optional[Path], typer.Option(help="Write the refinement tree as Graphviz dot.")] = None,
+         fmt: Annotated[str, typer.Option("--format", help="text, json or ipc (the planning "
+                                          "competition's plan format).")] = "text",
          ) -> None:
     """Plan a task with SeRPE; print the plan and refinement tree.
 
@@ -96,6 +98,9 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
     """
     if strategy not in ("dfs", "id"):
         _fail(f"error: unknown strategy {strategy!r}: use dfs or id", 2)
+    if fmt not in ("text", "json", "ipc"):
+        _fail(f"error: unknown format {fmt!r}: use text, json or ipc", 2)
+    json_out = json_out or fmt == "json"
     dom = _load(domain, problem)
     try:
         result = dom.plan(task, strategy=strategy, time_limit=time_limit,
@@ -106,11 +111,41 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
         dot.write_text(tree_dot(result.trees))
     if json_out:
         typer.echo(jsonout.dumps(result.to_json()))
+    elif fmt == "ipc":
+        from .ipc import ipc_plan
+
+        if result.solved:
+            typer.echo(ipc_plan(result, dom.symbols()), nl=False)
+        else:
+            typer.echo(f"no plan: {result.status.value}", err=True)
     else:
         typer.echo(result_text(result))
     if result.valid is False:
         raise typer.Exit(EXIT_INTERNAL)
     raise typer.Exit(EXIT_BY_STATUS[result.status])
+
+
+@app.command(name="import")
+def import_(domain: Annotated[Path, typer.Argument(help="HDDL domain file.")],
+            problem: Annotated[Path, typer.Argument(help="HDDL problem file.")],
+            out: Annotated[Optional[Path], typer.Option("-o", "--out", help="Output file (default: stdout).")] = None,
+            ) -> None:
+    """Translate an HDDL domain and problem (total order) into a domain file of ours.
+
+    Example: rae import ../shared/benchmarks/ipc2020-total-order/Transport/domain.hddl ../shared/benchmarks/ipc2020-total-order/Transport/pfile01.hddl -o /tmp/transport01.pl
+    """
+    from .hddl import translate_files
+
+    try:
+        text = translate_files(domain, problem)
+    except DomainError as e:
+        for d in e.diagnostics:
+            typer.echo(str(d), err=True)
+        raise typer.Exit(EXIT_BAD_INPUT)
+    if out:
+        out.write_text(text)
+    else:
+        typer.echo(text, nl=False)
 
 
 @app.command()
@@ -133,6 +168,27 @@ def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = Non
     for i in found:
         b = ", ".join(f"{k}={v}" for k, v in i.bindings.items())
         typer.echo(f"{i.method}    {b}")
+
+
+bench_app = typer.Typer(help="Benchmarks (not tests).", no_args_is_help=True)
+app.add_typer(bench_app, name="bench")
+
+
+@bench_app.command("ipc")
+def bench_ipc(root: Annotated[Path, typer.Argument(help="A folder of domain folders (domain.hddl + problems).")],
+              time_limit: Annotated[float, typer.Option(help="Seconds per problem.")] = 30.0,
+              out: Annotated[Optional[Path], typer.Option(help="Write the results as CSV.")] = None,
+              jobs: Annotated[int, typer.Option(help="Problems planned at once.")] = 1,
+              memory: Annotated[float, typer.Option(help="GiB of memory per problem.")] = 8.0,
+              domain: Annotated[Optional[str], typer.Option(help="Only domains whose name contains this.")] = None,
+              ) -> None:
+    """Plan every HDDL problem of a benchmark folder; per domain: solved, time, length, agile score."""
+    from .bench import bench_ipc as run, summary
+
+    if not root.is_dir():
+        _fail(f"error: {root} is not a folder", EXIT_BAD_INPUT)
+    rows = run(root, time_limit, out, jobs, memory, domain, lambda s: typer.echo(s, err=True))
+    typer.echo(summary(rows))
 
 
 @app.command()

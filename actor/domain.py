@@ -29,6 +29,10 @@ class Domain:
     def _atom(self) -> Atom:
         return Atom(self.module)
 
+    def symbols(self) -> dict[str, str]:
+        """Original names of an imported HDDL domain, by Prolog atom."""
+        return dict(self._bridge.call("rae_symbols", self._atom())["symbols"])
+
     def describe(self) -> dict:
         """Counts of what the domain declares, and its tasks."""
         return self._bridge.call("rae_describe", self._atom())
@@ -73,8 +77,11 @@ class Domain:
 
 def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
     """Read, check and load a domain file and optionally a problem file.
+    An HDDL domain (`.hddl`, with its HDDL problem) is translated first.
 
     Raises DomainError with every diagnostic when a file has errors."""
+    if str(domain).lower().endswith(".hddl"):
+        return _load_hddl(domain, problem)
     files = [str(Path(domain))] + ([str(Path(problem))] if problem else [])
     bridge = PrologBridge.get()
     out = bridge.call("rae_load", json.dumps(files))
@@ -83,3 +90,20 @@ def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
     if out["domain"] is None:
         raise DomainError(diags)
     return Domain(out["domain"], files, diags, bridge)
+
+
+def _load_hddl(domain: PathLike, problem: Optional[PathLike]) -> Domain:
+    import tempfile
+
+    from .hddl import translate_files
+
+    if problem is None:
+        raise DomainError([Diagnostic("error", str(domain), 0, 0,
+                                      "an HDDL domain needs its HDDL problem file")])
+    text = translate_files(domain, problem)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / (Path(problem).stem + ".pl")
+        path.write_text(text)
+        dom = load_domain(path)
+    dom.files = [str(domain), str(problem)]
+    return dom

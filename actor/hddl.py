@@ -269,6 +269,9 @@ class Reader:
             if key == ":types":
                 for name, parent in self.typed_list(s.items[1:], "types"):
                     m.types[name] = parent
+                for parent in list(m.types.values()):
+                    if parent != "object" and parent not in m.types:
+                        m.types[parent] = "object"      # named only as a parent
             elif key == ":constants":
                 m.constants.update(dict(self.typed_list(s.items[1:], "constants")))
             elif key == ":predicates":
@@ -651,10 +654,13 @@ class Translator:
             task = self.call(tname, targs, vars_, me.node, self.rd, f"method {me.name}")
             pos, neg = [], []
             self.formula(me.pre, vars_, self.rd, f"method {me.name}", pos, neg)
-            pre_vars = set(re.findall(r"\bV_\w+", " ".join(pos + neg)))
-            task_vars = set(re.findall(r"\bV_\w+", task))
+            # parameters in negative literals and (in)equalities must be bound
+            # before those are tested: a type check binds (or checks) them;
+            # the task's own arguments may be unbound too (lifted)
+            neg_vars = set(re.findall(r"\bV_\w+", " ".join(neg)))
+            pos_vars = set(re.findall(r"\bV_\w+", " ".join(pos)))
             checks = [f"isa({v}, {t})" for v, t in typed
-                      if v in pre_vars and t != "object" and v not in task_vars]
+                      if (v in neg_vars or (v in pos_vars and t != "object"))]
             pre = pos + checks + neg
             body = [self.call(s, a, vars_, me.node, self.rd, f"method {me.name}") for s, a in me.subtasks]
             hparams = [f"{v}:{t}" for v, t in typed]

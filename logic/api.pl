@@ -6,6 +6,7 @@
             rae_describe/2,      % +D, -Out
             rae_unload/1,        % +D
             rae_ping/1,          % -Out
+            rae_symbols/2,       % +D, -Out
             rae_actor_new/2, rae_actor_free/2, rae_actor_candidates/4, rae_actor_push/5,
             rae_actor_push_branch/5, rae_actor_step/5, rae_actor_holds/3,
             rae_actor_observe/3, rae_actor_drop/3, rae_actor_hold/4, rae_actor_inputs/2, rae_actor_state/3,
@@ -115,6 +116,15 @@ atom_string_(A, S) :- atom_string(A, S).
 
 diag_dict(diag(S, F, L, C, M), _{severity: S, file: F, line: L, col: C, message: M, text: T}) :-
     diagnostic_text(diag(S, F, L, C, M), T).
+
+%! rae_symbols(+D, -Out) is det.
+%  The original names of an imported HDDL domain: hddl_symbol/2 facts.
+rae_symbols(D, Out) :- reply(symbols_(D), Out).
+symbols_(D, _{symbols: Pairs}) :-
+    (   current_predicate(D:hddl_symbol/2)
+    ->  findall([AT, OT], ( D:hddl_symbol(A, O), atom_string(A, AT), atom_string(O, OT) ), Pairs)
+    ;   Pairs = []
+    ).
 
 %! rae_ping(-Out) is det.
 %  The cheapest call: measures the bridge itself.

@@ -1,0 +1,123 @@
+"""`rae bench ipc`: the planning competition's total-order problems.
+
+Each problem is planned in a fresh process (a memory limit and a wall-clock
+limit around it), its plan checked by our validator, and scored with the
+competition's agile score: 1 if solved in under a second, else
+1 - log(t) / log(1800) (t in seconds), 0 if unsolved.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+from typing import Callable, Optional
+
+CHILD = r"""
+import json, sys, time
+t0 = time.perf_counter()
+from actor import load_domain
+dom = load_domain(sys.argv[1], sys.argv[2])
+r = dom.plan(time_limit=float(sys.argv[3]))
+print(json.dumps({"status": r.status.value, "length": len(r.plan), "valid": r.valid,
+                  "errors": r.validation_errors[:3], "seconds": time.perf_counter() - t0,
+                  "search": r.stats.seconds, "nodes": r.stats.nodes}))
+"""
+
+
+def agile(seconds: Optional[float]) -> float:
+    if seconds is None:
+        return 0.0
+    return 1.0 if seconds < 1 else max(0.0, 1 - math.log(seconds) / math.log(1800))
+
+
+def problems(root: Path) -> list[tuple[str, Path, Path]]:
+    out = []
+    for d in sorted(p for p in root.iterdir() if (p / "domain.hddl").exists()):
+        for prob in sorted(p for p in d.glob("*.hddl") if p.name != "domain.hddl"):
+            out.append((d.name, d / "domain.hddl", prob))
+    return out
+
+
+def _limit_memory(gib: float) -> Callable[[], None]:
+    def f():
+        b = int(gib * 2**30)
+        resource.setrlimit(resource.RLIMIT_AS, (b, b))
+    return f
+
+
+def run_one(domain: Path, problem: Path, time_limit: float, memory_gib: float) -> dict:
+    t0 = time.perf_counter()
+    try:
+        p = subprocess.run([sys.executable, "-c", CHILD, str(domain), str(problem), str(time_limit)],
+                           capture_output=True, text=True, timeout=time_limit + 30,
+                           preexec_fn=_limit_memory(memory_gib))
+    except subprocess.TimeoutExpired:
+        return {"status": "time_limit", "seconds": None, "length": None, "valid": None}
+    wall = time.perf_counter() - t0
+    try:
+        d = json.loads(p.stdout.strip().splitlines()[-1])
+    except (ValueError, IndexError):
+        err = (p.stderr.strip().splitlines() or ["crashed"])[-1]
+        return {"status": "error", "seconds": None, "length": None, "valid": None, "message": err}
+    d["wall"] = wall
+    if d["status"] != "solved" or d["seconds"] > time_limit:
+        d["seconds"] = None if d["status"] != "solved" else d["seconds"]
+    return d
+
+
+def bench_ipc(root: Path, time_limit: float, out: Optional[Path], jobs: int, memory_gib: float,
+              only: Optional[str], echo: Callable[[str], None]) -> list[dict]:
+    todo = [t for t in problems(root) if not only or only.lower() in t[0].lower()]
+    rows: list[dict] = []
+
+    def work(item):
+        dom_name, d, p = item
+        r = run_one(d, p, time_limit, memory_gib)
+        solved = r["status"] == "solved" and r.get("valid") is True and r["seconds"] is not None \
+            and r["seconds"] <= time_limit
+        row = {"domain": dom_name, "problem": p.name, "status": r["status"], "valid": r.get("valid"),
+               "seconds": r["seconds"] if solved else None, "length": r.get("length") if solved else None,
+               "score": agile(r["seconds"]) if solved else 0.0, "message": r.get("message", "")}
+        if r["status"] == "solved" and r.get("valid") is False:
+            row["status"] = "invalid"
+            row["message"] = "; ".join(r.get("errors", []))
+        return row
+
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        for row in pool.map(work, todo):
+            rows.append(row)
+            echo(f"{row['domain']:<18} {row['problem']:<16} {row['status']:<12} "
+                 + (f"{row['seconds']:7.2f}s  length {row['length']}" if row["seconds"] is not None
+                    else row["message"][:80]))
+    if out:
+        with out.open("w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(rows[0]) if rows else ["domain"])
+            w.writeheader()
+            w.writerows(rows)
+    return rows
+
+
+def summary(rows: list[dict]) -> str:
+    lines = [f"{'domain':<18} {'problems':>8} {'solved':>6} {'invalid':>7} {'mean s':>8} "
+             f"{'mean length':>11} {'agile':>7}"]
+    doms = sorted({r["domain"] for r in rows})
+    tot = [0, 0, 0, 0.0]
+    for d in doms:
+        rs = [r for r in rows if r["domain"] == d]
+        solved = [r for r in rs if r["seconds"] is not None]
+        invalid = sum(r["status"] == "invalid" for r in rs)
+        mean_s = sum(r["seconds"] for r in solved) / len(solved) if solved else float("nan")
+        mean_l = sum(r["length"] for r in solved) / len(solved) if solved else float("nan")
+        score = sum(r["score"] for r in rs)
+        tot[0] += len(rs); tot[1] += len(solved); tot[2] += invalid; tot[3] += score
+        lines.append(f"{d:<18} {len(rs):>8} {len(solved):>6} {invalid:>7} {mean_s:>8.2f} "
+                     f"{mean_l:>11.1f} {score:>7.2f}")
+    lines.append(f"{'total':<18} {tot[0]:>8} {tot[1]:>6} {tot[2]:>7} {'':>8} {'':>11} {tot[3]:>7.2f}")
+    return "\n".join(lines)

@@ -1,0 +1,69 @@
+"""Plans in the planning competition's output format (IPC 2020, HTN track).
+
+    ==>
+    0 drive truck_0 city_loc_2 city_loc_1
+    ...
+    root 8 9
+    8 deliver package_0 city_loc_0 -> m_deliver_ordering_0 10 1 11 12
+    ...
+    <==
+
+Primitive steps first, in execution order, then `root` with the ids of the
+initial task network's tasks, then one line per abstract task: the task,
+`->`, its method and the ids of its subtasks in execution order. Names are
+the HDDL originals (from the imported domain's hddl_symbol/2 facts).
+"""
+from __future__ import annotations
+
+import re
+
+from .results import PlanResult, TreeNode
+
+_TERM = re.compile(r"^([a-z][A-Za-z0-9_]*)(?:\((.*)\))?$")
+
+
+def split_term(text: str) -> tuple[str, list[str]]:
+    """`name(a,b)` -> ("name", ["a", "b"]) for the flat ground terms of plans."""
+    m = _TERM.match(text)
+    if not m:
+        raise ValueError(f"not a flat ground term: {text}")
+    args = m.group(2)
+    return m.group(1), ([a.strip().strip("'") for a in args.split(",")] if args else [])
+
+
+def ipc_plan(result: PlanResult, symbols: dict[str, str]) -> str:
+    def orig(a: str) -> str:
+        return symbols.get(a, a)
+
+    def show(text: str) -> str:
+        name, args = split_term(text)
+        return " ".join([orig(name)] + [orig(x) for x in args])
+
+    lines = ["==>"]
+    next_id = 0
+    action_ids: list[int] = []
+    for a in result.plan:
+        lines.append(f"{next_id} {show(a)}")
+        action_ids.append(next_id)
+        next_id += 1
+    # number abstract nodes in preorder; actions by their place in the plan
+    ids: dict[int, int] = {}
+    order: list[TreeNode] = []
+    act_iter = iter(action_ids)
+    for tree in result.trees:
+        for n in tree.walk():
+            if n.kind == "action":
+                ids[id(n)] = next(act_iter)
+            elif n.kind in ("method", "reached"):
+                ids[id(n)] = next_id
+                next_id += 1
+                order.append(n)
+    lines.append("root " + " ".join(str(ids[id(t)]) for t in result.trees))
+    for n in order:
+        if n.kind == "reached":
+            continue
+        method = split_term(n.method)[0]
+        kids = " ".join(str(ids[id(k)]) for k in n.children)
+        lines.append(f"{ids[id(n)]} {show(n.task)} -> {orig(method)}" + (f" {kids}" if kids else ""))
+    lines.append("<==")
+    return "\n".join(lines) + "\n"
