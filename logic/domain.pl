@@ -627,12 +627,32 @@ assert_decls(Decls, D) :-
     forall(member(sv(N, A, ATs, R, Def), SVs), assertz(D:'$sv'(N, A, ATs, R, Def))),
     forall(member(N/A, Cmds), assertz(D:'$command'(N, A))),
     forall(member(Decl, Decls), assert_decl(Decl, Env, D)),
-    ensure_defined(D).
+    ensure_defined(D),
+    assert_recursive_tasks(D).
+
+%  '$recursive'(N, A): task N/A can appear in its own refinement.
+assert_recursive_tasks(D) :-
+    findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
+                       sub_term(S, Body), callable(S), functor(S, M, B),
+                       D:'$method'(task, T2, _, _, _, _, _), functor(T2, M, B) ), Edges0),
+    sort(Edges0, Edges),
+    findall(N/A, ( member(N/A-_, Edges), reaches(Edges, N/A, N/A) ), Rec0),
+    sort(Rec0, Rec),
+    forall(member(N/A, Rec), assertz(D:'$recursive'(N, A))).
+
+reaches(Edges, From, To) :- reaches(Edges, [From], [], To).
+reaches(Edges, [X|Xs], Seen, To) :-
+    findall(Y, member(X-Y, Edges), Ys),
+    (   memberchk(To, Ys) -> true
+    ;   subtract(Ys, Seen, New0), subtract(New0, [X|Xs], New),
+        append(Xs, New, Queue),
+        reaches(Edges, Queue, [X|Seen], To)
+    ).
 
 ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
-                      '$goal'/1, '$lifted'/0]),
+                      '$goal'/1, '$lifted'/0, '$recursive'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

@@ -68,7 +68,7 @@ stats(Nodes, Backtracks, Seconds, DepthReached).
 %  Plans the tasks of the list Tasks in sequence from S0.
 serpe_plan(D, S0, Tasks, Options, Result) :-
     option(strategy(Strategy), Options, dfs),
-    option(depth_limit(DL), Options, 10000),
+    option(depth_limit(DL), Options, 1000000),
     option(node_limit(NL), Options, inf),
     option(time_limit(TL), Options, inf),
     get_time(T0),
@@ -109,72 +109,90 @@ id_search(Bound, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, 
 serpe_tasks([], ctx(D, _, _, _, _), S, S, P, P, []) :-
     forall(D:'$goal'(G), holds_once(D, S, G)).
 serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
-    serpe(Ctx, S0, T, 0, S1, P0, P1, Tree),
+    empty_assoc(Anc),
+    serpe(Ctx, S0, T, 0, Anc, S1, P0, P1, Tree),
     serpe_tasks(Ts, Ctx, S1, S, P1, P, Trees).
 
-%! serpe(+Ctx, +S0, +Task, +Depth, -S, -Plan0, ?Plan, -Tree) is nondet.
-%  Plan0-Plan is a plan for Task from S0 that ends in S.
-serpe(ctx(D, _, _, _, _), S0, achieve(G), _, S, P0, P, reached(achieve(G))) :-
+%! serpe(+Ctx, +S0, +Task, +Depth, +Anc, -S, -Plan0, ?Plan, -Tree) is nondet.
+%  Plan0-Plan is a plan for Task from S0 that ends in S. Anc holds the
+%  recursive tasks on the path from the root with their states (an AVL
+%  from state hash to Task-State): a recursive task met again in the same
+%  state as an ancestor is a cycle, and is not refined again (any plan
+%  through it is also found from the ancestor).
+serpe(ctx(D, _, _, _, _), S0, achieve(G), _, _, S, P0, P, reached(achieve(G))) :-
     holds_once(D, S0, G), !,
     S = S0, P0 = P.
-serpe(Ctx, S0, Task, Depth, S, P0, P, node(Task, Inst, Kids)) :-
+serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     Ctx = ctx(D, Bound, _, _, Counters),
     (   Depth >= Bound
     ->  nb_setarg(3, Counters, true), fail
     ;   true
     ),
+    revisit_check(D, Task, S0, Anc0, Anc),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
     candidate(D, Task, S0, Inst),
     count_node(Ctx),
     (   Inst = inst(_, _, Body, _),
-        progress_to_finish(Body, Task, Ctx, S0, Depth1, S, P0, P, Kids)
+        progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids)
     ;   count_backtrack(Counters), fail
     ).
 
-%! progress_to_finish(+Code, +Task, +Ctx, +S0, +Depth, -S, -P0, ?P, -Kids) is nondet.
-progress_to_finish(Code0, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
+revisit_check(D, Task, S0, Anc0, Anc) :-
+    (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
+    (   D:'$recursive'(N, A)
+    ->  S0 = state(_, H),
+        (   get_assoc(H, Anc0, Seen)
+        ->  \+ ( member(T-S1, Seen), T =@= Task, same_state(D, S0, S1) ),
+            put_assoc(H, Anc0, [Task-S0|Seen], Anc)
+        ;   put_assoc(H, Anc0, [Task-S0], Anc)
+        )
+    ;   Anc = Anc0
+    ).
+
+%! progress_to_finish(+Code, +Task, +Ctx, +S0, +Depth, +Anc, -S, -P0, ?P, -Kids) is nondet.
+progress_to_finish(Code0, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
     Ctx = ctx(D, _, _, _, _),
     (   goal_of(Task, G), holds_once(D, S0, G)
     ->  S = S0, P0 = P, Kids = []
     ;   tick(Ctx),
         body_step(D, S0, Code0, Step, Code),
-        ptf_step(Step, Code, Task, Ctx, S0, Depth, S, P0, P, Kids)
+        ptf_step(Step, Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids)
     ).
 
-ptf_step(done, _, Task, _, S0, _, S, P0, P, []) :-
+ptf_step(done, _, Task, _, S0, _, _, S, P0, P, []) :-
     \+ goal_of(Task, _),           % an unreached goal fails at the end
     S = S0, P0 = P.
-ptf_step(assign(X, V), Code, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
+ptf_step(assign(X, V), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
     state_assign(S0, X, V, S1),
-    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P0, P, Kids).
-ptf_step(command(A), Code, Task, Ctx, S0, Depth, S, [A|P1], P, [action(A)|Kids]) :-
+    progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P0, P, Kids).
+ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|Kids]) :-
     Ctx = ctx(D, _, _, _, _),
     (   ground(A)
     ->  gamma(D, S0, A, S1, _)
     ;   gamma_binding(D, S0, A, S1)      % lifted: the precondition binds A
     ),
     count_node(Ctx),
-    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
-ptf_step(task(T), Code, Task, Ctx, S0, Depth, S, P0, P, [Tree|Kids]) :-
-    serpe(Ctx, S0, T, Depth, S1, P0, P1, Tree),
-    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
-ptf_step(achieve(G), Code, Task, Ctx, S0, Depth, S, P0, P, [Tree|Kids]) :-
-    serpe(Ctx, S0, achieve(G), Depth, S1, P0, P1, Tree),
-    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
-ptf_step(concurrent(Bs), Code, Task, Ctx, S0, Depth, S, P0, P, [concurrent(BKids)|Kids]) :-
-    branches(Bs, Ctx, S0, Depth, S1, P0, P1, BKids),
-    progress_to_finish(Code, Task, Ctx, S1, Depth, S, P1, P, Kids).
-ptf_step(acquire(_), Code, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
-    progress_to_finish(Code, Task, Ctx, S0, Depth, S, P0, P, Kids).
-ptf_step(release(_), Code, Task, Ctx, S0, Depth, S, P0, P, Kids) :-
-    progress_to_finish(Code, Task, Ctx, S0, Depth, S, P0, P, Kids).
+    progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
+ptf_step(task(T), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [Tree|Kids]) :-
+    serpe(Ctx, S0, T, Depth, Anc, S1, P0, P1, Tree),
+    progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
+ptf_step(achieve(G), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [Tree|Kids]) :-
+    serpe(Ctx, S0, achieve(G), Depth, Anc, S1, P0, P1, Tree),
+    progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
+ptf_step(concurrent(Bs), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [concurrent(BKids)|Kids]) :-
+    branches(Bs, Ctx, S0, Depth, Anc, S1, P0, P1, BKids),
+    progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
+ptf_step(acquire(_), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
+    progress_to_finish(Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids).
+ptf_step(release(_), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
+    progress_to_finish(Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids).
 % ptf_step(fail, ...) has no clause: the body fails.
 
-branches([], _, S, _, S, P, P, []).
-branches([B|Bs], Ctx, S0, Depth, S, P0, P, [K|Ks]) :-
-    progress_to_finish([B], branch, Ctx, S0, Depth, S1, P0, P1, K),
-    branches(Bs, Ctx, S1, Depth, S, P1, P, Ks).
+branches([], _, S, _, _, S, P, P, []).
+branches([B|Bs], Ctx, S0, Depth, Anc, S, P0, P, [K|Ks]) :-
+    progress_to_finish([B], branch, Ctx, S0, Depth, Anc, S1, P0, P1, K),
+    branches(Bs, Ctx, S1, Depth, Anc, S, P1, P, Ks).
 
 %  A command with unbound arguments (lifted parameters): each way its
 %  precondition holds is a choice.

@@ -5,6 +5,7 @@
             state_var_value/4,         % +D, +S, ?SV, ?V
             state_assign/4,            % +S0, +SV, +V, -S
             state_var_term/2,          % +D, @Term
+            same_state/3,              % +D, +S1, +S2
             eval/4,                    % +D, +S, +Expr, -Value
             holds/3,                   % +D, +S, +Test
             holds_once/3,              % +D, +S, +Test
@@ -21,11 +22,15 @@
 /** <module> States ξ, expressions, tests and the action models γ
 
 A state assigns values to ground state-variable terms. It is represented
-as `state(Outer)`: Outer is an AVL tree (library(assoc)) from Name/Arity to
+as `state(Outer, Hash)`: Outer is an AVL tree (library(assoc)) from Name/Arity to
 an inner AVL tree from the ground state-variable term to its value. Reads
 and updates cost O(log n); a state is a persistent value, so SeRPE keeps
 every state it passes through without copying it, and backtracking simply
-returns to an older state.
+returns to an older state. Hash is a Zobrist-style hash of the entries
+(the xor of term_hash(SV-V) over entries whose value is not `f`), kept up
+to date in O(1) by each assignment, so that SeRPE can notice that it is
+back in a state it has seen (two states with equal hashes are compared
+before anything is concluded).
 
 A second representation, `db(M, K)`, keeps the values as facts
 `M:'$sv_value'(K, Hash, SV, V)` of a module M: it is the state of an
@@ -43,7 +48,7 @@ explicitly; there is no global "current domain". The domain's facts are
 */
 
 %! state_empty(-S) is det.
-state_empty(state(T)) :- empty_assoc(T).
+state_empty(state(T, 0)) :- empty_assoc(T).
 
 %! state_from_pairs(+Pairs, -S) is det.
 %  Pairs is a list of SV-Value with ground SV.
@@ -57,7 +62,7 @@ put_pair(SV-V, S0, S) :- state_assign(S0, SV, V, S).
 state_pairs(db(M, K), Pairs) :- !,
     findall(SV-V, M:'$sv_value'(K, _, SV, V), Pairs0),
     msort(Pairs0, Pairs).
-state_pairs(state(T), Pairs) :-
+state_pairs(state(T, _), Pairs) :-
     assoc_to_values(T, Inner),
     foldl(inner_pairs, Inner, Pairs, []).
 inner_pairs(A, P0, P) :- assoc_to_list(A, L), append(L, P, P0).
@@ -69,11 +74,31 @@ state_assign(db(M, K), SV, V, S) :- !,
     term_hash(SV, H),
     retractall(M:'$sv_value'(K, H, SV, _)),
     assertz(M:'$sv_value'(K, H, SV, V)).
-state_assign(state(T0), SV, V, state(T)) :-
+state_assign(state(T0, H0), SV, V, state(T, H)) :-
     functor(SV, N, A),
     (   get_assoc(N/A, T0, I0) -> true ; empty_assoc(I0) ),
+    (   get_assoc(SV, I0, Old) -> entry_hash(SV, Old, HO) ; HO = 0 ),
+    entry_hash(SV, V, HN),
+    H is H0 xor HO xor HN,
     put_assoc(SV, I0, V, I),
     put_assoc(N/A, T0, I, T).
+
+entry_hash(_, f, 0) :- !.
+entry_hash(SV, V, H) :- term_hash(SV-V, H).
+
+%! same_state(+D, +S1, +S2) is semidet.
+%  S1 and S2 give every state variable the same value: equal hashes and
+%  the same entries, an entry `f` of a boolean with default f counting as
+%  no entry.
+same_state(D, state(T1, H), state(T2, H)) :-
+    (   T1 == T2
+    ->  true
+    ;   significant(D, T1, E), significant(D, T2, E)
+    ).
+
+significant(D, T, Entries) :-
+    findall(SV-V, ( gen_assoc(N/A, T, I), gen_assoc(SV, I, V),
+                    \+ ( V == f, D:'$sv'(N, A, _, _, default(f)) ) ), Entries).
 
 %! state_var_term(+D, @Term) is semidet.
 %  Term is an instance of a state variable declared in D.
@@ -98,7 +123,7 @@ state_var_value(D, db(M, K), SV, V) :- !,
         (   M:'$sv_value'(K, H, SV, V0) -> V = V0 ; Default = default(V) )
     ;   M:'$sv_value'(K, _, SV, V)
     ).
-state_var_value(D, state(T), SV, V) :-
+state_var_value(D, state(T, _), SV, V) :-
     functor(SV, N, A),
     D:'$sv'(N, A, ArgTypes, _, Default),
     (   ground(SV)
@@ -136,7 +161,7 @@ true_entries(D, S, SV) :-
     D:'$sv'(N, A, _, _, Default),
     (   Default == default(t)
     ->  state_var_value(D, S, SV, t)
-    ;   S = state(T)
+    ;   S = state(T, _)
     ->  get_assoc(N/A, T, I), matching(SV, I, t)
     ;   state_var_value(D, S, SV, t)
     ).

@@ -13,7 +13,8 @@ state_var(n(robot), integer, 0).
 action(tick(R), [], [n(R) := n(R) + 1]).
 method(m_spin(R), spin(R), [], [while(true, [tick(R)])]).
 method(m_idle(R), idle(R), [], [while(true, [])]).
-method(m_deep(R), deep(R), [], [deep(R)]).
+method(m_deep(R), deep(R), [], [tick(R), deep(R)]).
+method(m_cycle(R), cycle(R), [], [cycle(R)]).
 method(m_count(R), count(R), [], [while(n(R) < 5, [tick(R)])]).
 """
 
@@ -83,6 +84,14 @@ def test_endless_recursion_hits_the_depth_limit(rae, loops):
     assert code == 13
     d = json.loads(out)
     assert d["status"] == "depth_limit" and d["stats"]["depth"] == 50
+
+
+def test_recursion_back_into_the_same_state_is_a_cycle(rae, loops):
+    """A task met again, in the same state, inside its own refinement is not
+    refined again: the search space is finite and SeRPE says so."""
+    code, out, _ = rae("plan", loops, "--task", "cycle(r1)", "--json")
+    assert code == 10
+    assert json.loads(out)["status"] == "no_plan"
 
 
 def test_bounded_while_with_arithmetic(rae, loops):
