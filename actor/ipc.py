@@ -67,3 +67,30 @@ def ipc_plan(result: PlanResult, symbols: dict[str, str]) -> str:
         lines.append(f"{ids[id(n)]} {show(n.task)} -> {orig(method)}" + (f" {kids}" if kids else ""))
     lines.append("<==")
     return "\n".join(lines) + "\n"
+
+
+def read_ipc(text: str) -> dict:
+    """The parts of a plan in the competition's format: primitive steps
+    {id: words} in order, root ids, and abstract steps
+    {id: (task words, method, subtask ids)}. Raises ValueError when a line
+    is malformed."""
+    if "==>" not in text or "<==" not in text:
+        raise ValueError("a plan is written between ==> and <==")
+    body = text.split("==>", 1)[1].split("<==", 1)[0]
+    prims: dict[int, list[str]] = {}
+    roots: list[int] = []
+    abstract: dict[int, tuple[list[str], str, list[int]]] = {}
+    for raw in body.strip().splitlines():
+        line = raw.strip()
+        if not line:
+            continue
+        if line.startswith("root"):
+            roots = [int(x) for x in line.split()[1:]]
+        elif "->" in line:
+            left, right = line.split("->", 1)
+            lw, rw = left.split(), right.split()
+            abstract[int(lw[0])] = (lw[1:], rw[0], [int(x) for x in rw[1:]])
+        else:
+            w = line.split()
+            prims[int(w[0])] = w[1:]
+    return {"primitive": prims, "root": roots, "abstract": abstract}

@@ -116,9 +116,11 @@ serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
 %! serpe(+Ctx, +S0, +Task, +Depth, +Anc, -S, -Plan0, ?Plan, -Tree) is nondet.
 %  Plan0-Plan is a plan for Task from S0 that ends in S. Anc holds the
 %  recursive tasks on the path from the root with their states (an AVL
-%  from state hash to Task-State): a recursive task met again in the same
-%  state as an ancestor is a cycle, and is not refined again (any plan
-%  through it is also found from the ancestor).
+%  from state hash to Task-State): a ground recursive task met again in
+%  the same state as an ancestor is a cycle, and is not refined again (a
+%  plan through it is a plan for the ancestor too). A task with unbound
+%  arguments is not checked: the outer occurrence may need bindings that
+%  only the deeper refinement produces.
 serpe(ctx(D, _, _, _, _), S0, achieve(G), _, _, S, P0, P, reached(achieve(G))) :-
     holds_once(D, S0, G), !,
     S = S0, P0 = P.
@@ -140,8 +142,8 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
 
 revisit_check(D, Task, S0, Anc0, Anc) :-
     (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
-    (   D:'$recursive'(N, A)
-    ->  S0 = state(_, H),
+    (   D:'$recursive'(N, A), ground(Task)   % an unbound argument may bind
+    ->  S0 = state(_, H),                    % differently: not a revisit
         (   get_assoc(H, Anc0, Seen)
         ->  \+ ( member(T-S1, Seen), T =@= Task, same_state(D, S0, S1) ),
             put_assoc(H, Anc0, [Task-S0|Seen], Anc)

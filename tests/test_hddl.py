@@ -1,0 +1,152 @@
+"""HDDL import, planning the competition's problems, the competition's
+plan format, and malformed or unsupported HDDL."""
+import pytest
+
+from actor import DomainError, load_domain
+from actor.hddl import translate_files
+from actor.ipc import ipc_plan, read_ipc
+from conftest import ROOT
+
+BENCH = ROOT.parent / "shared" / "benchmarks" / "ipc2020-total-order"
+if not BENCH.exists():
+    BENCH = ROOT / ".." / "shared" / "benchmarks" / "ipc2020-total-order"
+
+SMALL = [("Transport", "pfile01.hddl"), ("Transport", "pfile05.hddl"), ("Depots", "p01.hddl"),
+         ("Rover-GTOHP", "p01.hddl"), ("Barman-BDI", "pfile01.hddl"), ("Childsnack", "p01.hddl"),
+         ("Satellite-GTOHP", "p01.hddl"), ("Towers", "pfile_03.hddl"),
+         ("Blocksworld-GTOHP", "p01.hddl")]
+
+needs_bench = pytest.mark.skipif(not BENCH.exists(), reason="shared benchmarks not present")
+
+
+@needs_bench
+@pytest.mark.parametrize("dom,prob", SMALL, ids=[f"{d}-{p}" for d, p in SMALL])
+def test_competition_problem_plans_validly(dom, prob):
+    d = load_domain(BENCH / dom / "domain.hddl", BENCH / dom / prob)
+    r = d.plan(time_limit=60)
+    assert r.solved and r.valid, (r.status, r.validation_errors)
+    text = ipc_plan(r, d.symbols())
+    check_ipc_structure(text, r)
+
+
+def check_ipc_structure(text, result):
+    parts = read_ipc(text)
+    prims, roots, abstract = parts["primitive"], parts["root"], parts["abstract"]
+    assert list(prims) == list(range(len(result.plan)))       # execution order, ids 0..n-1
+    assert len(roots) == len(result.trees)
+    ids = list(prims) + list(abstract)
+    assert len(ids) == len(set(ids))
+    used = [k for _, _, kids in abstract.values() for k in kids] + roots
+    assert sorted(used) == sorted(ids)                          # every step used exactly once
+    # every abstract step's subtasks, expanded, give the plan in order
+    def leaves(i):
+        return [i] if i in prims else [x for k in abstract[i][2] for x in leaves(k)]
+    assert [x for r in roots for x in leaves(r)] == list(prims)
+
+
+@needs_bench
+def test_ipc_names_are_the_hddl_originals():
+    d = load_domain(BENCH / "Blocksworld-GTOHP" / "domain.hddl", BENCH / "Blocksworld-GTOHP" / "p01.hddl")
+    text = ipc_plan(d.plan(), d.symbols())
+    assert " pick-up " in text or " put-down " in text       # hyphens restored
+    assert "pick_up" not in text
+
+
+@needs_bench
+def test_import_writes_a_domain_file_that_plans(rae, tmp_path):
+    out = tmp_path / "transport01.pl"
+    code, _, err = rae("import", BENCH / "Transport" / "domain.hddl",
+                       BENCH / "Transport" / "pfile01.hddl", "-o", out)
+    assert code == 0, err
+    assert "parameters(lifted)." in out.read_text()
+    code, text, err = rae("plan", out, "--format", "ipc")
+    assert code == 0, err
+    assert text.startswith("==>") and text.rstrip().endswith("<==") and "root " in text
+
+
+@needs_bench
+def test_validator_rejects_a_tampered_competition_plan():
+    d = load_domain(BENCH / "Depots" / "domain.hddl", BENCH / "Depots" / "p01.hddl")
+    r = d.plan()
+    plan = list(reversed(r.plan))
+    assert d.validate(plan, r.trees)
+    assert d.validate(r.plan[:-1], r.trees)
+
+
+GOOD_DOMAIN = """(define (domain tiny)
+  (:requirements :typing :hierarchy :negative-preconditions)
+  (:types place - object)
+  (:predicates (at ?p - place) (link ?a - place ?b - place))
+  (:task go :parameters (?to - place))
+  (:method m_here :parameters (?to - place) :task (go ?to)
+     :precondition (at ?to) :ordered-subtasks ())
+  (:method m_step :parameters (?from - place ?to - place) :task (go ?to)
+     :precondition (and (at ?from) (not (at ?to)))
+     :ordered-subtasks (and (t1 (move ?from ?to))))
+  (:action move :parameters (?a - place ?b - place)
+     :precondition (and (at ?a) (link ?a ?b))
+     :effect (and (not (at ?a)) (at ?b))))
+"""
+GOOD_PROBLEM = """(define (problem p) (:domain tiny)
+  (:objects a b - place)
+  (:htn :parameters () :ordered-subtasks (and (t1 (go b))))
+  (:init (at a) (link a b))
+  (:goal (at b)))
+"""
+
+
+def write(tmp_path, domain=GOOD_DOMAIN, problem=GOOD_PROBLEM):
+    d, p = tmp_path / "domain.hddl", tmp_path / "problem.hddl"
+    d.write_text(domain)
+    p.write_text(problem)
+    return d, p
+
+
+def test_tiny_hddl_plans(tmp_path):
+    d, p = write(tmp_path)
+    r = load_domain(d, p).plan()
+    assert r.plan == ["move(a,b)"] and r.valid
+
+
+def test_goal_must_hold_at_the_end(tmp_path):
+    d, p = write(tmp_path, problem=GOOD_PROBLEM.replace("(:goal (at b))", "(:goal (at a))"))
+    r = load_domain(d, p).plan()
+    assert r.status.value == "no_plan"
+
+
+@pytest.mark.parametrize("mutate,where,fragment", [
+    (lambda d, p: (d.replace("(:action move", "(:action move (", 1), p), "domain", "never closed"),
+    (lambda d, p: (d + ")", p), "domain", "unexpected ')'"),
+    (lambda d, p: (d.replace("(link ?a ?b)", "(lnk ?a ?b)"), p), "domain", "unknown predicate lnk"),
+    (lambda d, p: (d, p.replace("(go b)", "(go c)")), "problem", "unknown object or constant c"),
+    (lambda d, p: (d, p.replace("(go b)", "(fly b)")), "problem", "unknown task or action fly"),
+    (lambda d, p: (d.replace(":ordered-subtasks (and (t1 (move ?from ?to)))",
+                             ":subtasks (and (t1 (move ?from ?to)) (t2 (move ?from ?to)))"), p),
+     "domain", "unsupported feature: partial order"),
+    (lambda d, p: (d.replace("(and (not (at ?a)) (at ?b))", "(and (when (at ?a) (at ?b)))"), p),
+     "domain", "unsupported feature: conditional effects"),
+    (lambda d, p: (d.replace("(:types place - object)", "(:types place - object)\n (:functions (cost))"), p),
+     "domain", "unsupported feature: numeric fluents"),
+    (lambda d, p: (d, p.replace("(define (problem p)", "(define (domain p)")), "problem",
+     "expected (problem NAME)"),
+])
+def test_malformed_hddl(rae, tmp_path, mutate, where, fragment):
+    dt, pt = mutate(GOOD_DOMAIN, GOOD_PROBLEM)
+    d, p = write(tmp_path, dt, pt)
+    code, _, err = rae("plan", d, p)
+    assert code == 20, err
+    assert "Traceback" not in err
+    line = err.strip().splitlines()[0]
+    target = d if where == "domain" else p
+    assert line.startswith(f"{target}:") and ": error: " in line and fragment in line, err
+
+
+def test_position_of_an_hddl_error(tmp_path):
+    bad = GOOD_DOMAIN.replace("(link ?a ?b)", "(lnk ?a ?b)")
+    d, p = write(tmp_path, bad)
+    with pytest.raises(DomainError) as e:
+        translate_files(d, p)
+    diag = e.value.diagnostics[0]
+    lines = bad.splitlines()
+    row = next(i for i, l in enumerate(lines, 1) if "(lnk ?a ?b)" in l)
+    assert (diag.line, diag.col) == (row, lines[row - 1].index("lnk") + 1)
