@@ -1,13 +1,13 @@
 # make demo : install what is missing, then plan the notes' containers example
 # make test : install what is missing, then run the whole test suite
-# make bench: the scalable-domain benchmark (not a test)
+# make bench, bench-rae, bench-ipc, bench-gtpyhop: benchmarks (not tests)
 
 PY      ?= python3.11
 VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: setup demo test bench clean
+.PHONY: setup demo test bench bench-rae bench-ipc bench-gtpyhop clean
 
 setup: $(STAMP)
 
@@ -33,6 +33,16 @@ test: setup
 
 bench: setup
 	$(BIN)/python bench/scaling.py
+
+bench-rae: setup
+	$(BIN)/python bench/rae_steps.py
+
+bench-ipc: setup
+	$(BIN)/rae bench ipc ../shared/benchmarks/ipc2020-total-order --time-limit 30 --out results-ipc.csv
+
+bench-gtpyhop: setup
+	$(BIN)/pip install -q gtpyhop
+	$(BIN)/python bench/vs_gtpyhop.py
 
 clean:
 	rm -rf $(VENV) *.egg-info .pytest_cache
