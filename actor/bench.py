@@ -19,15 +19,19 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Callable, Optional
 
+#  The time counted is reading, translating and planning; the validation
+#  that follows is not (the competition validates outside the planner).
 CHILD = r"""
 import json, sys, time
 t0 = time.perf_counter()
 from actor import load_domain
 dom = load_domain(sys.argv[1], sys.argv[2])
-r = dom.plan(time_limit=float(sys.argv[3]))
-print(json.dumps({"status": r.status.value, "length": len(r.plan), "valid": r.valid,
-                  "errors": r.validation_errors[:3], "seconds": time.perf_counter() - t0,
-                  "search": r.stats.seconds, "nodes": r.stats.nodes}))
+r = dom.plan(time_limit=float(sys.argv[3]), validate=False)
+seconds = time.perf_counter() - t0
+errors = dom.validate(r.plan, r.trees) if r.solved else []
+print(json.dumps({"status": r.status.value, "length": len(r.plan),
+                  "valid": (not errors) if r.solved else None, "errors": errors[:3],
+                  "seconds": seconds, "search": r.stats.seconds, "nodes": r.stats.nodes}))
 """
 
 
@@ -56,7 +60,7 @@ def run_one(domain: Path, problem: Path, time_limit: float, memory_gib: float) -
     t0 = time.perf_counter()
     try:
         p = subprocess.run([sys.executable, "-c", CHILD, str(domain), str(problem), str(time_limit)],
-                           capture_output=True, text=True, timeout=time_limit + 30,
+                           capture_output=True, text=True, timeout=3 * time_limit + 60,
                            preexec_fn=_limit_memory(memory_gib))
     except subprocess.TimeoutExpired:
         return {"status": "time_limit", "seconds": None, "length": None, "valid": None}

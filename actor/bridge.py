@@ -88,6 +88,9 @@ class PrologBridge:
         for goal in (
             "set_prolog_flag(debug_on_error, false)",
             "set_prolog_flag(verbose_load, silent)",
+            # deep refinements (a recursive task per step of a long plan) need
+            # deep stacks; a search that fills them ends as memory_limit
+            "set_prolog_flag(stack_limit, 4_294_967_296)",
             f"use_module({prolog_string(str(api))})",
         ):
             list(prolog.query(goal))

@@ -2,7 +2,7 @@
 
 Exit codes (see the README):
   0 solved / no errors;  10 no plan exists in the search space;
-  11 time limit, 12 node limit, 13 depth limit reached;
+  11 time limit, 12 node limit, 13 depth limit, 14 memory limit reached;
   2 usage error;  20 bad input (domain, problem or task);  30 internal error.
 """
 from __future__ import annotations
@@ -23,7 +23,7 @@ from .results import Status
 EXIT_OK = 0
 EXIT_NO_PLAN = 10
 EXIT_BY_STATUS = {Status.SOLVED: 0, Status.NO_PLAN: 10, Status.TIME_LIMIT: 11,
-                  Status.NODE_LIMIT: 12, Status.DEPTH_LIMIT: 13}
+                  Status.NODE_LIMIT: 12, Status.DEPTH_LIMIT: 13, Status.MEMORY_LIMIT: 14}
 EXIT_BAD_INPUT = 20
 EXIT_INTERNAL = 30
 

@@ -14,10 +14,12 @@ class Status(str, enum.Enum):
     TIME_LIMIT = "time_limit"
     NODE_LIMIT = "node_limit"
     DEPTH_LIMIT = "depth_limit"  # no plan within the depth bound; deeper ones may exist
+    MEMORY_LIMIT = "memory_limit"  # the logic engine's stacks are full
 
     @property
     def limit_reached(self) -> bool:
-        return self in (Status.TIME_LIMIT, Status.NODE_LIMIT, Status.DEPTH_LIMIT)
+        return self in (Status.TIME_LIMIT, Status.NODE_LIMIT, Status.DEPTH_LIMIT,
+                        Status.MEMORY_LIMIT)
 
 
 @dataclass

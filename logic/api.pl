@@ -191,6 +191,7 @@ status_text(no_plan, no_plan).
 status_text(limit(time), time_limit).
 status_text(limit(nodes), node_limit).
 status_text(limit(depth), depth_limit).
+status_text(limit(memory), memory_limit).
 
 %  Trees cross the bridge flat, in preorder, so that a tree thousands of
 %  levels deep needs no deep recursion in Python or JSON:

@@ -56,7 +56,7 @@ on its first iteration; we do not require a candidate first).
 
 Options: strategy(dfs|id), depth_limit(N), node_limit(N), time_limit(Sec).
 Result: result(Status, Plan, Trees, FinalState, Stats) with Status one of
-solved, no_plan, limit(time), limit(nodes), limit(depth), and Stats
+solved, no_plan, limit(time), limit(nodes), limit(depth), limit(memory), and Stats
 stats(Nodes, Backtracks, Seconds, DepthReached).
 */
 
@@ -75,11 +75,15 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     (   TL == inf -> Deadline = inf ; Deadline is T0 + TL ),
     Counters = counters(0, 0, false, 0, 0),
     catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
-          serpe_limit(Which),
-          ( Status = limit(Which), Plan = [], Trees = [], S = S0 )),
+          Limit,
+          ( limit_status(Limit, Which), Status = limit(Which), Plan = [], Trees = [], S = S0 )),
     get_time(T1), Secs is T1 - T0,
     Counters = counters(Nodes, Backtracks, _, MaxD, _),
     Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
+
+limit_status(serpe_limit(Which), Which) :- !.
+limit_status(error(resource_error(_), _), memory) :- !.   % the Prolog stacks are full
+limit_status(E, _) :- throw(E).
 
 search(dfs, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
     Ctx = ctx(D, DL, NL, Deadline, Counters),
