@@ -50,7 +50,10 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args()
     try:
-        import gtpyhop  # noqa: F401
+        import contextlib
+        import io
+        with contextlib.redirect_stdout(io.StringIO()):
+            import gtpyhop  # noqa: F401
     except ImportError:
         raise SystemExit("gtpyhop is not installed: pip install gtpyhop (or make bench-gtpyhop)")
     print(f"{'blocks':>6} {'actions':>8} {'GTPyhop s':>10} {'SeRPE s':>9} {'speed-up':>9} "
