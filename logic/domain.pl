@@ -652,7 +652,7 @@ reaches(Edges, [X|Xs], Seen, To) :-
 ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
-                      '$goal'/1, '$lifted'/0, '$recursive'/2]),
+                      '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.
@@ -687,7 +687,12 @@ assert_decl(d(method/4, [H0, T, Pre, Body], C), Env, D) :- !,
     ),
     assertz(D:'$method'(Kind, Target, H, Pre, Body, Types, Bindings)).
 assert_decl(d(derived/2, [H, T], _), _, D) :- !, assertz(D:'$derived'(H, T)).
-assert_decl(d(goal/1, [G], _), _, D) :- !, assertz(D:'$goal'(G)).
+assert_decl(d(goal/1, [G], _), Env, D) :- !,
+    assertz(D:'$goal'(G)),
+    (   is_list(G)
+    ->  forall(( member(A, G), ground(A), is_sv(Env, A) ), assertz(D:'$goal_atom'(A)))
+    ;   true
+    ).
 assert_decl(d(parameters/1, [lifted], _), _, D) :- !, assertz(D:'$lifted').
 assert_decl(d(init/2, [SV, V], _), _, D) :- !, assertz(D:'$init'(SV, V)).
 assert_decl(d(world/2, [SV, V], _), _, D) :- !, assertz(D:'$world'(SV, V)).

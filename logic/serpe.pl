@@ -137,11 +137,38 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     revisit_check(D, Task, S0, Anc0, Anc),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
-    candidate(D, Task, S0, Inst),
+    ordered_candidate(D, Task, S0, Inst),
     count_node(Ctx),
     (   Inst = inst(_, _, Body, _),
         progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids)
     ;   count_backtrack(Counters), fail
+    ).
+
+%  The choice of a candidate. In method order (the book's default), except
+%  in a problem with a goal/1 whose atoms are state variables: there a
+%  candidate whose first step is a command that would make a goal atom
+%  false that holds now is tried after the others (goal protection; the
+%  order changes, the set of candidates does not).
+ordered_candidate(D, Task, S0, Inst) :-
+    (   D:'$goal_atom'(_)
+    ->  findall(K-I, ( candidate(D, Task, S0, I), protection_key(D, S0, I, K) ), KIs),
+        KIs \== [],
+        keysort(KIs, Sorted),                 % stable: method order within a key
+        member(_-Inst, Sorted)
+    ;   candidate(D, Task, S0, Inst)
+    ).
+
+protection_key(D, S0, inst(_, _, Body, _), K) :-
+    (   body_step(D, S0, [Body], command(A), _),
+        copy_term(A, A1),
+        action_model(D, A1, Pre, Eff, _),
+        once(holds(D, S0, Pre)),
+        effects(Eff, D, S0, Assigns),
+        member(SV-f, Assigns),
+        D:'$goal_atom'(SV),
+        holds_once(D, S0, SV)
+    ->  K = 1
+    ;   K = 0
     ).
 
 revisit_check(D, Task, S0, Anc0, Anc) :-
