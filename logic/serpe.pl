@@ -151,10 +151,10 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
 %  order changes, the set of candidates does not).
 ordered_candidate(D, Task, S0, Inst) :-
     (   D:'$goal_atom'(_)
-    ->  findall(K-I, ( candidate(D, Task, S0, I), protection_key(D, S0, I, K) ), KIs),
+    ->  findall(K-(Task-I), ( candidate(D, Task, S0, I), protection_key(D, S0, I, K) ), KIs),
         KIs \== [],
         keysort(KIs, Sorted),                 % stable: method order within a key
-        member(_-Inst, Sorted)
+        member(_-(Task-Inst), Sorted)         % Task: its unbound arguments bind too
     ;   candidate(D, Task, S0, Inst)
     ).
 
