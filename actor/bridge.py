@@ -13,11 +13,13 @@ which costs three times as much as the work of a small call.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import ctypes as _ctypes
 import functools
 import json
 import queue
 import threading
+import types
 from pathlib import Path
 from typing import Any, Callable
 
@@ -102,10 +104,9 @@ class PrologBridge:
 
             core.PL_cleanup(0)
 
-        try:
+        # at interpreter exit the engine may already be gone: nothing to clean then
+        with contextlib.suppress(Exception):
             self._run(stop)
-        except Exception:
-            pass
 
     def run_in_engine(self, fn: Callable[[], Any]) -> Any:
         """Run `fn` on the engine's thread, so that the calls it makes need no
@@ -174,10 +175,7 @@ def _ffi():
 
     lib = core._lib
 
-    class F:
-        pass
-
-    f = F()
+    f = types.SimpleNamespace()
     f.put_atom = lib.PL_put_atom_chars
     f.put_atom.argtypes = [_ctypes.c_size_t, _ctypes.c_char_p]
     f.put_string = lib.PL_put_string_nchars

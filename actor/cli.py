@@ -43,13 +43,17 @@ def _fail(message: str, code: int) -> None:
     raise typer.Exit(code)
 
 
+def _bad_input(e: DomainError) -> None:
+    for d in e.diagnostics:
+        typer.echo(str(d), err=True)
+    raise typer.Exit(EXIT_BAD_INPUT)
+
+
 def _load(domain: Path, problem: Optional[Path]):
     try:
         dom = load_domain(domain, problem)
     except DomainError as e:
-        for d in e.diagnostics:
-            typer.echo(str(d), err=True)
-        raise typer.Exit(EXIT_BAD_INPUT)
+        _bad_input(e)
     for w in dom.warnings:
         typer.echo(str(w), err=True)
     return dom
@@ -95,6 +99,8 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
     """Plan a task with SeRPE; print the plan and refinement tree.
 
     Example: rae plan domains/containers.pl --task 'put_in_pile(c1,p2)'
+
+    Example: rae plan domains/hddl/tiny_domain.hddl domains/hddl/tiny_problem.hddl --format ipc
     """
     if strategy not in ("dfs", "id"):
         _fail(f"error: unknown strategy {strategy!r}: use dfs or id", 2)
@@ -132,16 +138,14 @@ def import_(domain: Annotated[Path, typer.Argument(help="HDDL domain file.")],
             ) -> None:
     """Translate an HDDL domain and problem (total order) into a domain file of ours.
 
-    Example: rae import ../shared/benchmarks/ipc2020-total-order/Transport/domain.hddl ../shared/benchmarks/ipc2020-total-order/Transport/pfile01.hddl -o /tmp/transport01.pl
+    Example: rae import domains/hddl/tiny_domain.hddl domains/hddl/tiny_problem.hddl -o /tmp/tiny.pl
     """
     from .hddl import translate_files
 
     try:
         text = translate_files(domain, problem)
     except DomainError as e:
-        for d in e.diagnostics:
-            typer.echo(str(d), err=True)
-        raise typer.Exit(EXIT_BAD_INPUT)
+        _bad_input(e)
     if out:
         out.write_text(text)
     else:

@@ -108,6 +108,24 @@ def test_tiny_hddl_plans(tmp_path):
     assert r.plan == ["move(a,b)"] and r.valid
 
 
+def test_the_tiny_example_in_domains_plans_in_ipc_format(rae):
+    code, out, err = rae("plan", ROOT / "domains/hddl/tiny_domain.hddl",
+                         ROOT / "domains/hddl/tiny_problem.hddl", "--format", "ipc")
+    assert code == 0, err
+    assert out.splitlines() == ["==>", "0 move a b", "root 1", "1 go b -> m_step 0", "<=="]
+
+
+@needs_bench
+def test_goal_protection_spares_the_towers_the_goal_needs():
+    """Blocksworld-GTOHP p08: in method order, the first plan breaks towers
+    the goal needs and depth-first search backtracks for hundreds of
+    thousands of nodes; trying first the candidates that keep goal atoms
+    true finds a plan without backtracking."""
+    d = load_domain(BENCH / "Blocksworld-GTOHP" / "domain.hddl", BENCH / "Blocksworld-GTOHP" / "p08.hddl")
+    r = d.plan(time_limit=60)
+    assert r.solved and r.valid and r.stats.backtracks == 0
+
+
 def test_goal_must_hold_at_the_end(tmp_path):
     d, p = write(tmp_path, problem=GOOD_PROBLEM.replace("(:goal (at b))", "(:goal (at a))"))
     r = load_domain(d, p).plan()
