@@ -148,13 +148,22 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
 %  in a problem with a goal/1 whose atoms are state variables: there a
 %  candidate whose first step is a command that would make a goal atom
 %  false that holds now is tried after the others (goal protection; the
-%  order changes, the set of candidates does not).
+%  order changes, the set of candidates does not). Candidates stay lazy:
+%  the others are tried as they are found, the deferred ones at the end.
 ordered_candidate(D, Task, S0, Inst) :-
     (   D:'$goal_atom'(_)
-    ->  findall(K-(Task-I), ( candidate(D, Task, S0, I), protection_key(D, S0, I, K) ), KIs),
-        KIs \== [],
-        keysort(KIs, Sorted),                 % stable: method order within a key
-        member(_-(Task-Inst), Sorted)         % Task: its unbound arguments bind too
+    ->  Deferred = deferred([]),             % grows with nb_setarg/3: kept on backtracking
+        (   candidate(D, Task, S0, I),
+            (   protection_key(D, S0, I, 1)
+            ->  arg(1, Deferred, L0),
+                nb_setarg(1, Deferred, [Task-I|L0]),
+                fail
+            ;   Inst = I
+            )
+        ;   arg(1, Deferred, L),
+            reverse(L, InOrder),
+            member(Task-Inst, InOrder)        % a copy: its Task unifies back
+        )
     ;   candidate(D, Task, S0, Inst)
     ).
 
