@@ -22,9 +22,11 @@ format), checks them, and writes one domain file of ours:
 Names are made into Prolog atoms (lower case, other characters as `_`, a
 suffix where that collides with another name or a reserved word); the
 original names are kept as `hddl_symbol/2` facts, so that a plan can be
-printed in the competition's format. Malformed input is reported as
-`file:line:col: error: message`; unsupported features (partial order,
-conditional effects, numeric fluents, `either` types) by name.
+printed in the competition's format. Universal and conditional effects
+become `forall/2` and `if/2` effects; `(increase (total-cost) N)` becomes the
+action's cost. Malformed input is reported as `file:line:col: error:
+message`; unsupported features (partial order, numeric fluents other than
+total-cost, `either` types) by name.
 """
 from __future__ import annotations
 
@@ -280,7 +282,14 @@ class Reader:
                     name = self.sym(pl.items[0], "a predicate name")
                     m.predicates[name] = [t for _, t in self.typed_list(pl.items[1:], "predicate")]
             elif key == ":functions":
-                raise self.err(s, "unsupported feature: numeric fluents (:functions)")
+                for f in s.items[1:]:
+                    if isinstance(f, Sym) and f.text in ("-", "number"):
+                        continue
+                    fl = self.lst(f, "a function")
+                    if not (len(fl.items) == 1 and isinstance(fl.items[0], Sym)
+                            and fl.items[0].low == "total-cost"):
+                        raise self.err(f, "unsupported feature: numeric fluents (:functions other "
+                                          "than total-cost)")
             elif key == ":task":
                 name = self.sym(s.items[1], "a task name")
                 kv = self.keyed(s.items, 2, s)
@@ -394,6 +403,8 @@ class Reader:
                     if al.items and isinstance(al.items[0], Sym) and al.items[0].low == "not":
                         continue   # closed world: a negative initial fact says nothing
                     if al.items and isinstance(al.items[0], Sym) and al.items[0].low == "=":
+                        if is_total_cost(al, 1):
+                            continue      # (= (total-cost) 0)
                         raise self.err(al, "unsupported feature: numeric initial values")
                     p.init.append(self.atom(al, "initial fact"))
             elif key == ":htn":
@@ -415,12 +426,22 @@ class Reader:
                 p.goal = s.items[1] if len(s.items) > 1 else None
             elif key == ":constraints":
                 raise self.err(s, "unsupported feature: :constraints")
+            elif key == ":metric":
+                continue                  # plans are not optimised here
             else:
                 raise self.err(s.items[0], f"unsupported problem section {key}")
         return p
 
 
 # ------------------------------------------------------------- translating
+
+def is_total_cost(lst: SList, at: int = 1) -> bool:
+    """Whether lst.items[at] is the function term (total-cost)."""
+    if len(lst.items) <= at or not isinstance(lst.items[at], SList):
+        return False
+    f = lst.items[at].items
+    return len(f) == 1 and isinstance(f[0], Sym) and f[0].low == "total-cost"
+
 
 class Names:
     """HDDL names to Prolog atoms and variables, kept reversible."""
@@ -560,9 +581,12 @@ class Translator:
                 inner = rd.lst(lst.items[1], "an effect")
                 name, args = rd.atom(inner, "effect")
                 out.append(Literal(False, name, args))
-            elif head in ("when", "forall"):
-                raise rd.err(lst, f"unsupported feature: {'conditional' if head == 'when' else 'universal'} "
-                                  f"effects ({head}) in action {a.name}")
+            elif head == "when":
+                walk(lst.items[2] if len(lst.items) > 2 else SList([], lst.line, lst.col))
+            elif head == "forall":
+                walk(lst.items[2] if len(lst.items) > 2 else SList([], lst.line, lst.col))
+            elif head == "increase" and is_total_cost(lst):
+                pass                  # action costs: see effects()
             elif head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
                 raise rd.err(lst, f"unsupported feature: numeric effects ({head}) in action {a.name}")
             else:
@@ -573,6 +597,60 @@ class Translator:
         if node is not None:
             walk(node)
         return out
+
+    def effects(self, node: Optional[Node], vars_: dict, a: Action) -> tuple[list[str], Optional[str]]:
+        """Our effects for an HDDL effect: deletes, then adds (an add wins),
+        then universal (`forall/2`) and conditional (`if/2`) effects, whose
+        conditions are tested in the state before the action. Also the cost
+        of an `(increase (total-cost) N)`."""
+        rd = self.rd
+        dels: list[str] = []
+        adds: list[str] = []
+        nested: list[str] = []
+        cost: list[str] = []
+
+        def walk(n: Node, vs: dict):
+            lst = rd.lst(n, "an effect")
+            if not lst.items:
+                return
+            head = rd.sym(lst.items[0], "an effect")
+            if head == "and":
+                for x in lst.items[1:]:
+                    walk(x, vs)
+            elif head == "not":
+                name, args = rd.atom(rd.lst(lst.items[1], "an effect"), "effect")
+                dels.append(f"{self.pred_term(name, args, vs, lst, rd)} := f")
+            elif head == "forall":
+                if len(lst.items) != 3:
+                    raise rd.err(lst, "forall takes a variable list and an effect")
+                qvars = rd.typed_list(rd.lst(lst.items[1], "variables").items, "forall")
+                inner = dict(vs)
+                binds = []
+                for v, t in qvars:
+                    inner[v] = Names.var(v) + f"_{len(inner)}"
+                    binds.append(f"isa({inner[v]}, {self.type_atom(t, lst, rd)})")
+                body, _ = self.effects(lst.items[2], inner, a)
+                nested.append(f"forall([{', '.join(binds)}], [{', '.join(body)}])")
+            elif head == "when":
+                if len(lst.items) != 3:
+                    raise rd.err(lst, "when takes a condition and an effect")
+                pos, neg = [], []
+                self.formula(lst.items[1], vs, rd, f"action {a.name}", pos, neg)
+                body, _ = self.effects(lst.items[2], vs, a)
+                nested.append(f"if([{', '.join(pos + neg)}], [{', '.join(body)}])")
+            elif head == "increase" and is_total_cost(lst):
+                amount = lst.items[2]
+                if not (isinstance(amount, Sym) and re.fullmatch(r"\d+(\.\d+)?", amount.text)):
+                    raise rd.err(amount, "unsupported feature: action costs that are not numbers")
+                cost.append(amount.text)
+            elif head in ("increase", "decrease", "assign", "scale-up", "scale-down"):
+                raise rd.err(lst, f"unsupported feature: numeric effects ({head}) in action {a.name}")
+            else:
+                name, args = rd.atom(lst, "effect")
+                adds.append(f"{self.pred_term(name, args, vs, lst, rd)} := t")
+        if node is not None:
+            walk(node, vars_)
+        return dels + adds + nested, (cost[0] if cost else None)
 
     def type_atom(self, t: str, node: Node, reader: Reader) -> str:
         if t != "object" and t not in self.m.types:
@@ -635,13 +713,10 @@ class Translator:
             pos, neg = [], []
             self.formula(a.pre, vars_, self.rd, f"action {a.name}", pos, neg)
             pre = pos + [f"isa({v}, {t})" for v, t in typed if t != "object"] + neg
-            lits = self.effect_literals(a.eff, a)
-            eff = []
-            for lit in sorted(lits, key=lambda l: l.positive):   # deletes first: adds win
-                term = self.pred_term(lit.pred, lit.args, vars_, a.node, self.rd)
-                eff.append(f"{term} := {'t' if lit.positive else 'f'}")
+            eff, cost = self.effects(a.eff, vars_, a)
             head = f"{n.atom(a.name)}({', '.join(vars_.values())})" if vars_ else n.atom(a.name)
-            out.append(f"action({head},\n       [{', '.join(pre)}],\n       [{', '.join(eff)}]).")
+            cost_arg = f",\n       {cost}" if cost is not None else ""
+            out.append(f"action({head},\n       [{', '.join(pre)}],\n       [{', '.join(eff)}]{cost_arg}).")
         out.append("")
         # methods
         for me in m.methods:

@@ -126,6 +126,24 @@ def test_goal_protection_spares_the_towers_the_goal_needs():
     assert r.solved and r.valid and r.stats.backtracks == 0
 
 
+def test_universal_and_conditional_effects_and_action_costs(tmp_path):
+    dom = GOOD_DOMAIN.replace("(:predicates (at ?p - place) (link ?a - place ?b - place))",
+                              "(:predicates (at ?p - place) (link ?a - place ?b - place) (lit ?p - place))\n"
+                              "  (:functions (total-cost) - number)")
+    dom = dom.replace("(and (not (at ?a)) (at ?b))",
+                      "(and (not (at ?a)) (at ?b) (forall (?q - place) (when (link ?b ?q) (lit ?q)))"
+                      " (increase (total-cost) 2))")
+    prob = GOOD_PROBLEM.replace("(:objects a b - place)", "(:objects a b c - place)")
+    prob = prob.replace("(link a b))", "(link a b) (link b c) (= (total-cost) 0))")
+    prob = prob.replace("(:goal (at b))", "(:goal (and (at b) (lit c) (not (lit a))))")
+    d, p = write(tmp_path, dom, prob)
+    text = translate_files(d, p)
+    assert "forall([isa(V_q_" in text and "if([link(" in text
+    assert "lit(V_q_" in text and ",\n       2)." in text
+    r = load_domain(d, p).plan()
+    assert r.plan == ["move(a,b)"] and r.valid
+
+
 def test_goal_must_hold_at_the_end(tmp_path):
     d, p = write(tmp_path, problem=GOOD_PROBLEM.replace("(:goal (at b))", "(:goal (at a))"))
     r = load_domain(d, p).plan()
@@ -141,8 +159,8 @@ def test_goal_must_hold_at_the_end(tmp_path):
     (lambda d, p: (d.replace(":ordered-subtasks (and (t1 (move ?from ?to)))",
                              ":subtasks (and (t1 (move ?from ?to)) (t2 (move ?from ?to)))"), p),
      "domain", "unsupported feature: partial order"),
-    (lambda d, p: (d.replace("(and (not (at ?a)) (at ?b))", "(and (when (at ?a) (at ?b)))"), p),
-     "domain", "unsupported feature: conditional effects"),
+    (lambda d, p: (d.replace("(:types place - object)", "(:types place - (either object))"), p),
+     "domain", "unsupported feature: either types"),
     (lambda d, p: (d.replace("(:types place - object)", "(:types place - object)\n (:functions (cost))"), p),
      "domain", "unsupported feature: numeric fluents"),
     (lambda d, p: (d, p.replace("(define (problem p)", "(define (domain p)")), "problem",
