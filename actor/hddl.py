@@ -176,6 +176,7 @@ class Problem:
     objects: dict[str, str] = field(default_factory=dict)
     init: list[tuple[str, list[str]]] = field(default_factory=list)
     htn: list[tuple[str, list[str]]] = field(default_factory=list)
+    htn_params: list[tuple[str, str]] = field(default_factory=list)
     goal: Optional[Node] = None
 
 
@@ -409,9 +410,9 @@ class Reader:
                     p.init.append(self.atom(al, "initial fact"))
             elif key == ":htn":
                 kv = self.keyed(s.items, 1, s)
-                if ":parameters" in kv and self.lst(kv[":parameters"], "parameters").items:
-                    raise self.err(kv[":parameters"], "unsupported feature: parameters of the "
-                                                      "initial task network")
+                if ":parameters" in kv:
+                    p.htn_params = self.typed_list(self.lst(kv[":parameters"], "parameters").items,
+                                                   "parameters")
                 sub, ordered = None, False
                 for k in (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks"):
                     if k in kv:
@@ -434,6 +435,9 @@ class Reader:
 
 
 # ------------------------------------------------------------- translating
+
+ROOT_TASK = "__top"   # the task that binds the variables of an initial task network
+
 
 def is_total_cost(lst: SList, at: int = 1) -> bool:
     """Whether lst.items[at] is the function term (total-cost)."""
@@ -756,7 +760,16 @@ class Translator:
                 args = ", ".join("_" for _ in range(arity))
                 out.append(f"{n.atom(pred)}({args}) :- fail." if arity else f"{n.atom(pred)} :- fail.")
         out.append("")
-        for name, args in p.htn:
+        if p.htn_params:
+            # variables of the initial task network: one root method binds them
+            vars_, typed = self.params(p.htn_params, SList([], 1, 1), self.rp)
+            body = [self.call(name, args, vars_, SList([], 1, 1), self.rp, "the initial task network")
+                    for name, args in p.htn]
+            root = n.atom(ROOT_TASK)
+            head = f"{n.atom(ROOT_TASK + '_method')}({', '.join(f'{v}:{t}' for v, t in typed)})"
+            out.append(f"method({head}, {root}, [], [{', '.join(body)}]).")
+            out.append(f"task({root}).")
+        for name, args in ([] if p.htn_params else p.htn):
             out.append(f"task({self.call(name, args, {}, SList([], 1, 1), self.rp, 'the initial task network')}).")
         if p.goal is not None:
             pos, neg = [], []

@@ -46,11 +46,17 @@ def ipc_plan(result: PlanResult, symbols: dict[str, str]) -> str:
         lines.append(f"{next_id} {show(a)}")
         action_ids.append(next_id)
         next_id += 1
+    # an initial task network with variables was refined through one root
+    # method (hddl.ROOT_TASK): its subtasks are the network's tasks
+    trees = result.trees
+    if len(trees) == 1 and trees[0].kind == "method" and \
+            orig(split_term(trees[0].task)[0]) == "__top":
+        trees = trees[0].children
     # number abstract nodes in preorder; actions by their place in the plan
     ids: dict[int, int] = {}
     order: list[TreeNode] = []
     act_iter = iter(action_ids)
-    for tree in result.trees:
+    for tree in trees:
         for n in tree.walk():
             if n.kind == "action":
                 ids[id(n)] = next(act_iter)
@@ -58,7 +64,7 @@ def ipc_plan(result: PlanResult, symbols: dict[str, str]) -> str:
                 ids[id(n)] = next_id
                 next_id += 1
                 order.append(n)
-    lines.append("root " + " ".join(str(ids[id(t)]) for t in result.trees))
+    lines.append("root " + " ".join(str(ids[id(t)]) for t in trees))
     for n in order:
         if n.kind == "reached":
             continue

@@ -144,6 +144,19 @@ def test_universal_and_conditional_effects_and_action_costs(tmp_path):
     assert r.plan == ["move(a,b)"] and r.valid
 
 
+def test_initial_task_network_with_variables(tmp_path):
+    prob = GOOD_PROBLEM.replace("(:htn :parameters () :ordered-subtasks (and (t1 (go b))))",
+                                "(:htn :parameters (?x - place) :ordered-subtasks (and (t1 (go ?x))))")
+    prob = prob.replace("(:goal (at b))", "(:goal (and (at b)))")
+    d, p = write(tmp_path, problem=prob)
+    dom = load_domain(d, p)
+    r = dom.plan()
+    assert r.solved and r.valid
+    text = ipc_plan(r, dom.symbols())
+    assert "__top" not in text
+    assert text.splitlines()[-3:] == ["root 1", "1 go b -> m_step 0", "<=="]
+
+
 def test_goal_must_hold_at_the_end(tmp_path):
     d, p = write(tmp_path, problem=GOOD_PROBLEM.replace("(:goal (at b))", "(:goal (at a))"))
     r = load_domain(d, p).plan()
