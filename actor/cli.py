@@ -27,7 +27,7 @@ EXIT_BY_STATUS = {Status.SOLVED: 0, Status.NO_PLAN: 10, Status.TIME_LIMIT: 11,
 EXIT_BAD_INPUT = 20
 EXIT_INTERNAL = 30
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Refinement acting and planning: check domains, plan with SeRPE.")
 
 DomainArg = Annotated[Path, typer.Argument(help="Domain file (Prolog terms).", show_default=False)]
@@ -174,7 +174,8 @@ def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = Non
         typer.echo(f"{i.method}    {b}")
 
 
-bench_app = typer.Typer(help="Benchmarks (not tests).", no_args_is_help=True)
+bench_app = typer.Typer(help="Benchmarks (not tests).", no_args_is_help=True,
+                      pretty_exceptions_enable=False)
 app.add_typer(bench_app, name="bench")
 
 
@@ -271,6 +272,9 @@ def act(domain: DomainArg, problem: ProblemArg = None,
 def main() -> None:
     try:
         app()
-    except RaeError as e:  # pragma: no cover - last resort, never a traceback
+    except RaeError as e:  # last resort: never a traceback
         typer.echo(f"error: {e}", err=True)
         sys.exit(EXIT_BAD_INPUT)
+    except Exception as e:  # a bug of ours: say so in one line
+        typer.echo(f"internal error: {type(e).__name__}: {e}", err=True)
+        sys.exit(EXIT_INTERNAL)

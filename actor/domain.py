@@ -83,6 +83,7 @@ def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
     if str(domain).lower().endswith(".hddl"):
         return _load_hddl(domain, problem)
     files = [str(Path(domain))] + ([str(Path(problem))] if problem else [])
+    _check_text(files)
     bridge = PrologBridge.get()
     out = bridge.call("rae_load", json.dumps(files))
     diags = [Diagnostic(d["severity"], d["file"], d["line"], d["col"], d["message"])
@@ -90,6 +91,22 @@ def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
     if out["domain"] is None:
         raise DomainError(diags)
     return Domain(out["domain"], files, diags, bridge)
+
+
+def _check_text(files: list[str]) -> None:
+    """Files that are not UTF-8 text are refused before the reader sees them."""
+    from .hddl import HddlError, read_text
+
+    for f in files:
+        if Path(f).is_file():
+            try:
+                read_text(f)
+            except HddlError as e:
+                d = e.diag
+                raise DomainError([Diagnostic("error", d.file, d.line, d.col,
+                                              "not UTF-8 text (is this a domain file?)")]) from None
+        elif Path(f).is_dir():
+            raise DomainError([Diagnostic("error", f, 0, 0, "cannot read file: it is a directory")])
 
 
 def _load_hddl(domain: PathLike, problem: Optional[PathLike]) -> Domain:

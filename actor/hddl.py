@@ -781,19 +781,29 @@ class Translator:
         return "\n".join(out) + "\n"
 
 
+def read_text(path: Union[str, Path]) -> str:
+    """The text of a file, or an HddlError naming what is wrong with it."""
+    try:
+        data = Path(path).read_bytes()
+    except IsADirectoryError:
+        raise HddlError(str(path), 0, 0, "cannot read file: it is a directory")
+    except OSError as e:
+        raise HddlError(str(path), 0, 0, f"cannot read file: {e.strerror}")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        before = data[:e.start]
+        line = before.count(b"\n") + 1
+        col = e.start - (before.rfind(b"\n") + 1) + 1
+        raise HddlError(str(path), line, col, "not UTF-8 text (is this an HDDL file?)")
+
+
 def translate_files(domain: Union[str, Path], problem: Union[str, Path]) -> str:
     """Our domain-language text for an HDDL domain and problem.
     Raises DomainError with a file:line:col diagnostic on bad input."""
     try:
         dr, pr = Reader(str(domain)), Reader(str(problem))
-        try:
-            dtext = Path(domain).read_text()
-        except OSError as e:
-            raise HddlError(str(domain), 0, 0, f"cannot read file: {e.strerror}")
-        try:
-            ptext = Path(problem).read_text()
-        except OSError as e:
-            raise HddlError(str(problem), 0, 0, f"cannot read file: {e.strerror}")
+        dtext, ptext = read_text(domain), read_text(problem)
         model = dr.domain(dtext)
         prob = pr.problem(ptext)
         return Translator(model, prob, dr, pr).translate()

@@ -133,3 +133,21 @@ def test_warning_does_not_fail(rae, tmp_path):
     code, _, err = rae("check", d)
     assert code == 0
     assert ": warning: no method refines event meteor/1" in err
+
+
+@pytest.mark.parametrize("content,fragment", [
+    (bytes(range(128, 256)) * 3, "not UTF-8 text"),
+    (b"type(robot, [r1]).\n\xff\xfe(\n", "not UTF-8 text"),
+])
+def test_binary_input(rae, tmp_path, content, fragment):
+    for name in ("bin.pl", "bin.hddl"):
+        f = tmp_path / name
+        f.write_bytes(content)
+        args = ("check", f) if name.endswith(".pl") else ("plan", f, f)
+        code, _, err = rae(*args)
+        assert code == 20 and fragment in err and "Traceback" not in err, err
+
+
+def test_directory_instead_of_a_file(rae, tmp_path):
+    code, _, err = rae("check", tmp_path)
+    assert code == 20 and "it is a directory" in err
