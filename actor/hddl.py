@@ -183,6 +183,7 @@ class Problem:
 class Reader:
     def __init__(self, file: str):
         self.file = file
+        self.spelling: dict[str, str] = {}   # lower case -> as first written
 
     def err(self, node: Node, msg: str) -> HddlError:
         return HddlError(self.file, node.line, node.col, msg)
@@ -190,6 +191,7 @@ class Reader:
     def sym(self, node: Node, what: str) -> str:
         if not isinstance(node, Sym):
             raise self.err(node, f"expected {what}, found a list")
+        self.spelling.setdefault(node.low, node.text)
         return node.low
 
     def lst(self, node: Node, what: str) -> SList:
@@ -448,12 +450,15 @@ def is_total_cost(lst: SList, at: int = 1) -> bool:
 
 
 class Names:
-    """HDDL names to Prolog atoms and variables, kept reversible."""
+    """HDDL names to Prolog atoms and variables, kept reversible: `original`
+    maps each atom back to the name as the HDDL files first spell it (HDDL is
+    case-insensitive; the competition's output repeats the domain's names)."""
 
-    def __init__(self):
+    def __init__(self, spelling: Optional[dict[str, str]] = None):
         self.atoms: dict[str, str] = {}
         self.used: set[str] = set(RESERVED)
         self.original: dict[str, str] = {}
+        self.spelling = spelling or {}
 
     def atom(self, name: str) -> str:
         if name in self.atoms:
@@ -467,7 +472,7 @@ class Names:
             a = f"{base}_{k}"
         self.used.add(a)
         self.atoms[name] = a
-        self.original[a] = name
+        self.original[a] = self.spelling.get(name, name)
         return a
 
     @staticmethod
@@ -479,7 +484,7 @@ class Translator:
     def __init__(self, model: Model, problem: Problem, dom_reader: Reader, prob_reader: Reader):
         self.m, self.p = model, problem
         self.rd, self.rp = dom_reader, prob_reader
-        self.n = Names()
+        self.n = Names({**prob_reader.spelling, **dom_reader.spelling})
         changed: set[str] = set()
         for a in model.actions.values():
             for lit in self.effect_literals(a.eff, a):

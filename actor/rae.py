@@ -49,6 +49,7 @@ higher priority preempting one of lower priority.
 from __future__ import annotations
 
 import enum
+import gc
 from dataclasses import dataclass, field
 from typing import Callable, Optional, Protocol
 
@@ -341,6 +342,17 @@ class Rae:
         return self.session._bridge.run_in_engine(lambda: self._run(max_ticks))
 
     def _run(self, max_ticks: int) -> RunResult:
+        # the loop allocates many small objects that live until the end (the
+        # trace): the cyclic collector would scan them again and again
+        gc_was_enabled = gc.isenabled()
+        gc.disable()
+        try:
+            return self._loop(max_ticks)
+        finally:
+            if gc_was_enabled:
+                gc.enable()
+
+    def _loop(self, max_ticks: int) -> RunResult:
         idle = 0
         while self.agenda or self._inputs:
             if self.now >= max_ticks:

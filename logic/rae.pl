@@ -69,6 +69,7 @@ actor_new(D, A) :-
 
 %! actor_free(+A) is det.
 actor_free(A) :-
+    cand_key(A, K), ( nb_current(K, _) -> nb_delete(K) ; true ),
     forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$cand'/3, '$held'/2, '$domain'/1]),
            ( P = N/Ar, functor(H, N, Ar), retractall(A:H) )).
 
@@ -81,9 +82,11 @@ actor_candidates(A, Task, Tried, Heads) :-
     domain_of(A, D),
     findall(H-Body, ( candidate(D, Task, db(A, xi), inst(H, _, Body, _)),
                       \+ ( member(T, Tried), T =@= H ) ), Cands),
-    retractall(A:'$cand'(_, _, _)),
-    forall(member(H-Body, Cands), assertz(A:'$cand'(Task, H, Body))),
+    cand_key(A, K),
+    nb_setval(K, Task-Cands),                % one copy, no clauses to compile
     findall(H, member(H-_, Cands), Heads).
+
+cand_key(A, K) :- atom_concat(A, '$cand', K).
 
 %! actor_push(+A, +Id, +Task, +Head) is semidet.
 %  Element Id refines Task with the instance Head, applicable in ξ now;
@@ -92,7 +95,8 @@ actor_candidates(A, Task, Tried, Heads) :-
 %  bodies (ξ has not changed since, within one Progress step); otherwise
 %  the instance is derived again.
 actor_push(A, Id, Task, Head) :-
-    (   A:'$cand'(T, H, Body), T =@= Task, H =@= Head
+    (   cand_key(A, K), nb_current(K, T-Cands), T =@= Task,
+        member(H-Body, Cands), H =@= Head
     ->  true
     ;   domain_of(A, D),
         candidate(D, Task, db(A, xi), inst(H, _, Body, _)), H =@= Head
