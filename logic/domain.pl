@@ -9,6 +9,7 @@
 :- use_module(library(pairs)).
 :- use_module(state).
 :- use_module(syntax).
+:- use_module(compile).
 
 /** <module> Reading, checking and loading domain and problem files
 
@@ -628,7 +629,27 @@ assert_decls(Decls, D) :-
     forall(member(N/A, Cmds), assertz(D:'$command'(N, A))),
     forall(member(Decl, Decls), assert_decl(Decl, Env, D)),
     ensure_defined(D),
-    assert_recursive_tasks(D).
+    assert_recursive_tasks(D),
+    compile_domain(D).
+
+%  The tests known at load time become clauses (compile.pl).
+compile_domain(D) :-
+    findall(m(K, T, H, P, B, Ty, Bi), D:'$method'(K, T, H, P, B, Ty, Bi), Ms),
+    findall(a(H, P, E, C), D:'$action'(H, P, E, C), As),
+    findall(H-B, D:'$derived'(H, B), Ds),
+    forall(member(H-B, Ds),
+           ( compile:ct(B, D, S, G), assertz(D:('$derived_c'(S, H) :- G)) )),
+    retractall(D:'$method'(_, _, _, _, _, _, _)),
+    forall(member(m(K, T, H, P, B, Ty, Bi), Ms),
+           ( compile_test(D, P, PC, C1), compile_body(D, B, BC, Cs),
+             assert_all([C1|Cs], D),
+             assertz(D:'$method'(K, T, H, PC, BC, Ty, Bi)) )),
+    retractall(D:'$action'(_, _, _, _)),
+    forall(member(a(H, P, E, C), As),
+           ( compile_test(D, P, PC, C1), assert_all([C1], D),
+             assertz(D:'$action'(H, PC, E, C)) )).
+
+assert_all(Cs, D) :- forall(member(C, Cs), assertz(D:C)).
 
 %  '$recursive'(N, A): task N/A can appear in its own refinement.
 assert_recursive_tasks(D) :-
@@ -652,7 +673,8 @@ reaches(Edges, [X|Xs], Seen, To) :-
 ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
-                      '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2]),
+                      '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2,
+                      '$test'/3, '$derived_c'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

@@ -236,6 +236,24 @@ arith(+, 2). arith(-, 2). arith(*, 2). arith(/, 2). arith(//, 2).
 arith(mod, 2). arith(rem, 2). arith(min, 2). arith(max, 2). arith(-, 1).
 arith(abs, 1). arith(**, 2). arith(^, 2). arith(sqrt, 1).
 
+%  Helpers of the compiled tests (compile.pl): the same steps as eval/4 and
+%  holds/3 take, one at a time.
+arith_value(X, X1, V) :-
+    X1 =.. [_|Vs],
+    (   numbers(Vs)
+    ->  catch(V is X1, error(E, _), throw(error(eval_error(X, E), _)))
+    ;   V = X1
+    ).
+
+compare_values(Op, T, VX, VY) :-
+    (   number(VX), number(VY)
+    ->  compare_numbers(Op, VX, VY)
+    ;   throw(error(type_error(number, T), _))
+    ).
+
+holds_state_var(D, S, T1) :-
+    (   ground(T1) -> state_var_value(D, S, T1, t) ; true_entries(D, S, T1) ).
+
 %! holds(+D, +S, +Test) is nondet.
 %  Test is true in S. Tests: lists and `,` (conjunction), `;`
 %  (disjunction), `\+`/`not` (negation), `some(Vars, T)` (existential;
@@ -245,6 +263,7 @@ arith(abs, 1). arith(**, 2). arith(^, 2). arith(sqrt, 1).
 %  variable (true when its value is `t`), a derived predicate, or a rigid
 %  relation (a predicate of the domain, called with evaluated arguments).
 holds(_, _, T) :- var(T), !, throw(error(instantiation_error, test)).
+holds(D, S, '$ct'(Id, Vars)) :- !, D:'$test'(Id, S, Vars).      % compiled
 holds(_, _, []) :- !.
 holds(D, S, [T|Ts]) :- !, holds(D, S, T), holds(D, S, Ts).
 holds(D, S, (A, B)) :- !, holds(D, S, A), holds(D, S, B).

@@ -1,0 +1,113 @@
+:- module(compile,
+          [ compile_test/4,        % +D, +Test, -Compiled, -Clause
+            compile_body/4         % +D, +Body0, -Body, -Clauses
+          ]).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+
+/** <module> Tests compiled into clauses
+
+At load time every test of a domain that is known then (method and action
+preconditions, the tests of `if` and `while` in method bodies, derived
+predicates) is compiled into a clause of the domain module,
+
+    '$test'(Id, S, Vars) :- Goal.
+
+(asserted into D, so D's own relations are called without a module
+qualification) where Goal does what holds/3 would do on that test, with the
+dispatch done once: state-variable terms become direct calls of state_var_value/4,
+constants stay constants, rigid relations and derived predicates are
+called directly. The test itself is replaced by `'$ct'(Id, Vars)` (Vars:
+its variables, shared with the method), which holds/3 runs by calling the
+clause. Tests that only exist at run time (an `achieve(G)` given as a
+task) are still interpreted by holds/3; both give the same answers.
+*/
+
+:- dynamic counter/1.
+counter(0).
+
+next_id(Id) :-
+    with_mutex(rae_compile, ( retract(counter(N0)), Id is N0 + 1, assertz(counter(Id)) )).
+
+%! compile_test(+D, +Test, -Compiled, -Clause) is det.
+compile_test(D, Test, '$ct'(Id, Vars), ('$test'(Id, S, Vars) :- Goal)) :-
+    next_id(Id),
+    term_variables(Test, Vars),
+    ct(Test, D, S, Goal).
+
+%! compile_body(+D, +Body0, -Body, -Clauses) is det.
+%  Body with the tests of its if/2, if/3 and while/2 statements compiled.
+compile_body(D, B0, B, Cs) :- cb(B0, D, B, Cs, []).
+
+cb(V, _, V, Cs, Cs) :- var(V), !.
+cb([], _, [], Cs, Cs) :- !.
+cb([X|Xs], D, [Y|Ys], Cs0, Cs) :- !, cb(X, D, Y, Cs0, Cs1), cb(Xs, D, Ys, Cs1, Cs).
+cb(if(C, T), D, if(CC, T1), [Cl|Cs0], Cs) :- !,
+    compile_test(D, C, CC, Cl), cb(T, D, T1, Cs0, Cs).
+cb(if(C, T, E), D, if(CC, T1, E1), [Cl|Cs0], Cs) :- !,
+    compile_test(D, C, CC, Cl), cb(T, D, T1, Cs0, Cs1), cb(E, D, E1, Cs1, Cs).
+cb(while(C, B), D, while(CC, B1), [Cl|Cs0], Cs) :- !,
+    compile_test(D, C, CC, Cl), cb(B, D, B1, Cs0, Cs).
+cb(concurrent(Bs), D, concurrent(Bs1), Cs0, Cs) :- is_list(Bs), !,
+    cb(Bs, D, Bs1, Cs0, Cs).
+cb(S, _, S, Cs, Cs).
+
+%  ct(+Test, +D, ?S, -Goal): Goal holds iff holds(D, S, Test).
+ct(T, D, S, state:holds(D, S, T)) :- var(T), !.
+ct([], _, _, true) :- !.
+ct([X|Xs], D, S, (G1, G2)) :- !, ct(X, D, S, G1), ct(Xs, D, S, G2).
+ct((A, B), D, S, (G1, G2)) :- !, ct(A, D, S, G1), ct(B, D, S, G2).
+ct((A ; B), D, S, (G1 ; G2)) :- !, ct(A, D, S, G1), ct(B, D, S, G2).
+ct(\+ A, D, S, \+ G) :- !, ct(A, D, S, G).
+ct(not(A), D, S, \+ G) :- !, ct(A, D, S, G).
+ct(some(_, T), D, S, G) :- !, ct(T, D, S, G).
+ct(forall(C, T), D, S, \+ (GC, \+ GT)) :- !, ct(C, D, S, GC), ct(T, D, S, GT).
+ct(true, _, _, true) :- !.
+ct(false, _, _, fail) :- !.
+ct(X = Y, D, S, (GX, GY, VX = VY)) :- !, ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY).
+ct(X \= Y, D, S, (GX, GY, VX \= VY)) :- !, ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY).
+ct(isa(X, T), D, S, (GX, '$isa'(VX, T))) :- !, ce(X, D, S, VX, GX).
+ct(free(R), D, S, state:holds(D, S, free(R))) :- !.
+ct(T, D, S, (GX, GY, state:compare_values(Op, T, VX, VY))) :-
+    compound(T), compound_name_arguments(T, Op, [X, Y]), state:compare_op(Op), !,
+    ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY).
+ct(T, D, S, (GA, state:holds_state_var(D, S, T1))) :-
+    state:state_var_term(D, T), !,
+    ca(T, D, S, T1, GA).
+ct(T, D, S, (GA, '$derived_c'(S, T1))) :-
+    callable(T), functor(T, N, A), functor(H, N, A), D:'$derived'(H, _), !,
+    ca(T, D, S, T1, GA).
+ct(T, D, S, (GA, T1)) :-                   % a rigid relation of D itself
+    ca(T, D, S, T1, GA).
+
+%  ca(+T, +D, ?S, -T1, -Goal): T1 is T with its arguments evaluated.
+ca(T, D, S, T1, G) :-
+    (   compound(T)
+    ->  compound_name_arguments(T, N, Args),
+        foldl(ce_arg(D, S), Args, Vs, true, G),
+        compound_name_arguments(T1, N, Vs)
+    ;   T1 = T, G = true
+    ).
+
+ce_arg(D, S, X, V, G0, G) :- ce(X, D, S, V, GX), conj(G0, GX, G).
+
+conj(true, G, G) :- !.
+conj(G, true, G) :- !.
+conj(A, B, (A, B)).
+
+%  ce(+E, +D, ?S, -V, -Goal): after Goal, V is a value of E (eval/4).
+ce(X, _, _, X, true) :- var(X), !.
+ce(X, _, _, X, true) :- number(X), !.
+ce(X, D, S, V, G) :- atom(X), !,
+    (   D:'$sv'(X, 0, _, _, _) -> G = state:state_var_value(D, S, X, V) ; V = X, G = true ).
+ce(X, _, _, X, true) :- atomic(X), !.
+ce(X, D, S, V, G) :-
+    compound_name_arguments(X, N, Args), length(Args, A),
+    foldl(ce_arg(D, S), Args, Vs, true, GA),
+    compound_name_arguments(X1, N, Vs),
+    (   D:'$sv'(N, A, _, _, _)
+    ->  conj(GA, state:state_var_value(D, S, X1, V), G)
+    ;   state:arith(N, A)
+    ->  conj(GA, state:arith_value(X, X1, V), G)
+    ;   G = GA, V = X1
+    ).
