@@ -251,6 +251,14 @@ compare_values(Op, T, VX, VY) :-
     ;   throw(error(type_error(number, T), _))
     ).
 
+%  sv_value(+D, +S, +Key, +Default, ?SV, ?V): state_var_value/4 with the
+%  declaration of SV (Key = Name/Arity, Default) known when compiling.
+sv_value(D, S, Key, Default, SV, V) :-
+    (   ground(SV), S = state(T, _)
+    ->  (   get_assoc(Key, T, I), get_assoc(SV, I, V0) -> V = V0 ; Default = default(V) )
+    ;   state_var_value(D, S, SV, V)
+    ).
+
 holds_state_var(D, S, T1) :-
     (   ground(T1) -> state_var_value(D, S, T1, t) ; true_entries(D, S, T1) ).
 
