@@ -99,14 +99,14 @@ conj(A, B, (A, B)).
 ce(X, _, _, X, true) :- var(X), !.
 ce(X, _, _, X, true) :- number(X), !.
 ce(X, D, S, V, G) :- atom(X), !,
-    (   D:'$sv'(X, 0, _, _, Def) -> G = state:sv_value(D, S, X/0, Def, X, V) ; V = X, G = true ).
+    (   D:'$sv'(X, 0, _, _, Def) -> G = state:sv_value(D, S, Def, X, V) ; V = X, G = true ).
 ce(X, _, _, X, true) :- atomic(X), !.
 ce(X, D, S, V, G) :-
     compound_name_arguments(X, N, Args), length(Args, A),
     foldl(ce_arg(D, S), Args, Vs, true, GA),
     compound_name_arguments(X1, N, Vs),
     (   D:'$sv'(N, A, _, _, Def)
-    ->  conj(GA, state:sv_value(D, S, N/A, Def, X1, V), G)
+    ->  conj(GA, state:sv_value(D, S, Def, X1, V), G)
     ;   state:arith(N, A)
     ->  conj(GA, state:arith_value(X, X1, V), G)
     ;   G = GA, V = X1

@@ -22,9 +22,11 @@
 /** <module> States ξ, expressions, tests and the action models γ
 
 A state assigns values to ground state-variable terms. It is represented
-as `state(Outer, Hash)`: Outer is an AVL tree (library(assoc)) from Name/Arity to
-an inner AVL tree from the ground state-variable term to its value. Reads
-and updates cost O(log n); a state is a persistent value, so SeRPE keeps
+as `state(Tree, Hash)`: Tree is an AVL tree (library(assoc)) from the
+ground state-variable term to its value. Reads and updates cost O(log n);
+keys are in standard order, so the entries of one state variable (same
+name and arity), and those with the same leading arguments, are contiguous
+and a partly bound pattern visits only their subtree; a state is a persistent value, so SeRPE keeps
 every state it passes through without copying it, and backtracking simply
 returns to an older state. Hash is a Zobrist-style hash of the entries
 (the xor of term_hash(SV-V) over entries whose value is not `f`), kept up
@@ -63,9 +65,7 @@ state_pairs(db(M, K), Pairs) :- !,
     findall(SV-V, M:'$sv_value'(K, _, SV, V), Pairs0),
     msort(Pairs0, Pairs).
 state_pairs(state(T, _), Pairs) :-
-    assoc_to_values(T, Inner),
-    foldl(inner_pairs, Inner, Pairs, []).
-inner_pairs(A, P0, P) :- assoc_to_list(A, L), append(L, P, P0).
+    assoc_to_list(T, Pairs).
 
 %! state_assign(+S0, +SV, +V, -S) is det.
 %  S is S0 with ground state variable SV set to V.
@@ -75,13 +75,10 @@ state_assign(db(M, K), SV, V, S) :- !,
     retractall(M:'$sv_value'(K, H, SV, _)),
     assertz(M:'$sv_value'(K, H, SV, V)).
 state_assign(state(T0, H0), SV, V, state(T, H)) :-
-    functor(SV, N, A),
-    (   get_assoc(N/A, T0, I0) -> true ; empty_assoc(I0) ),
-    (   get_assoc(SV, I0, Old) -> entry_hash(SV, Old, HO) ; HO = 0 ),
+    (   get_assoc(SV, T0, Old) -> entry_hash(SV, Old, HO) ; HO = 0 ),
     entry_hash(SV, V, HN),
     H is H0 xor HO xor HN,
-    put_assoc(SV, I0, V, I),
-    put_assoc(N/A, T0, I, T).
+    put_assoc(SV, T0, V, T).
 
 entry_hash(_, f, 0) :- !.
 entry_hash(SV, V, H) :- term_hash(SV-V, H).
@@ -97,7 +94,7 @@ same_state(D, state(T1, H), state(T2, H)) :-
     ).
 
 significant(D, T, Entries) :-
-    findall(SV-V, ( gen_assoc(N/A, T, I), gen_assoc(SV, I, V),
+    findall(SV-V, ( gen_assoc(SV, T, V), functor(SV, N, A),
                     \+ ( V == f, D:'$sv'(N, A, _, _, default(f)) ) ), Entries).
 
 %! state_var_term(+D, @Term) is semidet.
@@ -127,16 +124,15 @@ state_var_value(D, state(T, _), SV, V) :-
     functor(SV, N, A),
     D:'$sv'(N, A, ArgTypes, _, Default),
     (   ground(SV)
-    ->  lookup(T, N/A, SV, Default, V0), V = V0
+    ->  lookup(T, SV, Default, V0), V = V0
     ;   Default = default(_), enumerable(D, SV, ArgTypes)
     ->  enumerate_args(D, SV, ArgTypes),
-        lookup(T, N/A, SV, Default, V)
-    ;   get_assoc(N/A, T, I),
-        gen_assoc(SV, I, V)
+        lookup(T, SV, Default, V)
+    ;   matching(SV, T, V)
     ).
 
-lookup(T, Key, SV, Default, V) :-
-    (   get_assoc(Key, T, I), get_assoc(SV, I, V0)
+lookup(T, SV, Default, V) :-
+    (   get_assoc(SV, T, V0)
     ->  V = V0
     ;   Default = default(V)
     ).
@@ -162,37 +158,47 @@ true_entries(D, S, SV) :-
     (   Default == default(t)
     ->  state_var_value(D, S, SV, t)
     ;   S = state(T, _)
-    ->  get_assoc(N/A, T, I), matching(SV, I, t)
+    ->  matching(SV, T, t)
     ;   state_var_value(D, S, SV, t)
     ).
 
-%  matching(?Pattern, +AVL, ?V): the entries of an inner AVL tree whose key
-%  unifies with Pattern, visiting only the subtrees whose keys can: keys
-%  are in standard order, so the bound leading arguments of Pattern bound
-%  the search.
-matching(P, I, V) :-
-    P =.. [_|Args],
+%  matching(?Pattern, +AVL, ?V): the entries whose key unifies with the
+%  compound Pattern, visiting only the subtrees whose keys can: compound
+%  terms are ordered by arity, then name, then arguments left to right,
+%  so the name, arity and bound leading arguments of Pattern bound the
+%  search.
+matching(P, T, V) :-
+    compound_name_arguments(P, N, Args),
+    length(Args, A),
     leading_bound(Args, Prefix),
-    (   Prefix == []
-    ->  gen_assoc(P, I, V)
-    ;   match_avl(I, P, Prefix, V)
-    ).
+    match_avl(T, P, A, N, Prefix, V).
 
 leading_bound([], []).
 leading_bound([X|Xs], P) :- ( var(X) -> P = [] ; P = [X|P1], leading_bound(Xs, P1) ).
 
-match_avl(t, _, _, _) :- !, fail.
-match_avl(t(K, V0, _, L, R), P, Prefix, V) :-
-    K =.. [_|KArgs],
-    compare_prefix(Prefix, KArgs, Order),
+match_avl(t, _, _, _, _, _) :- !, fail.
+match_avl(t(K, V0, _, L, R), P, A, N, Prefix, V) :-
+    key_order(K, A, N, Prefix, Order),
     (   Order == (<)                      % the pattern's keys are all left of K
-    ->  match_avl(L, P, Prefix, V)
+    ->  match_avl(L, P, A, N, Prefix, V)
     ;   Order == (>)
-    ->  match_avl(R, P, Prefix, V)
-    ;   (   match_avl(L, P, Prefix, V)
+    ->  match_avl(R, P, A, N, Prefix, V)
+    ;   (   match_avl(L, P, A, N, Prefix, V)
         ;   K = P, V0 = V
-        ;   match_avl(R, P, Prefix, V)
+        ;   match_avl(R, P, A, N, Prefix, V)
         )
+    ).
+
+%  key_order(+K, +A, +N, +Prefix, -Order): how the keys matching a pattern
+%  of arity A, name N and leading arguments Prefix compare with key K.
+key_order(K, A, N, Prefix, Order) :-
+    (   compound(K)
+    ->  compound_name_arity(K, NK, AK),
+        (   AK =\= A -> compare(Order, A, AK)
+        ;   NK \== N -> compare(Order, N, NK)
+        ;   K =.. [_|KArgs], compare_prefix(Prefix, KArgs, Order)
+        )
+    ;   Order = (>)                       % atoms come before compound terms
     ).
 
 compare_prefix([], _, =).
@@ -251,11 +257,11 @@ compare_values(Op, T, VX, VY) :-
     ;   throw(error(type_error(number, T), _))
     ).
 
-%  sv_value(+D, +S, +Key, +Default, ?SV, ?V): state_var_value/4 with the
-%  declaration of SV (Key = Name/Arity, Default) known when compiling.
-sv_value(D, S, Key, Default, SV, V) :-
+%  sv_value(+D, +S, +Default, ?SV, ?V): state_var_value/4 with the
+%  declared default of SV known when compiling.
+sv_value(D, S, Default, SV, V) :-
     (   ground(SV), S = state(T, _)
-    ->  (   get_assoc(Key, T, I), get_assoc(SV, I, V0) -> V = V0 ; Default = default(V) )
+    ->  (   get_assoc(SV, T, V0) -> V = V0 ; Default = default(V) )
     ;   state_var_value(D, S, SV, V)
     ).
 
