@@ -21,21 +21,21 @@ derived(is_done(table), true).
 derived(is_done(B), [B \= table, \+ (goal_pos(B, G), G \= pos(B)),
                      (pos(B) = table ; is_done(pos(B)))]).
 
-% status(B, S), as in GTPyhop.
-derived(status(B, done), is_done(B)).
-derived(status(B, inaccessible), [\+ is_done(B), clear(B) = f]).
-derived(status(B, move_to_table),
-        [\+ is_done(B), clear(B) = t, (\+ goal_pos(B, _) ; goal_pos(B, table))]).
-derived(status(B, move_to_block),
-        [\+ is_done(B), clear(B) = t, goal_pos(B, C), C \= table,
-         is_done(C), clear(C) = t]).
-derived(status(B, waiting),
-        [\+ is_done(B), clear(B) = t, goal_pos(B, C), C \= table,
-         \+ (is_done(C), clear(C) = t)]).
+% status(B, S), as GTPyhop computes it: the first case that applies.
+derived(status(B, S),
+        [ (   is_done(B) -> S = done
+          ;   clear(B) = f -> S = inaccessible
+          ;   (\+ goal_pos(B, _) ; goal_pos(B, table)) -> S = move_to_table
+          ;   goal_pos(B, C), is_done(C), clear(C) = t -> S = move_to_block
+          ;   S = waiting
+          ) ]).
 
 % movable(B, Dest): B can go straight to its final place Dest.
-derived(movable(B, table), status(B, move_to_table)).
-derived(movable(B, C), [status(B, move_to_block), goal_pos(B, C)]).
+derived(movable(B, D),
+        [ status(B, S),
+          (   S = move_to_table -> D = table
+          ;   S = move_to_block -> goal_pos(B, D)
+          ) ]).
 
 % move_blocks: the first clear block (in declaration order) that can go to
 % its final place goes there; else a clear waiting block not on the table

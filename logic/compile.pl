@@ -57,6 +57,9 @@ ct(T, D, S, state:holds(D, S, T)) :- var(T), !.
 ct([], _, _, true) :- !.
 ct([X|Xs], D, S, (G1, G2)) :- !, ct(X, D, S, G1), ct(Xs, D, S, G2).
 ct((A, B), D, S, (G1, G2)) :- !, ct(A, D, S, G1), ct(B, D, S, G2).
+ct((C -> T ; E), D, S, (GC -> GT ; GE)) :- !,
+    ct(C, D, S, GC), ct(T, D, S, GT), ct(E, D, S, GE).
+ct((C -> T), D, S, (GC -> GT)) :- !, ct(C, D, S, GC), ct(T, D, S, GT).
 ct((A ; B), D, S, (G1 ; G2)) :- !, ct(A, D, S, G1), ct(B, D, S, G2).
 ct(\+ A, D, S, \+ G) :- !, ct(A, D, S, G).
 ct(not(A), D, S, \+ G) :- !, ct(A, D, S, G).

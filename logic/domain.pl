@@ -516,7 +516,7 @@ unknown_task(C, T, Env, D) :-
 check_test(C, T, _, D) :- var(T), !, err(C, T, "a test cannot be a variable", [], D).
 check_test(_, [], _, _) :- !, fail.
 check_test(C, [X|Xs], Env, D) :- !, ( check_test(C, X, Env, D) ; Xs \== [], check_test(C, Xs, Env, D) ).
-check_test(C, T, Env, D) :- memberchk(T, [(_, _), (_ ; _)]), !,
+check_test(C, T, Env, D) :- memberchk(T, [(_, _), (_ ; _), (_ -> _)]), !,
     arg(I, T, X), I =< 2, check_test(C, X, Env, D).
 check_test(C, \+ X, Env, D) :- !, check_test(C, X, Env, D).
 check_test(C, not(X), Env, D) :- !, check_test(C, X, Env, D).

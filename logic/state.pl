@@ -270,7 +270,8 @@ holds_state_var(D, S, T1) :-
 
 %! holds(+D, +S, +Test) is nondet.
 %  Test is true in S. Tests: lists and `,` (conjunction), `;`
-%  (disjunction), `\+`/`not` (negation), `some(Vars, T)` (existential;
+%  (disjunction), `(If -> Then ; Else)` (the first way If holds decides),
+%  `\+`/`not` (negation), `some(Vars, T)` (existential;
 %  the witness stays bound), `forall(Cond, T)`, comparisons `= \= < > =<
 %  >= =:= =\=` between expressions, `isa(X, Type)`, `free(R)` (no
 %  refinement stack holds resource R; always true in planning), a boolean state
@@ -281,6 +282,9 @@ holds(D, S, '$ct'(Id, Vars)) :- !, D:'$test'(Id, S, Vars).      % compiled
 holds(_, _, []) :- !.
 holds(D, S, [T|Ts]) :- !, holds(D, S, T), holds(D, S, Ts).
 holds(D, S, (A, B)) :- !, holds(D, S, A), holds(D, S, B).
+holds(D, S, (C -> T ; E)) :- !,
+    (   holds(D, S, C) -> holds(D, S, T) ; holds(D, S, E) ).
+holds(D, S, (C -> T)) :- !, holds(D, S, C), !, holds(D, S, T).
 holds(D, S, (A ; B)) :- !, ( holds(D, S, A) ; holds(D, S, B) ).
 holds(D, S, \+ A) :- !, \+ holds(D, S, A).
 holds(D, S, not(A)) :- !, \+ holds(D, S, A).
