@@ -171,3 +171,18 @@ def test_generated_blocks_problems_plan_validly(tmp_path, seed):
     p.write_text(blocks_problem(25, seed))
     r = load_domain(DOMAINS / "blocks.pl", p).plan()
     assert r.solved and r.valid, r.validation_errors
+
+
+def test_if_then_else_in_tests_commits_to_the_first_way(tmp_path):
+    f = tmp_path / "ite.pl"
+    f.write_text("""
+type(thing, [a, b, c]).
+state_var(size(thing), integer, 0).
+action(pick(X), [], []).
+big(X) :- member(X, [b, c]).
+method(m(X), choose, [( isa(X, thing), big(X) -> true ; X = a )], [pick(X)]).
+method(m2(X), other, [( isa(X, thing), size(X) > 5 -> true ; X = c )], [pick(X)]).
+""")
+    dom = load_domain(f)
+    assert [i.method for i in dom.instances("choose")] == ["m(b)"]      # not c: committed
+    assert [i.method for i in dom.instances("other")] == ["m2(c)"]      # the else branch
