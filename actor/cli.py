@@ -261,7 +261,8 @@ def act(domain: DomainArg, problem: ProblemArg = None,
             typer.echo(jsonout.dumps(res.to_json()))
         else:
             typer.echo(run_text(res))
-        raise typer.Exit(0 if res.success_ratio == 1.0 else 1)
+        ok = all(t.status.value == "succeeded" for t in res.tasks)
+        raise typer.Exit(0 if ok else 1)
     summary = batch_summary(results)
     if json_out:
         typer.echo(jsonout.dumps({**summary, "per_run": [r.to_json() for r in results]}))
