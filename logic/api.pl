@@ -4,7 +4,6 @@
             rae_instances/3,     % +D, +TaskText, -Out
             rae_validate/5,      % +D, +TaskText, +PlanJSON, +TreesJSON, -Out
             rae_describe/2,      % +D, -Out
-            rae_unload/1,        % +D
             rae_ping/1,          % -Out
             rae_symbols/2,       % +D, -Out
             rae_actor_new/2, rae_actor_free/2, rae_actor_candidates/4, rae_actor_push/5,
@@ -131,9 +130,6 @@ symbols_(D, _{symbols: Pairs}) :-
 rae_ping(Out) :- reply(ping_, Out).
 ping_(_{}).
 
-rae_unload(D) :-
-    (   current_module(D) -> catch(destroy_module(D), _, true) ; true ).
-destroy_module(D) :- '$destroy_module'(D).
 
 %  Tasks: the text of one task, or "" for the problem's tasks in order.
 parse_tasks(D, "", Tasks) :- !,

@@ -1,7 +1,6 @@
 :- module(domain,
           [ load_domain/3,            % +Files, -D, -Diagnostics
             domain_initial_state/2,   % +D, -S0
-            domain_world_state/2,     % +D, -World
             diagnostic_text/2         % +Diag, -String
           ]).
 :- use_module(library(lists)).
@@ -729,11 +728,3 @@ assert_decl(_, _, _).
 domain_initial_state(D, S) :-
     findall(SV-V, D:'$init'(SV, V), Pairs),
     state_from_pairs(Pairs, S).
-
-%! domain_world_state(+D, -World) is det.
-%  The true world: init/2 overridden by world/2.
-domain_world_state(D, S) :-
-    domain_initial_state(D, S0),
-    findall(SV-V, D:'$world'(SV, V), Pairs),
-    foldl(put_world, Pairs, S0, S).
-put_world(SV-V, S0, S) :- state_assign(S0, SV, V, S).
