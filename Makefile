@@ -2,7 +2,8 @@
 # make test : install what is missing, then run the whole test suite
 # make bench, bench-rae, bench-ipc, bench-gtpyhop: benchmarks (not tests)
 
-PY      ?= python3.11
+PY      ?= $(shell command -v python3.11 || command -v python3)
+SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
@@ -14,12 +15,16 @@ setup: $(STAMP)
 # SWI-Prolog comes from Debian (no Python wheel bundles it).
 /usr/bin/swipl:
 	@command -v swipl >/dev/null 2>&1 || { \
-	  SUDO=$$( [ "$$(id -u)" = 0 ] || echo sudo ); \
-	  $$SUDO apt-get update -qq && \
-	  $$SUDO apt-get install -y -qq --no-install-recommends swi-prolog-nox >/dev/null; }
+	  $(SUDO) apt-get update -qq && \
+	  $(SUDO) apt-get install -y -qq --no-install-recommends swi-prolog-nox >/dev/null; }
 
 $(STAMP): pyproject.toml | /usr/bin/swipl
-	@test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	@# Debian's Python needs python3-venv for venvs; install it when missing
+	@test -x $(BIN)/python || $(PY) -m venv $(VENV) 2>/dev/null || { \
+	  rm -rf $(VENV); \
+	  $(SUDO) apt-get update -qq && \
+	  $(SUDO) apt-get install -y -qq --no-install-recommends python3-venv >/dev/null && \
+	  $(PY) -m venv $(VENV); }
 	@$(BIN)/pip install -q --upgrade pip >/dev/null
 	@$(BIN)/pip install -q -e '.[test]'
 	@touch $(STAMP)
