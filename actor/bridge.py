@@ -21,7 +21,7 @@ import queue
 import threading
 import types
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Optional
 
 from .errors import EngineError
 
@@ -69,13 +69,14 @@ class PrologBridge:
                 box.append((False, exc))
             done.set()
 
-    def _run(self, fn: Callable[[], Any]) -> Any:
+    def _run(self, fn: Callable[[], Any], timeout: Optional[float] = None) -> Any:
         if threading.current_thread() is self._thread:
             return fn()
         box: list = []
         done = threading.Event()
         self._jobs.put((fn, box, done))
-        done.wait()
+        if not done.wait(timeout):
+            raise TimeoutError("the logic engine is busy")
         ok, value = box[0]
         if not ok:
             raise value
@@ -104,9 +105,10 @@ class PrologBridge:
 
             core.PL_cleanup(0)
 
-        # at interpreter exit the engine may already be gone: nothing to clean then
+        # at interpreter exit the engine may already be gone, or still busy
+        # (an interrupted search): then there is nothing to wait for
         with contextlib.suppress(Exception):
-            self._run(stop)
+            self._run(stop, timeout=2.0)
 
     def run_in_engine(self, fn: Callable[[], Any]) -> Any:
         """Run `fn` on the engine's thread, so that the calls it makes need no

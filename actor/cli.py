@@ -8,6 +8,8 @@ Exit codes (see the README):
 from __future__ import annotations
 
 import json
+import os
+import signal
 import sys
 from pathlib import Path
 from typing import Annotated, Optional
@@ -270,7 +272,14 @@ def act(domain: DomainArg, problem: ProblemArg = None,
         typer.echo(batch_text(summary))
 
 
+def _interrupted(signum, frame) -> None:
+    typer.echo("interrupted", err=True)
+    sys.stdout.flush()
+    os._exit(130)                 # the engine's thread may be mid-search: do not wait for it
+
+
 def main() -> None:
+    signal.signal(signal.SIGINT, _interrupted)
     try:
         app()
     except RaeError as e:  # last resort: never a traceback

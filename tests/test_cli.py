@@ -141,3 +141,17 @@ def test_generate_is_seeded(rae):
     b = rae("generate", "blocks", "15", "--seed", "3")[1]
     c = rae("generate", "blocks", "15", "--seed", "4")[1]
     assert a == b and a != c
+
+
+def test_interrupt_stops_a_search_at_once(loops):
+    import signal
+    import subprocess
+    import sys
+    import time
+    p = subprocess.Popen([sys.executable, "-m", "actor", "plan", str(loops), "--task", "spin(r1)",
+                          "--time-limit", "100"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, cwd=ROOT)
+    time.sleep(2)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=20)
+    assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err
