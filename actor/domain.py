@@ -49,16 +49,9 @@ class Domain:
         """SeRPE on `task` from the initial state (or, with no task, on the
         problem's tasks in order). Strategy "dfs" (depth first in method
         order) or "id" (iterative deepening on the refinement depth)."""
-        if strategy not in ("dfs", "id"):
-            raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
-        opts = {"strategy": strategy, "time_limit": time_limit,
-                "node_limit": node_limit, "depth_limit": depth_limit}
-        out = self._bridge.call("rae_plan", self._atom(), task or "",
-                                json.dumps(opts))
-        result = PlanResult(
-            status=Status(out["status"]), tasks=out["tasks"], plan=out["plan"],
-            trees=[TreeNode.from_flat(t) for t in out["trees"]],
-            stats=Stats(**out["stats"]))
+        opts = plan_options(strategy, time_limit, node_limit, depth_limit)
+        out = self._bridge.call("rae_plan", self._atom(), task or "", opts)
+        result = plan_result(out)
         if validate and result.solved:
             result.validation_errors = self.validate(result.plan, result.trees, task)
             result.valid = not result.validation_errors
@@ -73,6 +66,20 @@ class Domain:
             json.dumps(plan),
             json.dumps([t.to_flat() for t in trees]))
         return out["errors"]
+
+
+def plan_options(strategy: str, time_limit, node_limit, depth_limit) -> str:
+    if strategy not in ("dfs", "id"):
+        raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
+    return json.dumps({"strategy": strategy, "time_limit": time_limit,
+                       "node_limit": node_limit, "depth_limit": depth_limit})
+
+
+def plan_result(out: dict) -> PlanResult:
+    """A PlanResult from the logic engine's answer to a planning call."""
+    return PlanResult(status=Status(out["status"]), tasks=out["tasks"], plan=out["plan"],
+                      trees=[TreeNode.from_flat(t) for t in out["trees"]],
+                      stats=Stats(**out["stats"]))
 
 
 def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:

@@ -111,6 +111,21 @@ class ActingSession:
         """ξ ("xi") or the simulated world ("world") as {state variable: value}."""
         return {sv: v for sv, v in self.call("rae_actor_state", Atom(which))["state"]}
 
+    def plan(self, task: str, *, strategy: str = "dfs", time_limit: Optional[float] = None,
+             node_limit: Optional[int] = None, depth_limit: Optional[int] = None):
+        """SeRPE for `task` from the current ξ (a snapshot: ξ is not changed)."""
+        from .domain import plan_options, plan_result
+        return plan_result(self.call("rae_actor_plan", task,
+                                     plan_options(strategy, time_limit, node_limit, depth_limit)))
+
+    def simulate(self, plan: list[str]) -> tuple[bool, Optional[int], Optional[str]]:
+        """Simulate(Σ, s, τ, π) with the action models from the current ξ:
+        (True, None, None) when every action applies in turn, else
+        (False, k, action) for the first (k from 1) that does not."""
+        import json
+        out = self.call("rae_actor_simulate", json.dumps(plan))
+        return (True, None, None) if out["ok"] else (False, out["step"], out["action"])
+
     def free(self) -> None:
         self.call("rae_actor_free")
 

@@ -9,7 +9,8 @@
             rae_actor_new/2, rae_actor_free/2, rae_actor_candidates/4, rae_actor_push/5,
             rae_actor_push_branch/5, rae_actor_step/5, rae_actor_holds/3,
             rae_actor_observe/3, rae_actor_drop/3, rae_actor_hold/4, rae_actor_inputs/2, rae_actor_state/3,
-            rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2
+            rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
+            rae_actor_plan/4, rae_actor_simulate/3
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -168,6 +169,9 @@ plan_(D, TaskText, OptsJSON, Dict) :-
     parse_tasks(D, TaskText, Tasks),
     options(O, Opts),
     domain_initial_state(D, S0),
+    plan_dict(D, S0, Tasks, Opts, Dict).
+
+plan_dict(D, S0, Tasks, Opts, Dict) :-
     serpe_plan(D, S0, Tasks, Opts, result(Status, Plan, Trees, _, stats(N, B, Secs, MaxD))),
     status_text(Status, St),
     maplist(term_text, Plan, PlanT),
@@ -378,3 +382,24 @@ sim_exogenous_times_(A, _{times: Ts}) :-
 rae_sim_exogenous(A, Time, Out) :- reply(sim_exogenous_(A, Time), Out).
 sim_exogenous_(A, Time, _{observations: Js}) :-
     sim_exogenous(A, Time, Obs), pairs_json(Obs, Js).
+
+%! rae_actor_plan(+A, +TaskText, +OptionsJSON, -Out) is det.
+%  SeRPE for a task from the actor's current ξ (the planning half of acting
+%  with planning): the same answer as rae_plan/4, from another state.
+rae_actor_plan(A, TaskText, OptsJSON, Out) :- reply(actor_plan_(A, TaskText, OptsJSON), Out).
+actor_plan_(A, TaskText, OptsJSON, Dict) :-
+    rae:domain_of(A, D),
+    json_text_dict(OptsJSON, O),
+    parse_tasks(D, TaskText, Tasks),
+    options(O, Opts),
+    actor_snapshot(A, S0),
+    plan_dict(D, S0, Tasks, Opts, Dict).
+
+%! rae_actor_simulate(+A, +PlanJSON, -Out) is det.
+rae_actor_simulate(A, PlanJSON, Out) :- reply(actor_simulate_(A, PlanJSON), Out).
+actor_simulate_(A, PlanJSON, Dict) :-
+    json_text_term(PlanJSON, PlanT), maplist(parse_text, PlanT, Plan),
+    actor_simulate(A, Plan, R),
+    (   R == ok -> Dict = _{ok: true}
+    ;   R = fails_at(K, Act), term_text(Act, AT), Dict = _{ok: false, step: K, action: AT}
+    ).

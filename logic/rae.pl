@@ -12,7 +12,9 @@
             actor_inputs/2,       % +A, -Inputs
             sim_start/4,          % +A, +Command, +U, -Start
             sim_finish/3,         % +A, +Command, -Observations
-            sim_exogenous/3       % +A, +Time, -Observations
+            sim_exogenous/3,      % +A, +Time, -Observations
+            actor_snapshot/2,     % +A, -S
+            actor_simulate/3      % +A, +Plan, -Result
           ]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
@@ -226,4 +228,28 @@ sim_exogenous(A, Time, Obs) :-
     ->  findall(SV-V, D:exogenous(Time, SV, V), Obs),
         forall(member(SV-V, Obs), state_assign(db(A, world), SV, V, _))
     ;   Obs = []
+    ).
+
+
+%! actor_snapshot(+A, -S) is det.
+%  S is ξ as a state value (state/2), for planning from what the actor
+%  believes now: SeRPE searches over values, never over ξ itself.
+actor_snapshot(A, S) :-
+    state_pairs(db(A, xi), Pairs),
+    state_from_pairs(Pairs, S).
+
+%! actor_simulate(+A, +Plan, -Result) is det.
+%  Simulate(Σ, s, τ, π) of the notes with the action models: Result is ok
+%  when every action of Plan applies in turn from ξ, else fails_at(K, A)
+%  for the first one that does not (K counts from 1).
+actor_simulate(A, Plan, Result) :-
+    domain_of(A, D),
+    actor_snapshot(A, S0),
+    simulate(Plan, 1, D, S0, Result).
+
+simulate([], _, _, _, ok).
+simulate([Act|Acts], K, D, S0, Result) :-
+    (   gamma(D, S0, Act, S1, _)
+    ->  K1 is K + 1, simulate(Acts, K1, D, S1, Result)
+    ;   Result = fails_at(K, Act)
     ).

@@ -272,3 +272,19 @@ def test_act_cli_batch(rae):
                          "--runs", "5", "--seed", "1")
     assert code == 0, err
     assert "5 runs" in out and "success ratio      0.000" in out
+
+
+def test_planning_and_simulating_from_the_current_belief():
+    """The primitives of acting with planning: SeRPE from ξ, and Simulate."""
+    from actor.rae import ActingSession
+    dom = load_domain(DOMAINS / "fetch.pl", DOMAINS / "fetch_known.pl")
+    s = ActingSession(dom)
+    r = s.plan("fetch(r1,c2)")
+    assert r.solved and r.plan == dom.plan("fetch(r1,c2)").plan == ["move_to(r1,loc3)", "take(r1,c2,loc3)"]
+    assert s.simulate(r.plan) == (True, None, None)
+    s.observe([("loc(r1)", "loc3")])
+    assert s.plan("fetch(r1,c2)").plan == ["take(r1,c2,loc3)"]       # from what is believed now
+    s.observe([("pos(c2)", "loc1")])
+    assert s.simulate(r.plan) == (False, 2, "take(r1,c2,loc3)")
+    assert s.state()["pos(c2)"] == "loc1"                              # planning left ξ alone
+    s.free()
