@@ -118,6 +118,13 @@ class ActingSession:
         return plan_result(self.call("rae_actor_plan", task,
                                      plan_options(strategy, time_limit, node_limit, depth_limit)))
 
+    def plan_with(self, task: str, method: str, *, time_limit: Optional[float] = None,
+                  node_limit: Optional[int] = None):
+        """SeRPE from the current ξ for `task` refined first by `method`."""
+        from .domain import plan_options, plan_result
+        return plan_result(self.call("rae_actor_plan_with", task, method,
+                                     plan_options("dfs", time_limit, node_limit, None)))
+
     def simulate(self, plan: list[str]) -> tuple[bool, Optional[int], Optional[str]]:
         """Simulate(Σ, s, τ, π) with the action models from the current ξ:
         (True, None, None) when every action applies in turn, else
@@ -218,6 +225,7 @@ class RunResult:
     commands: int
     trace: list[dict]
     seed: int = 0
+    planning_seconds: float = 0.0
 
     @property
     def success_ratio(self) -> float:
@@ -229,6 +237,7 @@ class RunResult:
 
     def to_json(self) -> dict:
         return {"seed": self.seed, "ticks": self.ticks, "commands": self.commands,
+                "planning_seconds": self.planning_seconds,
                 "success_ratio": self.success_ratio, "retries": self.retries,
                 "tasks": [{"task": t.task, "kind": t.kind, "status": t.status.value,
                            "retries": t.retries, "commands": t.commands, "arrived": t.arrived,
@@ -384,7 +393,8 @@ class Rae:
                 self.agenda = []
         self.session.free()
         return RunResult(tasks=self.records, ticks=self.now, commands=self.commands,
-                         trace=self.trace, seed=self.seed)
+                         trace=self.trace, seed=self.seed,
+                         planning_seconds=getattr(self.chooser, "planning_seconds", 0.0))
 
     # ------------------------------------------------------------ Progress
 

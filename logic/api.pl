@@ -10,7 +10,7 @@
             rae_actor_push_branch/5, rae_actor_step/5, rae_actor_holds/3,
             rae_actor_observe/3, rae_actor_drop/3, rae_actor_hold/4, rae_actor_inputs/2, rae_actor_state/3,
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
-            rae_actor_plan/4, rae_actor_simulate/3
+            rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -394,6 +394,18 @@ actor_plan_(A, TaskText, OptsJSON, Dict) :-
     options(O, Opts),
     actor_snapshot(A, S0),
     plan_dict(D, S0, Tasks, Opts, Dict).
+
+%! rae_actor_plan_with(+A, +TaskText, +MethodText, +OptionsJSON, -Out) is det.
+%  SeRPE from ξ for a task refined first by the given method instance.
+rae_actor_plan_with(A, TaskText, MethodText, OptsJSON, Out) :-
+    reply(actor_plan_with_(A, TaskText, MethodText, OptsJSON), Out).
+actor_plan_with_(A, TaskText, MethodText, OptsJSON, Dict) :-
+    rae:domain_of(A, D),
+    json_text_dict(OptsJSON, O),
+    parse_text(TaskText, Task), parse_text(MethodText, Head),
+    options(O, Opts),
+    actor_snapshot(A, S0),
+    plan_dict(D, S0, [with_method(Task, Head)], Opts, Dict).
 
 %! rae_actor_simulate(+A, +PlanJSON, -Out) is det.
 rae_actor_simulate(A, PlanJSON, Out) :- reply(actor_simulate_(A, PlanJSON), Out).

@@ -128,6 +128,16 @@ serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
 serpe(ctx(D, _, _, _, _), S0, achieve(G), _, _, S, P0, P, reached(achieve(G))) :-
     holds_once(D, S0, G), !,
     S = S0, P0 = P.
+serpe(Ctx, S0, with_method(Task, Head), Depth, Anc, S, P0, P, Tree) :- !,
+    % Task refined by the given method instance only (REAP asks whether a
+    % candidate can finish)
+    Ctx = ctx(D, _, _, _, Counters),
+    Depth1 is Depth + 1,
+    max_depth(Counters, Depth1),
+    Tree = node(Task, Inst, Kids),
+    candidate(D, Task, S0, Inst), Inst = inst(H, _, Body, _), H =@= Head, !,
+    count_node(Ctx),
+    progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids).
 serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     Ctx = ctx(D, Bound, _, _, Counters),
     (   Depth >= Bound

@@ -288,3 +288,46 @@ def test_planning_and_simulating_from_the_current_belief():
     assert s.simulate(r.plan) == (False, 2, "take(r1,c2,loc3)")
     assert s.state()["pos(c2)"] == "loc1"                              # planning left ξ alone
     s.free()
+
+
+RIVER = """
+type(robot, [r1]).
+type(place, [home, bridge, dock, far]).
+state_var(at(robot), place).
+state_var(bridge_open, boolean, f).
+action(go(R, P), [], [at(R) := P]).
+action(cross_bridge(R), [at(R) = bridge, bridge_open = t], [at(R) := far]).
+action(take_ferry(R), [at(R) = dock], [at(R) := far]).
+method(m_bridge(R), cross(R), [], [go(R, bridge), cross_bridge(R)]).
+method(m_ferry(R), cross(R), [], [go(R, dock), take_ferry(R)]).
+init(at(r1), home).
+task(cross(r1)).
+"""
+
+
+def test_reap_chooses_the_candidate_that_planning_says_can_finish(tmp_path):
+    from actor.reap import PlanningChooser
+    f = tmp_path / "river.pl"
+    f.write_text(RIVER)
+    dom = load_domain(f)
+    plain = Rae(dom).run()
+    assert plain.tasks[0].status is TaskStatus.SUCCEEDED and plain.tasks[0].retries == 1
+    chooser = PlanningChooser()
+    reap = Rae(dom, chooser=chooser).run()
+    t = reap.tasks[0]
+    assert t.status is TaskStatus.SUCCEEDED and t.retries == 0
+    assert t.commands < plain.tasks[0].commands
+    chose = next(e for e in reap.trace if e["kind"] == "planner_chose")
+    assert chose["method"] == "m_ferry(r1)"
+    assert reap.planning_seconds > 0 and chooser.calls == 2
+
+
+def test_act_cli_reap_mode(rae, tmp_path):
+    f = tmp_path / "river.pl"
+    f.write_text(RIVER)
+    code, out, err = rae("act", f, "--mode", "reap", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["retries"] == 0 and d["planning_seconds"] > 0
+    code, _, err = rae("act", f, "--mode", "magic")
+    assert code == 2 and "unknown mode" in err
