@@ -229,8 +229,11 @@ def act(domain: DomainArg, problem: ProblemArg = None,
         json_out: JsonOpt = False,
         quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No live view.")] = False,
         max_ticks: Annotated[int, typer.Option(help="Stop a run after this many ticks.")] = 100_000,
-        mode: Annotated[str, typer.Option(help="rae (first candidate) or reap (candidates "
-                                          "chosen by SeRPE from the current belief).")] = "rae",
+        mode: Annotated[str, typer.Option(help="rae (first candidate), reap (candidates chosen "
+                                          "by SeRPE from the current belief), lookahead "
+                                          "(Refine-Lookahead) or lazy (Refine-Lazy-Lookahead).")] = "rae",
+        horizon: Annotated[Optional[int], typer.Option(help="SeRPE-Lookahead's horizon "
+                                                       "(actions), for lookahead and lazy.")] = None,
         ) -> None:
     """Act with Rae on the simulated platform: the problem's tasks and events.
 
@@ -241,26 +244,31 @@ def act(domain: DomainArg, problem: ProblemArg = None,
 
     if runs < 1:
         _fail("error: --runs must be at least 1", 2)
-    if mode not in ("rae", "reap"):
-        _fail(f"error: unknown mode {mode!r}: use rae or reap", 2)
+    if mode not in ("rae", "reap", "lookahead", "lazy"):
+        _fail(f"error: unknown mode {mode!r}: use rae, reap, lookahead or lazy", 2)
 
     def chooser():
         from .reap import PlanningChooser
         return PlanningChooser() if mode == "reap" else None
+
+    def actor(run_seed, on_trace):
+        if mode in ("lookahead", "lazy"):
+            from .lookahead import LookaheadActor
+            return LookaheadActor(dom, mode, seed=run_seed, horizon=horizon, on_trace=on_trace)
+        return Rae(dom, seed=run_seed, on_trace=on_trace, chooser=chooser())
     dom = _load(domain, problem)
     results = []
     sink = trace.open("w") if trace else None
     try:
         if runs == 1:
             live = None if (quiet or json_out) else sys.stdout
-            r = Rae(dom, seed=seed, on_trace=TraceWriter(sink, live), chooser=chooser())
-            results.append(r.run(max_ticks=max_ticks))
+            r = actor(seed, TraceWriter(sink, live))
+            results.append(r.run(max_ticks=max_ticks) if isinstance(r, Rae) else r.run())
         else:
             with typer.progressbar(range(runs), label="acting", file=sys.stderr) as bar:
                 for i in bar:
-                    r = Rae(dom, seed=seed + i, on_trace=TraceWriter(sink, None) if sink else None,
-                            chooser=chooser())
-                    results.append(r.run(max_ticks=max_ticks))
+                    r = actor(seed + i, TraceWriter(sink, None) if sink else None)
+                    results.append(r.run(max_ticks=max_ticks) if isinstance(r, Rae) else r.run())
     except RaeError as e:
         _engine_error(e)
     finally:

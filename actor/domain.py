@@ -68,11 +68,11 @@ class Domain:
         return out["errors"]
 
 
-def plan_options(strategy: str, time_limit, node_limit, depth_limit) -> str:
+def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=None) -> str:
     if strategy not in ("dfs", "id"):
         raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
     return json.dumps({"strategy": strategy, "time_limit": time_limit,
-                       "node_limit": node_limit, "depth_limit": depth_limit})
+                       "node_limit": node_limit, "depth_limit": depth_limit, "horizon": horizon})
 
 
 def plan_result(out: dict) -> PlanResult:

@@ -112,11 +112,14 @@ class ActingSession:
         return {sv: v for sv, v in self.call("rae_actor_state", Atom(which))["state"]}
 
     def plan(self, task: str, *, strategy: str = "dfs", time_limit: Optional[float] = None,
-             node_limit: Optional[int] = None, depth_limit: Optional[int] = None):
-        """SeRPE for `task` from the current ξ (a snapshot: ξ is not changed)."""
+             node_limit: Optional[int] = None, depth_limit: Optional[int] = None,
+             horizon: Optional[int] = None):
+        """SeRPE for `task` from the current ξ (a snapshot: ξ is not changed);
+        with `horizon`, SeRPE-Lookahead: the first `horizon` actions."""
         from .domain import plan_options, plan_result
         return plan_result(self.call("rae_actor_plan", task,
-                                     plan_options(strategy, time_limit, node_limit, depth_limit)))
+                                     plan_options(strategy, time_limit, node_limit, depth_limit,
+                                                  horizon)))
 
     def plan_with(self, task: str, method: str, *, time_limit: Optional[float] = None,
                   node_limit: Optional[int] = None):

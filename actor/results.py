@@ -15,6 +15,7 @@ class Status(str, enum.Enum):
     NODE_LIMIT = "node_limit"
     DEPTH_LIMIT = "depth_limit"  # no plan within the depth bound; deeper ones may exist
     MEMORY_LIMIT = "memory_limit"  # the logic engine's stacks are full
+    HORIZON = "horizon"  # SeRPE-Lookahead: the first H actions of a plan (no tree)
 
     @property
     def limit_reached(self) -> bool:

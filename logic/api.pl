@@ -181,7 +181,7 @@ plan_dict(D, S0, Tasks, Opts, Dict) :-
              stats: _{nodes: N, backtracks: B, seconds: Secs, depth: MaxD}}.
 
 options(O, Opts) :-
-    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit]),
+    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon]),
                    get_dict(K, O, V), V \== null,
                    ( atom(V) -> V1 = V ; string(V) -> atom_string(V1, V) ; V1 = V ),
                    Opt =.. [K, V1] ), Opts).
@@ -192,6 +192,7 @@ status_text(limit(time), time_limit).
 status_text(limit(nodes), node_limit).
 status_text(limit(depth), depth_limit).
 status_text(limit(memory), memory_limit).
+status_text(horizon, horizon).
 
 %  Trees cross the bridge flat, in preorder, so that a tree thousands of
 %  levels deep needs no deep recursion in Python or JSON:

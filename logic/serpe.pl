@@ -54,7 +54,9 @@ A goal `achieve(G)` that already holds succeeds at once with an empty
 plan, even when no method refines it (Progress-to-finish would return ⟨⟩
 on its first iteration; we do not require a candidate first).
 
-Options: strategy(dfs|id), depth_limit(N), node_limit(N), time_limit(Sec).
+Options: strategy(dfs|id), depth_limit(N), node_limit(N), time_limit(Sec),
+horizon(H) (SeRPE-Lookahead: stop at the first H actions of a plan and
+return them, status horizon; a plan shorter than H comes back solved).
 Result: result(Status, Plan, Trees, FinalState, Stats) with Status one of
 solved, no_plan, limit(time), limit(nodes), limit(depth), limit(memory), and Stats
 stats(Nodes, Backtracks, Seconds, DepthReached).
@@ -73,12 +75,16 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     option(time_limit(TL), Options, inf),
     get_time(T0),
     (   TL == inf -> Deadline = inf ; Deadline is T0 + TL ),
-    Counters = counters(0, 0, false, 0, 0),
+    option(horizon(HZ), Options, inf),
+    Counters = counters(0, 0, false, 0, 0, HZ, []),
     catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
           Limit,
-          ( limit_status(Limit, Which), Status = limit(Which), Plan = [], Trees = [], S = S0 )),
+          (   Limit = serpe_horizon(Plan)
+          ->  Status = horizon, Trees = [], S = S0
+          ;   limit_status(Limit, Which), Status = limit(Which), Plan = [], Trees = [], S = S0
+          )),
     get_time(T1), Secs is T1 - T0,
-    Counters = counters(Nodes, Backtracks, _, MaxD, _),
+    Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
     Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
 
 limit_status(serpe_limit(Which), Which) :- !.
@@ -225,6 +231,7 @@ ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|K
     ;   gamma_binding(D, S0, A, S1)      % lifted: the precondition binds A
     ),
     count_node(Ctx),
+    horizon_step(Ctx, A),
     progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
 ptf_step(task(T), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [Tree|Kids]) :-
     serpe(Ctx, S0, T, Depth, Anc, S1, P0, P1, Tree),
@@ -272,6 +279,19 @@ tick(ctx(_, _, _, Deadline, Counters)) :-
     (   Deadline \== inf, N /\ 1023 =:= 0, get_time(Now), Now > Deadline
     ->  throw(serpe_limit(time))
     ;   true
+    ).
+
+%  SeRPE-Lookahead: with horizon(H), the search ends as soon as the plan
+%  needs an action beyond the H-th, returning the first H (status horizon);
+%  a plan of at most H actions comes back whole (solved). The actions so
+%  far are kept with setarg/3, so backtracking takes them back.
+horizon_step(ctx(_, _, _, _, Counters), A) :-
+    arg(6, Counters, H),
+    (   H == inf
+    ->  true
+    ;   arg(7, Counters, L0), L = [A|L0], setarg(7, Counters, L),
+        length(L, N),
+        (   N > H -> L = [_|Prefix], reverse(Prefix, Plan), throw(serpe_horizon(Plan)) ; true )
     ).
 
 count_backtrack(Counters) :-
