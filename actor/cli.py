@@ -231,7 +231,8 @@ def act(domain: DomainArg, problem: ProblemArg = None,
         max_ticks: Annotated[int, typer.Option(help="Stop a run after this many ticks.")] = 100_000,
         mode: Annotated[str, typer.Option(help="rae (first candidate), reap (candidates chosen "
                                           "by SeRPE from the current belief), lookahead "
-                                          "(Refine-Lookahead) or lazy (Refine-Lazy-Lookahead).")] = "rae",
+                                          "(Refine-Lookahead), lazy (Refine-Lazy-Lookahead) or "
+                                          "concurrent (Refine-Concurrent-Lookahead).")] = "rae",
         horizon: Annotated[Optional[int], typer.Option(help="SeRPE-Lookahead's horizon "
                                                        "(actions), for lookahead and lazy.")] = None,
         ) -> None:
@@ -244,14 +245,17 @@ def act(domain: DomainArg, problem: ProblemArg = None,
 
     if runs < 1:
         _fail("error: --runs must be at least 1", 2)
-    if mode not in ("rae", "reap", "lookahead", "lazy"):
-        _fail(f"error: unknown mode {mode!r}: use rae, reap, lookahead or lazy", 2)
+    if mode not in ("rae", "reap", "lookahead", "lazy", "concurrent"):
+        _fail(f"error: unknown mode {mode!r}: use rae, reap, lookahead, lazy or concurrent", 2)
 
     def chooser():
         from .reap import PlanningChooser
         return PlanningChooser() if mode == "reap" else None
 
     def actor(run_seed, on_trace):
+        if mode == "concurrent":
+            from .concurrent import ConcurrentLookaheadActor
+            return ConcurrentLookaheadActor(dom, seed=run_seed, horizon=horizon, on_trace=on_trace)
         if mode in ("lookahead", "lazy"):
             from .lookahead import LookaheadActor
             return LookaheadActor(dom, mode, seed=run_seed, horizon=horizon, on_trace=on_trace)

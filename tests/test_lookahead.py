@@ -77,3 +77,36 @@ def test_act_cli_modes(rae, tmp_path):
         code, out, err = rae("act", f, "--mode", mode, "--json")
         assert code == 0, err
         assert json.loads(out)["tasks"][0]["status"] == "succeeded"
+
+
+def test_concurrent_plans_in_another_process_and_acts_meanwhile():
+    import os
+    from actor.concurrent import ConcurrentLookaheadActor
+    dom = load_domain(DOMAINS / "fetch.pl", DOMAINS / "fetch_known.pl")
+    actor = ConcurrentLookaheadActor(dom)
+    r = actor.run()
+    assert r.tasks[0].status is TaskStatus.SUCCEEDED
+    assert actor.planner_pid and actor.planner_pid != os.getpid()
+    started = next(e for e in r.trace if e["kind"] == "planner_started")
+    assert started["pid"] == actor.planner_pid
+    # a command was triggered while a plan request was still outstanding:
+    # the actor did not wait for the planner
+    outstanding, acted_meanwhile = set(), False
+    for e in r.trace:
+        if e["kind"] == "plan_requested":
+            outstanding.add(e["version"])
+        elif e["kind"] == "plan_received":
+            outstanding.discard(e["version"])
+        elif e["kind"] == "command_triggered" and outstanding:
+            acted_meanwhile = True
+    assert acted_meanwhile
+    assert [e["command"] for e in r.trace if e["kind"] == "command_triggered"] == \
+        ["move_to(r1,loc3)", "take(r1,c2,loc3)"]
+
+
+def test_concurrent_replans_when_the_world_changes(tmp_path):
+    from actor.concurrent import ConcurrentLookaheadActor
+    r = ConcurrentLookaheadActor(river(tmp_path)).run()
+    assert r.tasks[0].status is TaskStatus.SUCCEEDED
+    assert any(e["kind"] == "replan" and e["reason"] == "simulate" for e in r.trace)
+    assert [e["command"] for e in r.trace if e["kind"] == "command_triggered"][-1] == "take_ferry(r1)"
