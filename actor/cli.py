@@ -176,6 +176,40 @@ def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = Non
         typer.echo(f"{i.method}    {b}")
 
 
+@app.command()
+def experiment(domain: DomainArg,
+               problems: Annotated[list[Path], typer.Argument(help="Problem files.")],
+               modes: Annotated[str, typer.Option(help="Comma-separated: rae, reap, lookahead, "
+                                                  "lazy, concurrent.")] = "rae,reap,lazy",
+               runs: Annotated[int, typer.Option(help="Seeded runs per problem and mode.")] = 100,
+               seed: Annotated[int, typer.Option(help="First seed.")] = 1,
+               horizon: Annotated[Optional[int], typer.Option(help="SeRPE-Lookahead horizon.")] = None,
+               out: Annotated[Path, typer.Option(help="Folder for the CSV files and the plot.")] = Path("results"),
+               ) -> None:
+    """Compare acting modes over seeded runs: a table, CSV files and a plot (PNG, SVG).
+
+    Example: rae experiment domains/fetch_two_searches.pl domains/fetch_sensor_fails.pl --modes rae,reap --runs 3 --out /tmp/rae-experiment
+    """
+    from .experiment import MODES, run_experiment, table, write_outputs
+
+    wanted = [m.strip() for m in modes.split(",") if m.strip()]
+    bad = [m for m in wanted if m not in MODES]
+    if bad or not wanted:
+        _fail(f"error: unknown mode(s) {', '.join(bad) or '(none)'}: use {', '.join(MODES)}", 2)
+    if runs < 1:
+        _fail("error: --runs must be at least 1", 2)
+    for p in [domain, *problems]:
+        _load(domain, p if p != domain else None)   # bad input: a located error, now
+    try:
+        rows, summary = run_experiment(domain, problems, wanted, runs, seed, horizon,
+                                       lambda s: typer.echo(s, err=True))
+    except RaeError as e:
+        _engine_error(e)
+    typer.echo(table(summary))
+    for p in write_outputs(out, rows, summary):
+        typer.echo(f"wrote {p}", err=True)
+
+
 bench_app = typer.Typer(help="Benchmarks (not tests).", no_args_is_help=True,
                       pretty_exceptions_enable=False)
 app.add_typer(bench_app, name="bench")

@@ -110,3 +110,23 @@ def test_concurrent_replans_when_the_world_changes(tmp_path):
     assert r.tasks[0].status is TaskStatus.SUCCEEDED
     assert any(e["kind"] == "replan" and e["reason"] == "simulate" for e in r.trace)
     assert [e["command"] for e in r.trace if e["kind"] == "command_triggered"][-1] == "take_ferry(r1)"
+
+
+def test_a_seeded_experiment_gives_the_same_table_twice(tmp_path):
+    from actor.experiment import run_experiment, table, write_outputs
+    args = (DOMAINS / "spring_door.pl", [DOMAINS / "spring_door_go.pl"], ["rae", "reap", "lazy"], 5, 1)
+    rows1, s1 = run_experiment(*args)
+    rows2, s2 = run_experiment(*args)
+    strip = lambda s: [{k: v for k, v in x.items() if not k.startswith("planning")} for x in s]
+    assert strip(s1) == strip(s2) and table(s1).splitlines()[0] == table(s2).splitlines()[0]
+    paths = write_outputs(tmp_path / "out", rows1, s1)
+    assert {p.name for p in paths} == {"results.csv", "summary.csv", "experiment.png", "experiment.svg"}
+    assert (tmp_path / "out" / "experiment.svg").read_text().lstrip().startswith("<?xml")
+
+
+def test_planning_modes_spend_fewer_retries_on_the_spring_door():
+    from actor.experiment import run_experiment
+    _, s = run_experiment(DOMAINS / "spring_door.pl", [DOMAINS / "spring_door_go.pl"],
+                          ["rae", "lazy"], 20, 1)
+    rae, lazy = s
+    assert lazy["retries"] < rae["retries"] and lazy["success"] >= rae["success"]
