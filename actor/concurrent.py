@@ -25,7 +25,7 @@ from typing import Callable, Optional
 
 from .domain import Domain
 from .lookahead import LookaheadActor
-from .rae import RunResult, TaskRecord, TaskStatus
+from .rae import record_kind, RunResult, TaskRecord, TaskStatus
 
 
 def _planner(conn, files: list[str], horizon: Optional[int], time_limit: float) -> None:
@@ -74,7 +74,7 @@ class ConcurrentLookaheadActor(LookaheadActor):
             for i in sorted(self.session.inputs(), key=lambda i: i["time"]):
                 while self.now < i["time"]:
                     self._tick()
-                self._act_concurrently(i["term"], i["kind"], mine)
+                self._act_concurrently(i["term"], record_kind(i["kind"]), mine)
             mine.send(("stop",))
         finally:
             proc.join(timeout=5)

@@ -366,26 +366,30 @@ class Reader:
         by_id = {s[0]: s[1] for s in subs}
         return [by_id[i] for i in order]
 
+    def task_network(self, kv: dict, owner: str, what: str) -> list:
+        """The subtasks of a method or of the initial task network, in their
+        total order: `:ordered-subtasks`/`:ordered-tasks`, or `:subtasks`/
+        `:tasks` with an `:ordering`."""
+        node, ordered = None, False
+        for k in (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks"):
+            if k in kv:
+                node, ordered = kv[k], k.startswith(":ordered")
+        if node is None:
+            return []
+        subtasks = self.subtask_list(node, None if ordered else kv.get(":ordering"), owner)
+        if not ordered and ":ordering" not in kv and len(subtasks) > 1:
+            raise self.err(node, f"unsupported feature: partial order in {what} (no :ordering)")
+        return subtasks
+
     def method(self, s: SList) -> Method:
         name = self.sym(s.items[1], "a method name")
         kv = self.keyed(s.items, 2, s)
         if ":task" not in kv:
             raise self.err(s, f"method {name} has no :task")
         task = self.atom(kv[":task"], "task")
-        sub_node = None
-        for k in (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks"):
-            if k in kv:
-                sub_node = kv[k]
-                ordered = k.startswith(":ordered")
         if ":constraints" in kv:
             raise self.err(kv[":constraints"], "unsupported feature: method constraints")
-        if sub_node is None:
-            subtasks: list = []
-        else:
-            subtasks = self.subtask_list(sub_node, None if ordered else kv.get(":ordering"), name)
-            if not ordered and ":ordering" not in kv and len(subtasks) > 1:
-                raise self.err(sub_node, f"unsupported feature: partial order in the subtasks "
-                                         f"of {name} (no :ordering)")
+        subtasks = self.task_network(kv, name, f"the subtasks of {name}")
         return Method(name, self.params(kv, s), task, kv.get(":precondition"), subtasks, s)
 
     def problem(self, text: str) -> Problem:
@@ -415,16 +419,8 @@ class Reader:
                 if ":parameters" in kv:
                     p.htn_params = self.typed_list(self.lst(kv[":parameters"], "parameters").items,
                                                    "parameters")
-                sub, ordered = None, False
-                for k in (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks"):
-                    if k in kv:
-                        sub, ordered = kv[k], k.startswith(":ordered")
-                if sub is not None:
-                    p.htn = self.subtask_list(sub, None if ordered else kv.get(":ordering"),
-                                              "the initial task network")
-                    if not ordered and ":ordering" not in kv and len(p.htn) > 1:
-                        raise self.err(sub, "unsupported feature: partial order in the initial "
-                                            "task network")
+                p.htn = self.task_network(kv, "the initial task network",
+                                          "the initial task network")
             elif key == ":goal":
                 p.goal = s.items[1] if len(s.items) > 1 else None
             elif key == ":constraints":

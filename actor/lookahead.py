@@ -31,7 +31,7 @@ from typing import Callable, Optional
 
 from .domain import Domain
 from .platform import CommandStatus, Platform, SimulatedPlatform
-from .rae import ActingSession, RunResult, TaskRecord, TaskStatus
+from .rae import record_kind, ActingSession, RunResult, TaskRecord, TaskStatus
 from .results import Status
 
 
@@ -71,7 +71,7 @@ class LookaheadActor:
         for i in sorted(self.session.inputs(), key=lambda i: i["time"]):
             while self.now < i["time"]:
                 self._tick()
-            self._act(i["term"], i["kind"])
+            self._act(i["term"], record_kind(i["kind"]))
         self.session.free()
         return RunResult(tasks=self.records, ticks=self.now, commands=self.commands,
                          trace=self.trace, seed=self.seed, planning_seconds=self.planning_seconds)

@@ -160,6 +160,11 @@ class TaskStatus(str, enum.Enum):
     NOT_ADDRESSED = "not_addressed"  # failed to address: no candidate at arrival
 
 
+def record_kind(kind: str) -> str:
+    """Inputs are tasks, goals or events; records say task or event."""
+    return "event" if kind == "event" else "task"
+
+
 @dataclass
 class TaskRecord:
     """The outcome of one external task or event of the input stream."""
@@ -288,11 +293,11 @@ class Rae:
         (default: now). A malformed task is an error here, not later."""
         try:
             self.session.candidates(task, [])
+            info = self.session.call("rae_actor_classify", task)
         except EngineError as e:
             raise RaeError(f"bad task {task!r}: {e}") from None
-        kind = "event" if task.startswith("event(") else "task"
-        self._inputs.append({"kind": kind, "term": task, "time": self.now if time is None else time,
-                             "priority": priority})
+        info.update(time=self.now if time is None else time, priority=priority)
+        self._inputs.append(info)
 
     def _new_id(self) -> int:
         self._ids += 1
@@ -309,7 +314,7 @@ class Rae:
         self._inputs = [i for i in self._inputs if i["time"] > self.now]
         for i in due:
             task, kind = i["term"], i["kind"]
-            rec = TaskRecord(task=task, kind=kind, arrived=self.now)
+            rec = TaskRecord(task=task, kind=record_kind(kind), arrived=self.now)
             self.records.append(rec)
             stack = Stack(id=self._new_id(), root=task, priority=int(i.get("priority", 0)), record=rec)
             stack.family = stack
@@ -322,9 +327,7 @@ class Rae:
                 self._emit("failed_to_address", stack, task=task)
                 continue
             m = self.chooser.choose(self, stack, task, cands)
-            el = Element(id=self._new_id(), task=task, kind="event" if kind == "event" else
-                         ("goal" if task.startswith("achieve(") else "task"), method=m,
-                         goal=task[len("achieve("):-1] if task.startswith("achieve(") else None)
+            el = Element(id=self._new_id(), task=task, kind=kind, method=m, goal=i.get("goal"))
             self._push(stack, el)
             self.agenda.append(stack)
 

@@ -10,7 +10,8 @@
             rae_actor_push_branch/5, rae_actor_step/5, rae_actor_holds/3,
             rae_actor_observe/3, rae_actor_drop/3, rae_actor_hold/4, rae_actor_inputs/2, rae_actor_state/3,
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
-            rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5
+            rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
+            rae_actor_classify/3
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -350,9 +351,25 @@ actor_drop_(A, Id, _{ok: true}) :- actor_drop(A, Id).
 rae_actor_inputs(A, Out) :- reply(actor_inputs_(A), Out).
 actor_inputs_(A, _{inputs: Is}) :-
     actor_inputs(A, Inputs),
-    findall(_{kind: K, term: TT, time: Tm, priority: P},
+    findall(I,
             ( member(input(K, T, Tm, P), Inputs),
-              ( K == event -> term_text(event(T), TT) ; term_text(T, TT) ) ), Is).
+              ( K == event -> term_text(event(T), TT) ; term_text(T, TT) ),
+              input_dict(K, T, TT, Tm, P, I) ), Is).
+
+%  An input as Rae reads it: kind task, goal (with the goal's text) or event.
+input_dict(K, T, TT, Tm, P, I) :-
+    (   K == goal -> T = achieve(G), term_text(G, GT) ; GT = null ),
+    I = _{kind: K, term: TT, time: Tm, priority: P, goal: GT}.
+
+%! rae_actor_classify(+A, +TaskText, -Out) is det.
+%  The kind of a task pushed into Rae's input stream (and its goal).
+rae_actor_classify(A, TaskText, Out) :- reply(actor_classify_(A, TaskText), Out).
+actor_classify_(_, TaskText, I) :-
+    parse_text(TaskText, T),
+    (   callable(T) -> true ; throw(bad_input("not a task")) ),
+    task_kind(T, K),
+    term_text(T, TT),
+    input_dict(K, T, TT, 0, 0, I).
 
 rae_actor_state(A, Which, Out) :- reply(actor_state_(A, Which), Out).
 actor_state_(A, Which, _{state: Ps}) :-

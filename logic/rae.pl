@@ -9,6 +9,7 @@
             actor_observe/2,      % +A, +Pairs
             actor_drop/2,         % +A, +Id
             actor_hold/3,         % +A, +Resource, +Owner
+            task_kind/2,          % +Task, -Kind
             actor_inputs/2,       % +A, -Inputs
             sim_start/4,          % +A, +Command, +U, -Start
             sim_finish/3,         % +A, +Command, -Observations
@@ -164,14 +165,20 @@ actor_drop(A, Id) :-
 %  order of arrival (tasks in file order at equal times).
 actor_inputs(A, Inputs) :-
     domain_of(A, D),
-    findall(Time-O-input(task, T, Time, P),
-            ( D:'$task'(T, Time, O), priority(D, T, P) ), Ts),
+    findall(Time-O-input(Kind, T, Time, P),
+            ( D:'$task'(T, Time, O), task_kind(T, Kind), priority(D, T, P) ), Ts),
     findall(Time-0-input(event, E, Time, P),
             ( D:'$event'(E, Time), priority(D, event(E), P0),
               ( P0 =:= 0 -> priority(D, E, P) ; P = P0 ) ), Es),
     append(Ts, Es, All0),
     msort(All0, All),
     findall(I, member(_-_-I, All), Inputs).
+
+%! task_kind(+Task, -Kind) is det.
+%  Kind is goal for achieve(G), event for event(E), task otherwise.
+task_kind(achieve(_), goal) :- !.
+task_kind(event(_), event) :- !.
+task_kind(_, task).
 
 priority(D, T, P) :-
     (   rigid(D, priority(T, P0)) -> P = P0 ; P = 0 ).

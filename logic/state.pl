@@ -108,28 +108,27 @@ state_var_term(D, T) :-
 %  SV has value V in S. A partly instantiated SV enumerates the matching
 %  state variables: over the objects of its argument types when it has a
 %  default, else over the explicit entries of S.
-state_var_value(D, db(M, K), SV, V) :- !,
+state_var_value(D, S, SV, V) :-
     functor(SV, N, A),
     D:'$sv'(N, A, ArgTypes, _, Default),
     (   ground(SV)
-    ->  term_hash(SV, H),
-        (   M:'$sv_value'(K, H, SV, V0) -> V = V0 ; Default = default(V) )
+    ->  entry(S, SV, Default, V0), V = V0
     ;   Default = default(_), enumerable(D, SV, ArgTypes)
     ->  enumerate_args(D, SV, ArgTypes),
-        term_hash(SV, H),
-        (   M:'$sv_value'(K, H, SV, V0) -> V = V0 ; Default = default(V) )
-    ;   M:'$sv_value'(K, _, SV, V)
+        entry(S, SV, Default, V)
+    ;   explicit_entry(S, SV, V)
     ).
-state_var_value(D, state(T, _), SV, V) :-
-    functor(SV, N, A),
-    D:'$sv'(N, A, ArgTypes, _, Default),
-    (   ground(SV)
-    ->  lookup(T, SV, Default, V0), V = V0
-    ;   Default = default(_), enumerable(D, SV, ArgTypes)
-    ->  enumerate_args(D, SV, ArgTypes),
-        lookup(T, SV, Default, V)
-    ;   matching(SV, T, V)
-    ).
+
+%  entry(+S, +SV, +Default, -V): the value of ground SV in either
+%  representation, its default when it has no entry.
+entry(state(T, _), SV, Default, V) :- lookup(T, SV, Default, V).
+entry(db(M, K), SV, Default, V) :-
+    term_hash(SV, H),
+    (   M:'$sv_value'(K, H, SV, V0) -> V = V0 ; Default = default(V) ).
+
+%  explicit_entry(+S, ?SV, ?V): the entries of S that unify with SV.
+explicit_entry(state(T, _), SV, V) :- matching(SV, T, V).
+explicit_entry(db(M, K), SV, V) :- M:'$sv_value'(K, _, SV, V).
 
 lookup(T, SV, Default, V) :-
     (   get_assoc(SV, T, V0)
