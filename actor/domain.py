@@ -68,11 +68,17 @@ class Domain:
         return out["errors"]
 
 
-def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=None) -> str:
+def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=None, *,
+                 outcomes: bool = False, stack: Optional[list[int]] = None) -> str:
+    """The options of a planning call, as the logic engine reads them.
+    `outcomes`: the planner may assume the outcomes the domain declares
+    (outcome/3), as an actor that replans does; `stack`: element ids whose
+    rest the plan must also finish (REAP)."""
     if strategy not in ("dfs", "id"):
         raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
     return json.dumps({"strategy": strategy, "time_limit": time_limit,
-                       "node_limit": node_limit, "depth_limit": depth_limit, "horizon": horizon})
+                       "node_limit": node_limit, "depth_limit": depth_limit, "horizon": horizon,
+                       "outcomes": outcomes, "stack": stack})
 
 
 def plan_result(out: dict) -> PlanResult:

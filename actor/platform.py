@@ -6,7 +6,8 @@ cancel. A real robot can stand behind the same interface.
 
 `SimulatedPlatform` keeps the true world in the logic engine and plays the
 domain's own rules (see logic/rae.pl): durations, failure probabilities,
-`fails_if/2`, sensing with `sense/3`, `exogenous/3` changes, and the action
+`fails_if/2`, sensing with `sense/3`, `exogenous/3` changes, true values
+drawn per run with `world_choice/2`, and the action
 models as the default behaviour. Every random choice comes from one
 `random.Random(seed)`: the same seed gives the same run.
 """
@@ -70,6 +71,9 @@ class SimulatedPlatform:
         self._runs: dict[int, CommandRun] = {}
         self._next = 1
         self._exogenous_times: Optional[set] = None
+        # the true values the world draws for this run (world_choice/2)
+        for k in range(1, int(session.call("rae_sim_world_choices")["count"]) + 1):
+            session.call("rae_sim_world_choose", k, self._rng.random())
 
     def trigger(self, command: str, now: int) -> int:
         u = self._rng.random()

@@ -119,14 +119,17 @@ class ActingSession:
         from .domain import plan_options, plan_result
         return plan_result(self.call("rae_actor_plan", task,
                                      plan_options(strategy, time_limit, node_limit, depth_limit,
-                                                  horizon)))
+                                                  horizon, outcomes=True)))
 
     def plan_with(self, task: str, method: str, *, time_limit: Optional[float] = None,
-                  node_limit: Optional[int] = None):
-        """SeRPE from the current ξ for `task` refined first by `method`."""
+                  node_limit: Optional[int] = None, stack: Optional[list[int]] = None):
+        """SeRPE from the current ξ for `task` refined first by `method`;
+        with `stack` (ids of enclosing elements, innermost first), the plan
+        goes on with what each of them still has to run."""
         from .domain import plan_options, plan_result
         return plan_result(self.call("rae_actor_plan_with", task, method,
-                                     plan_options("dfs", time_limit, node_limit, None)))
+                                     plan_options("dfs", time_limit, node_limit, None,
+                                                  outcomes=True, stack=stack)))
 
     def simulate(self, plan: list[str]) -> tuple[bool, Optional[int], Optional[str]]:
         """Simulate(Σ, s, τ, π) with the action models from the current ξ:
@@ -143,7 +146,11 @@ class ActingSession:
 class Chooser(Protocol):
     """How Rae picks among candidates ("arbitrarily choose m ∈ Candidates")."""
 
-    def choose(self, rae: "Rae", stack: "Stack", task: str, candidates: list[str]) -> str: ...
+    def choose(self, rae: "Rae", stack: "Stack", task: str,
+               candidates: list[str]) -> Optional[str]:
+        """One of `candidates` (never empty), or None when the chooser knows
+        that none of them can succeed: Rae then acts as if there were no
+        candidates (Retry)."""
 
 
 class FirstCandidate:
@@ -327,6 +334,11 @@ class Rae:
                 self._emit("failed_to_address", stack, task=task)
                 continue
             m = self.chooser.choose(self, stack, task, cands)
+            if m is None:          # the chooser found that none can succeed
+                rec.status, rec.ended = TaskStatus.NOT_ADDRESSED, self.now
+                rec.message = f"failed to address {task}: no candidate can succeed"
+                self._emit("failed_to_address", stack, task=task)
+                continue
             el = Element(id=self._new_id(), task=task, kind=kind, method=m, goal=i.get("goal"))
             self._push(stack, el)
             self.agenda.append(stack)
@@ -488,6 +500,10 @@ class Rae:
             self._retry(stack)
             return
         m = self.chooser.choose(self, stack, task, cands)
+        if m is None:
+            self._emit("no_candidates", stack, task=task, why="none can succeed")
+            self._retry(stack)
+            return
         self._push(stack, Element(id=self._new_id(), task=task, kind="goal" if goal else "task",
                                   method=m, goal=goal))
 
@@ -532,8 +548,8 @@ class Rae:
             cands = self.session.candidates(el.task, tried)
             self._emit("retry", stack, task=el.task, failed=el.method, tried=tried,
                        candidates=cands)
-            if cands:
-                m = self.chooser.choose(self, stack, el.task, cands)
+            m = self.chooser.choose(self, stack, el.task, cands) if cands else None
+            if m is not None:
                 self._push(stack, Element(id=self._new_id(), task=el.task, kind=el.kind,
                                           method=m, tried=tried, goal=el.goal))
                 return

@@ -11,7 +11,7 @@
             rae_actor_observe/3, rae_actor_drop/3, rae_actor_hold/4, rae_actor_inputs/2, rae_actor_state/3,
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
-            rae_actor_classify/3
+            rae_actor_classify/3, rae_sim_world_choices/2, rae_sim_world_choose/4
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -176,13 +176,15 @@ plan_dict(D, S0, Tasks, Opts, Dict) :-
     serpe_plan(D, S0, Tasks, Opts, result(Status, Plan, Trees, _, stats(N, B, Secs, MaxD))),
     status_text(Status, St),
     maplist(term_text, Plan, PlanT),
-    maplist(tree_flat, Trees, TreesJ),
-    maplist(term_text, Tasks, TasksT),
+    exclude([T]>>(T = rest(_)), Trees, OwnTrees),     % REAP's rest of the stack
+    maplist(tree_flat, OwnTrees, TreesJ),
+    exclude([T]>>(T = rest(_, _)), Tasks, OwnTasks),
+    maplist(term_text, OwnTasks, TasksT),
     Dict = _{status: St, tasks: TasksT, plan: PlanT, trees: TreesJ,
              stats: _{nodes: N, backtracks: B, seconds: Secs, depth: MaxD}}.
 
 options(O, Opts) :-
-    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon]),
+    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes]),
                    get_dict(K, O, V), V \== null,
                    ( atom(V) -> V1 = V ; string(V) -> atom_string(V1, V) ; V1 = V ),
                    Opt =.. [K, V1] ), Opts).
@@ -376,6 +378,15 @@ actor_state_(A, Which, _{state: Ps}) :-
     state_pairs(db(A, Which), Pairs),
     findall([SVT, VT], ( member(SV-V, Pairs), term_text(SV, SVT), term_text(V, VT) ), Ps).
 
+%! rae_sim_world_choices(+A, -Out) is det.
+%  How many state variables the simulated world draws (world_choice/2).
+rae_sim_world_choices(A, Out) :- reply(sim_world_choices_(A), Out).
+sim_world_choices_(A, _{count: N}) :- world_choices(A, Cs), length(Cs, N).
+
+%! rae_sim_world_choose(+A, +K, +U, -Out) is det.
+rae_sim_world_choose(A, K, U, Out) :- reply(sim_world_choose_(A, K, U), Out).
+sim_world_choose_(A, K, U, _{ok: true}) :- world_choose(A, K, U).
+
 pairs_json(Pairs, Js) :-
     findall([SVT, VT], ( member(SV-V, Pairs), term_text(SV, SVT), term_text(V, VT) ), Js).
 
@@ -417,13 +428,19 @@ actor_plan_(A, TaskText, OptsJSON, Dict) :-
 %  SeRPE from ξ for a task refined first by the given method instance.
 rae_actor_plan_with(A, TaskText, MethodText, OptsJSON, Out) :-
     reply(actor_plan_with_(A, TaskText, MethodText, OptsJSON), Out).
+%  With "stack": [Id, ...] in the options (the enclosing elements of the
+%  refinement stack, innermost first), the plan must also finish what each
+%  of them still has to run: a candidate that does its own task but leaves
+%  the rest of the stack unable to finish is not chosen.
 actor_plan_with_(A, TaskText, MethodText, OptsJSON, Dict) :-
     rae:domain_of(A, D),
     json_text_dict(OptsJSON, O),
     parse_text(TaskText, Task), parse_text(MethodText, Head),
     options(O, Opts),
+    (   get_dict(stack, O, Ids), Ids \== null -> true ; Ids = [] ),
+    findall(rest(Code, T), ( member(Id, Ids), A:'$code'(Id, Code), A:'$task_of'(Id, T) ), Rests),
     actor_snapshot(A, S0),
-    plan_dict(D, S0, [with_method(Task, Head)], Opts, Dict).
+    plan_dict(D, S0, [with_method(Task, Head)|Rests], Opts, Dict).
 
 %! rae_actor_simulate(+A, +PlanJSON, -Out) is det.
 rae_actor_simulate(A, PlanJSON, Out) :- reply(actor_simulate_(A, PlanJSON), Out).

@@ -15,7 +15,9 @@
             sim_finish/3,         % +A, +Command, -Observations
             sim_exogenous/3,      % +A, +Time, -Observations
             actor_snapshot/2,     % +A, -S
-            actor_simulate/3      % +A, +Plan, -Result
+            actor_simulate/3,     % +A, +Plan, -Result
+            world_choices/2,      % +A, -Choices
+            world_choose/3        % +A, +K, +U
           ]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
@@ -46,6 +48,9 @@ relations, all optional:
     sense(Command, StateVar, Test)      after Command, ξ learns the world's
                                         value of each StateVar for which Test holds
     exogenous(Time, StateVar, Value)    the world changes at Time (ξ observes it)
+    world_choice(StateVar, Values)      the world's value of StateVar is drawn
+                                        uniformly from Values at the start of
+                                        a run (unless world/2 fixes it)
     priority(TaskOrEvent, P)            the priority of its stack (default 0)
 
 A command also fails when its action model's precondition does not hold in
@@ -64,7 +69,7 @@ actor_new(D, A) :-
     format(atom(A), 'rae_actor_~d', [N]),
     set_module(A:class(temporary)),
     dynamic(A:'$sv_value'/4), dynamic(A:'$code'/2), dynamic(A:'$branch'/3),
-    dynamic(A:'$cand'/3), dynamic(A:'$held'/2),
+    dynamic(A:'$cand'/3), dynamic(A:'$held'/2), dynamic(A:'$task_of'/2),
     assertz(A:'$domain'(D)),
     forall(D:'$init'(SV, V), state_assign(db(A, xi), SV, V, _)),
     forall(D:'$init'(SV, V), state_assign(db(A, world), SV, V, _)),
@@ -73,7 +78,8 @@ actor_new(D, A) :-
 %! actor_free(+A) is det.
 actor_free(A) :-
     cand_key(A, K), ( nb_current(K, _) -> nb_delete(K) ; true ),
-    forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$cand'/3, '$held'/2, '$domain'/1]),
+    forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$cand'/3, '$held'/2, '$task_of'/2,
+                       '$domain'/1]),
            ( P = N/Ar, functor(H, N, Ar), retractall(A:H) )).
 
 domain_of(A, D) :- A:'$domain'(D), !.
@@ -105,13 +111,16 @@ actor_push(A, Id, Task, Head) :-
         candidate(D, Task, db(A, xi), inst(H, _, Body, _)), H =@= Head
     ), !,
     retractall(A:'$code'(Id, _)),
-    assertz(A:'$code'(Id, [Body])).
+    assertz(A:'$code'(Id, [Body])),
+    retractall(A:'$task_of'(Id, _)),
+    assertz(A:'$task_of'(Id, Task)).
 
 %! actor_push_branch(+A, +Id, +Parent, +K) is det.
 %  Element Id runs branch K of the concurrent statement element Parent met.
 actor_push_branch(A, Id, Parent, K) :-
     A:'$branch'(Parent, K, Code), !,
-    assertz(A:'$code'(Id, Code)).
+    assertz(A:'$code'(Id, Code)),
+    assertz(A:'$task_of'(Id, branch)).
 
 %! actor_step(+A, +Id, +Goals, -Result) is det.
 %  One Progress step of the stack whose top element is Id. Goals lists
@@ -158,6 +167,7 @@ actor_hold(A, R, Owner) :-
 %! actor_drop(+A, +Id) is det.
 actor_drop(A, Id) :-
     retractall(A:'$code'(Id, _)),
+    retractall(A:'$task_of'(Id, _)),
     retractall(A:'$branch'(Id, _, _)).
 
 %! actor_inputs(+A, -Inputs) is det.
@@ -248,15 +258,42 @@ actor_snapshot(A, S) :-
 %! actor_simulate(+A, +Plan, -Result) is det.
 %  Simulate(Σ, s, τ, π) of the notes with the action models: Result is ok
 %  when every action of Plan applies in turn from ξ, else fails_at(K, A)
-%  for the first one that does not (K counts from 1).
+%  for the first one that does not (K counts from 1). Where the domain
+%  declares outcomes (outcome/3), Plan passes when some choice of outcomes
+%  lets every action apply (the planner assumed one of them), and K is the
+%  furthest step any choice reaches.
 actor_simulate(A, Plan, Result) :-
     domain_of(A, D),
     actor_snapshot(A, S0),
-    simulate(Plan, 1, D, S0, Result).
-
-simulate([], _, _, _, ok).
-simulate([Act|Acts], K, D, S0, Result) :-
-    (   gamma(D, S0, Act, S1, _)
-    ->  K1 is K + 1, simulate(Acts, K1, D, S1, Result)
-    ;   Result = fails_at(K, Act)
+    Far = far(0),
+    (   simulate(Plan, 1, D, S0, Far)
+    ->  Result = ok
+    ;   arg(1, Far, K), nth1(K, Plan, Act), Result = fails_at(K, Act)
     ).
+
+simulate([], _, _, _, _).
+simulate([Act|Acts], K, D, S0, Far) :-
+    (   arg(1, Far, F), K > F -> nb_setarg(1, Far, K) ; true ),
+    gamma(D, S0, Act, S1a, _),
+    outcome_state(D, Act, S1a, S1),
+    K1 is K + 1,
+    simulate(Acts, K1, D, S1, Far).
+
+%! world_choices(+A, -Choices) is det.
+%  The state variables whose true value the simulated world draws at the
+%  start of a run, world_choice(StateVar, Values), with their values; a
+%  state variable world/2 fixes is not drawn.
+world_choices(A, Choices) :-
+    domain_of(A, D),
+    (   current_predicate(D:world_choice/2)
+    ->  findall(SV-Vs, ( D:world_choice(SV, Vs), \+ D:'$world'(SV, _) ), Choices)
+    ;   Choices = []
+    ).
+
+%! world_choose(+A, +K, +U) is det.
+%  The world takes value number floor(U * N) of the K-th world choice.
+world_choose(A, K, U) :-
+    world_choices(A, Choices),
+    nth1(K, Choices, SV-Vs),
+    length(Vs, N), I is min(N - 1, floor(U * N)), nth0(I, Vs, V),
+    state_assign(db(A, world), SV, V, _).

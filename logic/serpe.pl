@@ -76,6 +76,10 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     get_time(T0),
     (   TL == inf -> Deadline = inf ; Deadline is T0 + TL ),
     option(horizon(HZ), Options, inf),
+    (   option(outcomes(true), Options), current_predicate(D:outcome/3)
+    ->  b_setval(serpe_outcomes, true)
+    ;   b_setval(serpe_outcomes, false)
+    ),
     Counters = counters(0, 0, false, 0, 0, HZ, []),
     catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
           Limit,
@@ -134,6 +138,10 @@ serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
 serpe(ctx(D, _, _, _, _), S0, achieve(G), _, _, S, P0, P, reached(achieve(G))) :-
     holds_once(D, S0, G), !,
     S = S0, P0 = P.
+serpe(Ctx, S0, rest(Code, Task), Depth, Anc, S, P0, P, rest(Kids)) :- !,
+    % what an enclosing element still has to run (REAP plans a candidate
+    % together with the rest of the refinement stack)
+    progress_to_finish(Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids).
 serpe(Ctx, S0, with_method(Task, Head), Depth, Anc, S, P0, P, Tree) :- !,
     % Task refined by the given method instance only (REAP asks whether a
     % candidate can finish)
@@ -227,9 +235,10 @@ ptf_step(assign(X, V), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
 ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|Kids]) :-
     Ctx = ctx(D, _, _, _, _),
     (   ground(A)
-    ->  gamma(D, S0, A, S1, _)
-    ;   gamma_binding(D, S0, A, S1)      % lifted: the precondition binds A
+    ->  gamma(D, S0, A, S1a, _)
+    ;   gamma_binding(D, S0, A, S1a)      % lifted: the precondition binds A
     ),
+    assumed_outcome(D, A, S1a, S1),
     count_node(Ctx),
     horizon_step(Ctx, A),
     progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
@@ -252,6 +261,20 @@ branches([], _, S, _, _, S, P, P, []).
 branches([B|Bs], Ctx, S0, Depth, Anc, S, P0, P, [K|Ks]) :-
     progress_to_finish([B], branch, Ctx, S0, Depth, Anc, S1, P0, P1, K),
     branches(Bs, Ctx, S1, Depth, Anc, S, P1, P, Ks).
+
+%! assumed_outcome(+D, +A, +S1, -S) is nondet.
+%  With the option outcomes(true) (planning for an actor), the planner may
+%  assume any outcome the domain declares for A with
+%  outcome(Command, Test, Effects): each way Test holds after the model's
+%  effects gives a state with Effects applied too (the all-outcomes
+%  determinization of FF-Replan). The declared outcomes are tried first,
+%  the model's plain effects last: an actor that replans when the world
+%  disagrees (Simulate) finds out at once whether the assumption held.
+assumed_outcome(D, A, S1, S) :-
+    (   b_getval(serpe_outcomes, true)
+    ->  state:outcome_state(D, A, S1, S)
+    ;   S = S1
+    ).
 
 %  A command with unbound arguments (lifted parameters): each way its
 %  precondition holds is a choice.

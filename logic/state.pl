@@ -13,6 +13,7 @@
             action_applicable/3,       % +D, +S, +A
             gamma/5,                   % +D, +S0, +A, -S, -Cost
             gamma_assignments/4,       % +D, +S0, +A, -Pairs
+            outcome_state/4,           % +D, +A, +S1, -S
             isa/3,                     % +D, ?Object, ?Type
             effects/4                  % +Effects, +D, +S, -Assigns
           ]).
@@ -367,6 +368,20 @@ gamma_assignments(D, S0, A, Assigns) :-
     action_model(D, A, Pre, Eff, _),
     holds_once(D, S0, Pre), !,
     effects(Eff, D, S0, Assigns).
+
+%! outcome_state(+D, +A, +S1, -S) is nondet.
+%  S1 is γ(s, A) with the model's effects; S is S1 with one of the
+%  outcomes the domain declares for A (outcome/3), else S1 itself (last).
+outcome_state(D, A, S1, S) :-
+    (   current_predicate(D:outcome/3)
+    ->  (   D:outcome(A, Test, Effs),
+            holds(D, S1, Test),
+            effects(Effs, D, S1, Assigns),
+            foldl(assign_pair, Assigns, S1, S)
+        ;   S = S1
+        )
+    ;   S = S1
+    ).
 
 effects([], _, _, []).
 effects([E|Es], D, S, As) :- effect(E, D, S, As, As1), effects(Es, D, S, As1).

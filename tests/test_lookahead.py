@@ -130,3 +130,74 @@ def test_planning_modes_spend_fewer_retries_on_the_spring_door():
                           ["rae", "lazy"], 20, 1)
     rae, lazy = s
     assert lazy["retries"] < rae["retries"] and lazy["success"] >= rae["success"]
+
+
+# ------------------------------------------------ fetch under uncertainty
+
+def fetch_charge():
+    return load_domain(DOMAINS / "fetch_charge.pl", DOMAINS / "fetch_charge_go.pl")
+
+
+def test_world_choice_draws_the_true_world_per_seed():
+    from actor.platform import SimulatedPlatform
+    from actor.rae import ActingSession
+    dom = fetch_charge()
+    seen = set()
+    for seed in range(12):
+        s = ActingSession(dom)
+        s._bridge.run_in_engine(lambda: SimulatedPlatform(s, seed))
+        world, xi = s.state("world"), s.state("xi")
+        assert xi["pos(c1)"] == "unknown"           # the actor does not know it
+        seen.add(world["pos(c1)"])
+        s.free()
+    assert seen == {"loc1", "loc2", "loc3", "loc4"}
+
+
+def test_the_planner_assumes_declared_outcomes_and_simulate_accepts_them():
+    from actor.rae import ActingSession
+    dom = fetch_charge()
+    # without outcomes (the validated planner of `rae plan`), searching cannot
+    # be planned: the model of perceive does not say what will be seen
+    assert dom.plan("fetch(r1,c1)").status.value == "no_plan"
+    s = ActingSession(dom)
+    r = s._bridge.run_in_engine(lambda: s.plan("fetch(r1,c1)"))
+    assert r.plan == ["move_to(r1,loc1)", "perceive(r1,loc1)", "take(r1,c1,loc1)",
+                      "move_to(r1,base)", "put(r1,c1,base)"]
+    ok = s._bridge.run_in_engine(lambda: s.simulate(r.plan))
+    assert ok == (True, None, None)
+    # at loc1, before perceiving, the rest still works (c1 may be here) ...
+    s._bridge.run_in_engine(lambda: s.observe([("loc(r1)", "loc1"), ("charge(r1)", "4")]))
+    assert s._bridge.run_in_engine(lambda: s.simulate(r.plan[1:]))[0] is True
+    # ... once the actor has seen c1 elsewhere, it fails at take
+    s._bridge.run_in_engine(lambda: s.observe([("view(r1,loc1)", "t"), ("pos(c1)", "loc3")]))
+    assert s._bridge.run_in_engine(lambda: s.simulate(r.plan[1:])) == \
+        (False, 2, "take(r1,c1,loc1)")
+    s.free()
+
+
+def test_reap_plans_the_rest_of_the_stack_and_rejects_doomed_candidates():
+    """From loc2 with 3 units left, no search can still bring c1 home: REAP
+    refuses them all and Retry reaches fetch, which recharges first."""
+    from actor.rae import Rae
+    from actor.reap import PlanningChooser
+    r = Rae(fetch_charge(), seed=19, chooser=PlanningChooser()).run()
+    kinds = [e["kind"] for e in r.trace]
+    assert "planner_rejected" in kinds
+    chosen = [e["method"] for e in r.trace if e["kind"] == "planner_chose"
+              and e["task"] == "fetch(r1,c1)"]
+    assert chosen == ["m_fetch_now(r1,c1)", "m_fetch_charged(r1,c1)"]
+    first_recharge = [e["t"] for e in r.trace if e["kind"] == "command_triggered"
+                      and e["command"] == "recharge(r1)"]
+    assert first_recharge and all(e["command"] != "move_to(r1,loc3)" for e in r.trace
+                                  if e["kind"] == "command_triggered" and e["t"] < first_recharge[0])
+
+
+def test_planning_modes_beat_rae_on_fetch_under_uncertainty():
+    from actor.experiment import run_experiment
+    _, s = run_experiment(DOMAINS / "fetch_charge.pl", [DOMAINS / "fetch_charge_go.pl"],
+                          ["rae", "reap", "lazy"], 30, 1)
+    rae, reap, lazy = s
+    assert rae["success"] < 0.8
+    for planned in (reap, lazy):
+        assert planned["success"] > rae["success"] + 0.2
+        assert planned["retries"] < rae["retries"]
