@@ -102,6 +102,7 @@ class ConcurrentLookaheadActor(LookaheadActor):
                        task=task, message=message)
 
         performed = 0
+        recoveries = 0
         while True:
             if have_plan and not plan and complete:
                 return end(TaskStatus.SUCCEEDED)     # the whole plan was performed
@@ -115,6 +116,14 @@ class ConcurrentLookaheadActor(LookaheadActor):
                 self.plans += 1
                 self._emit("plan_received", task=task, version=v, status=status, plan=new_plan)
                 if v == version:                     # planned from the state we are in
+                    if status == "no_plan" and recoveries < self.max_recoveries:
+                        recoveries += 1               # a recovery method, planned here
+                        fixed = self._recover(rec, task)
+                        if fixed is not None:
+                            performed += fixed
+                            version += 1
+                            self._send_state(conn, version, task)
+                            continue
                     if status not in ("solved", "horizon"):
                         return end(TaskStatus.FAILED, f"no plan from the observed state ({status})")
                     plan, complete, have_plan = list(new_plan), status == "solved", True

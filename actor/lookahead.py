@@ -17,7 +17,10 @@
 
 A task is accomplished (s ⊨ τ) when SeRPE, from the observed state, finds
 that nothing is left to do (a goal `achieve(G)` that holds, an empty plan),
-or when the last action of a complete plan has been performed. SeRPE-Lookahead is SeRPE with a
+or when the last action of a complete plan has been performed. When no plan
+exists from the observed state and the domain has a recovery method for the
+task (a method for `recover(τ)` applicable now), its plan is performed and
+τ is planned again (at most `max_recoveries` times). SeRPE-Lookahead is SeRPE with a
 receding horizon: with `horizon=H` it returns the first H actions of a
 plan. Simulate checks the remaining plan against the current ξ with the
 action models (ActingSession.simulate). Planning and acting share the one
@@ -42,7 +45,8 @@ class LookaheadActor:
     def __init__(self, domain: Domain, mode: str = "lazy", *, seed: int = 0,
                  horizon: Optional[int] = None, platform: Optional[Platform] = None,
                  on_trace: Optional[Callable[[dict], None]] = None,
-                 plan_time_limit: float = 10.0, max_actions: int = 10_000):
+                 plan_time_limit: float = 10.0, max_actions: int = 10_000,
+                 max_recoveries: int = 3):
         if mode not in ("lookahead", "lazy"):
             raise ValueError("mode is lookahead or lazy")
         self.domain, self.mode, self.seed, self.horizon = domain, mode, seed, horizon
@@ -50,6 +54,7 @@ class LookaheadActor:
         self.platform = platform if platform is not None else SimulatedPlatform(self.session, seed)
         self.on_trace = on_trace
         self.plan_time_limit, self.max_actions = plan_time_limit, max_actions
+        self.max_recoveries = max_recoveries
         self.now = 0
         self.trace: list[dict] = []
         self.records: list[TaskRecord] = []
@@ -110,6 +115,24 @@ class LookaheadActor:
         self._emit("command_finished", command=action, observations=[list(o) for o in obs])
         return True
 
+    def _recover(self, rec: TaskRecord, task: str) -> Optional[int]:
+        """Plan recover(τ) from the observed state and perform that plan;
+        the number of actions performed, or None when no recovery applies."""
+        rtask = f"recover({task})"
+        if not self.session.candidates(rtask, []):
+            return None
+        r = self._plan(rtask)
+        if not r.solved:
+            return None
+        self._emit("recovery", task=task, plan=r.plan)
+        n = 0
+        for action in r.plan:
+            n += 1
+            if not self._perform(rec, action):
+                rec.retries += 1
+                break
+        return n
+
     def _act(self, task: str, kind: str) -> None:
         rec = TaskRecord(task=task, kind=kind, arrived=self.now)
         self.records.append(rec)
@@ -121,8 +144,20 @@ class LookaheadActor:
             self._emit("task_succeeded" if status is TaskStatus.SUCCEEDED else "task_failed",
                        task=task, message=message)
 
+        recoveries = 0
         while True:
             r = self._plan(task)
+            if r.status is Status.NO_PLAN and recoveries < self.max_recoveries:
+                # the notes' caveat: no method applies in the state acting has
+                # reached. A recovery method (for the task recover(τ)) may
+                # mend it; its whole plan is performed, then τ is planned again
+                recoveries += 1
+                fixed = self._recover(rec, task)
+                if fixed is None:
+                    return end(TaskStatus.FAILED, "no plan from the observed state (no_plan)"
+                                                  " and no recovery method applies")
+                performed += fixed
+                continue
             if r.status not in (Status.SOLVED, Status.HORIZON):
                 return end(TaskStatus.FAILED, f"no plan from the observed state ({r.status.value})")
             if r.status is Status.SOLVED and not r.plan:

@@ -205,6 +205,8 @@ class Element:
     command_text: Optional[str] = None
     blocked_on: Optional[str] = None
     resources: list[str] = field(default_factory=list)
+    recovers: Optional[tuple[str, Optional[str]]] = None  # (τ, goal) a recover(τ) element mends
+    recovered: bool = False        # τ is refined again after a recovery: no second one
 
 
 @dataclass(eq=False)
@@ -490,22 +492,37 @@ class Rae:
             stack.family.record.commands += 1
         self._emit("command_triggered", stack, command=command)
 
-    def _subtask(self, stack: Stack, task: str, goal: Optional[str]) -> None:
+    def _subtask(self, stack: Stack, task: str, goal: Optional[str],
+                 recovered: bool = False) -> None:
         if goal is not None and self.session.holds(goal):
             self._emit("goal_reached", stack, task=task, already=True)
             return
         cands = self.session.candidates(task, [])
-        if not cands:
-            self._emit("no_candidates", stack, task=task)
-            self._retry(stack)
-            return
-        m = self.chooser.choose(self, stack, task, cands)
+        m = self.chooser.choose(self, stack, task, cands) if cands else None
         if m is None:
-            self._emit("no_candidates", stack, task=task, why="none can succeed")
+            self._emit("no_candidates", stack, task=task,
+                       why="none can succeed" if cands else "no applicable method")
+            if not recovered and self._recover(stack, task, goal):
+                return
             self._retry(stack)
             return
         self._push(stack, Element(id=self._new_id(), task=task, kind="goal" if goal else "task",
-                                  method=m, goal=goal))
+                                  method=m, goal=goal, recovered=recovered))
+
+    def _recover(self, stack: Stack, task: str, goal: Optional[str]) -> bool:
+        """No method can refine `task` in the state acting has reached: if
+        the domain has a recovery method for it, a method for the task
+        `recover(τ)` applicable now ("fix the flat tire"), run it; τ is
+        refined afresh when it ends."""
+        rtask = f"recover({task})"
+        cands = self.session.candidates(rtask, [])
+        m = self.chooser.choose(self, stack, rtask, cands) if cands else None
+        if m is None:
+            return False
+        self._emit("recovery", stack, task=task, method=m)
+        self._push(stack, Element(id=self._new_id(), task=rtask, kind="task", method=m,
+                                  recovers=(task, goal)))
+        return True
 
     def _goal_reached(self, stack: Stack, eid: int) -> None:
         while stack.elements:
@@ -521,6 +538,12 @@ class Rae:
         el = stack.elements.pop()
         self._cleanup(el, stack)
         self._emit("element_done", stack, task=el.task, method=el.method)
+        if el.recovers is not None:            # mended: refine τ again, from scratch
+            task, goal = el.recovers
+            self._emit("recovered", stack, task=task)
+            self._subtask(stack, task, goal, recovered=True)
+            if stack.elements or stack.finished:
+                return
         if not stack.elements:
             self._stack_done(stack)
 
@@ -551,7 +574,11 @@ class Rae:
             m = self.chooser.choose(self, stack, el.task, cands) if cands else None
             if m is not None:
                 self._push(stack, Element(id=self._new_id(), task=el.task, kind=el.kind,
-                                          method=m, tried=tried, goal=el.goal))
+                                          method=m, tried=tried, goal=el.goal,
+                                          recovered=el.recovered))
+                return
+            if el.kind in ("task", "goal") and not el.recovered and el.recovers is None \
+                    and self._recover(stack, el.task, el.goal):
                 return
         self._emit("failed_to_accomplish", stack, task=stack.root)
         self._stack_failed(stack, f"failed to accomplish {stack.root}")

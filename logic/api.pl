@@ -138,12 +138,16 @@ parse_tasks(D, "", Tasks) :- !,
     findall(O-T, D:'$task'(T, _, O), Pairs),
     keysort(Pairs, Sorted), pairs_values(Sorted, Tasks),
     (   Tasks == [] -> throw(bad_input("no task given: use --task, or task/1 facts in the problem")) ; true ).
-parse_tasks(D, Text, [Task]) :-
-    catch(read_domain_term(Text, Task, [variable_names(_)]), E,
+parse_tasks(D, Text, Tasks) :-
+    catch(read_domain_term(Text, Term, [variable_names(_)]), E,
           ( message_to_codes(E, M), format(string(Msg), "bad task ~w: ~w", [Text, M]),
             throw(bad_input(Msg)) )),
-    (   ground(Task) -> true ; throw(bad_input("a task must be ground")) ),
-    check_task(D, Task).
+    (   ground(Term) -> true ; throw(bad_input("a task must be ground")) ),
+    comma_list(Term, Tasks),              % "t1, t2": the tasks in sequence
+    maplist(check_task(D), Tasks).
+
+comma_list((A, B), [A|Ts]) :- !, comma_list(B, Ts).
+comma_list(T, [T]).
 
 pairs_values([], []).
 pairs_values([_-V|Ps], [V|Vs]) :- pairs_values(Ps, Vs).

@@ -201,3 +201,58 @@ def test_planning_modes_beat_rae_on_fetch_under_uncertainty():
     for planned in (reap, lazy):
         assert planned["success"] > rae["success"] + 0.2
         assert planned["retries"] < rae["retries"]
+
+
+# ------------------------------------------------------- recovery methods
+
+def road_trip():
+    return load_domain(DOMAINS / "road_trip.pl", DOMAINS / "road_trip_nail.pl")
+
+
+def _commands(r):
+    return [e["command"] for e in r.trace if e["kind"] == "command_triggered"]
+
+
+def test_rae_uses_a_recovery_method_then_refines_the_task_again():
+    from actor.rae import Rae
+    r = Rae(road_trip()).run()
+    assert r.tasks[0].status is TaskStatus.SUCCEEDED
+    kinds = [e["kind"] for e in r.trace]
+    i = kinds.index("recovery")
+    assert kinds[i - 1] == "no_candidates" and "recovered" in kinds[i:]
+    cmds = _commands(r)
+    assert cmds[1] == "change_tire(car1)" and cmds[-1] == "drive(car1,c,d)"
+
+
+def test_lookahead_modes_plan_and_perform_the_recovery():
+    from actor.concurrent import ConcurrentLookaheadActor
+    for actor in (LookaheadActor(road_trip(), "lookahead"), LookaheadActor(road_trip(), "lazy"),
+                  ConcurrentLookaheadActor(road_trip())):
+        r = actor.run()
+        assert r.tasks[0].status is TaskStatus.SUCCEEDED, actor
+        assert "change_tire(car1)" in _commands(r)
+        assert any(e["kind"] == "recovery" for e in r.trace)
+
+
+def test_without_a_recovery_method_the_failure_is_reported(tmp_path):
+    text = (DOMAINS / "road_trip.pl").read_text()
+    start = text.index("method(m_fix_flat")
+    f = tmp_path / "no_fix.pl"
+    f.write_text(text[:start] + text[text.index("duration(drive"):])
+    dom = load_domain(f, DOMAINS / "road_trip_nail.pl")
+    from actor.rae import Rae
+    r = Rae(dom).run()
+    assert r.tasks[0].status is TaskStatus.FAILED
+    assert "failed to accomplish travel(car1,d)" in r.tasks[0].message
+    r = LookaheadActor(dom, "lookahead").run()
+    assert r.tasks[0].status is TaskStatus.FAILED
+    assert "no recovery method applies" in r.tasks[0].message
+
+
+def test_a_task_sequence_can_be_planned(rae):
+    code, out, err = rae("plan", DOMAINS / "road_trip.pl", DOMAINS / "road_trip_nail.pl",
+                         "--task", "travel(car1,b), travel(car1,d)", "--json")
+    assert code == 0, err
+    res = json.loads(out)
+    assert res["status"] == "solved" and len(res["trees"]) == 2
+    assert res["plan"] == ["drive(car1,a,b)", "drive(car1,b,c)", "drive(car1,c,d)"]
