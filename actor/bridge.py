@@ -133,7 +133,9 @@ class PrologBridge:
         if pred is None:
             pred = core.PL_predicate(predicate.encode(), len(args) + 1, b"api")
             self._preds[(predicate, len(args))] = pred
-        fid = core.PL_open_foreign_frame()
+        mark = _ctypes.c_size_t()
+        f.mark_strings(_ctypes.byref(mark))   # PL_STRINGS_MARK: the text below is
+        fid = core.PL_open_foreign_frame()      # released when the call ends
         try:
             t0 = core.PL_new_term_refs(len(args) + 1)
             for i, a in enumerate(args):
@@ -163,6 +165,7 @@ class PrologBridge:
                 core.PL_cut_query(qid)
         finally:
             core.PL_discard_foreign_frame(fid)
+            f.release_strings(mark)
 
 
 _CVT_STRING = 0x0002
@@ -190,6 +193,14 @@ def _ffi():
     f.get_nchars.argtypes = [_ctypes.c_size_t, _ctypes.POINTER(_ctypes.c_size_t),
                              _ctypes.POINTER(_ctypes.c_char_p), _ctypes.c_uint]
     f.get_nchars.restype = _ctypes.c_int
+    # PL_STRINGS_MARK()/PL_STRINGS_RELEASE(): without them every text got with
+    # BUF_STACK stays on SWI-Prolog's string stack ("Too many stacked strings")
+    f.mark_strings = lib.PL_mark_string_buffers
+    f.mark_strings.argtypes = [_ctypes.POINTER(_ctypes.c_size_t)]
+    f.mark_strings.restype = None
+    f.release_strings = lib.PL_release_string_buffers_from_mark
+    f.release_strings.argtypes = [_ctypes.c_size_t]
+    f.release_strings.restype = None
     for fn in (f.put_atom, f.put_string, f.put_int64, f.put_float):
         fn.restype = _ctypes.c_int
     return f

@@ -266,9 +266,11 @@ def act(domain: DomainArg, problem: ProblemArg = None,
         mode: Annotated[str, typer.Option(help="rae (first candidate), reap (candidates chosen "
                                           "by SeRPE from the current belief), lookahead "
                                           "(Refine-Lookahead), lazy (Refine-Lazy-Lookahead) or "
-                                          "concurrent (Refine-Concurrent-Lookahead).")] = "rae",
+                                          "concurrent (Refine-Concurrent-Lookahead) or upom "
+                                          "(candidates chosen by Monte-Carlo rollouts).")] = "rae",
         horizon: Annotated[Optional[int], typer.Option(help="SeRPE-Lookahead's horizon "
                                                        "(actions), for lookahead and lazy.")] = None,
+        rollouts: Annotated[int, typer.Option(help="upom: rollouts per candidate.")] = 20,
         ) -> None:
     """Act with Rae on the simulated platform: the problem's tasks and events.
 
@@ -279,21 +281,14 @@ def act(domain: DomainArg, problem: ProblemArg = None,
 
     if runs < 1:
         _fail("error: --runs must be at least 1", 2)
-    if mode not in ("rae", "reap", "lookahead", "lazy", "concurrent"):
-        _fail(f"error: unknown mode {mode!r}: use rae, reap, lookahead, lazy or concurrent", 2)
-
-    def chooser():
-        from .reap import PlanningChooser
-        return PlanningChooser() if mode == "reap" else None
+    from .experiment import MODES, make_actor
+    if mode not in MODES:
+        _fail(f"error: unknown mode {mode!r}: use {', '.join(MODES)}", 2)
+    if rollouts < 1:
+        _fail("error: --rollouts must be at least 1", 2)
 
     def actor(run_seed, on_trace):
-        if mode == "concurrent":
-            from .concurrent import ConcurrentLookaheadActor
-            return ConcurrentLookaheadActor(dom, seed=run_seed, horizon=horizon, on_trace=on_trace)
-        if mode in ("lookahead", "lazy"):
-            from .lookahead import LookaheadActor
-            return LookaheadActor(dom, mode, seed=run_seed, horizon=horizon, on_trace=on_trace)
-        return Rae(dom, seed=run_seed, on_trace=on_trace, chooser=chooser())
+        return make_actor(dom, mode, run_seed, horizon, on_trace=on_trace, rollouts=rollouts)
     dom = _load(domain, problem)
     results = []
     sink = trace.open("w") if trace else None

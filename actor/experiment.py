@@ -16,21 +16,27 @@ from .domain import load_domain
 from .rae import Rae, RunResult
 from .trace import mean_sd
 
-MODES = ("rae", "reap", "lookahead", "lazy", "concurrent")
+MODES = ("rae", "reap", "lookahead", "lazy", "concurrent", "upom")
 
 
-def make_actor(dom, mode: str, seed: int, horizon: Optional[int]):
+def make_actor(dom, mode: str, seed: int, horizon: Optional[int] = None, *,
+               on_trace=None, rollouts: int = 20):
+    """The actor of an acting mode (rae act --mode, rae experiment --modes)."""
     if mode == "rae":
-        return Rae(dom, seed=seed)
+        return Rae(dom, seed=seed, on_trace=on_trace)
     if mode == "reap":
         from .reap import PlanningChooser
-        return Rae(dom, seed=seed, chooser=PlanningChooser())
+        return Rae(dom, seed=seed, chooser=PlanningChooser(), on_trace=on_trace)
+    if mode == "upom":
+        from .upom import RolloutChooser
+        return Rae(dom, seed=seed, chooser=RolloutChooser(seed=seed, rollouts=rollouts),
+                   on_trace=on_trace)
     if mode in ("lookahead", "lazy"):
         from .lookahead import LookaheadActor
-        return LookaheadActor(dom, mode, seed=seed, horizon=horizon)
+        return LookaheadActor(dom, mode, seed=seed, horizon=horizon, on_trace=on_trace)
     if mode == "concurrent":
         from .concurrent import ConcurrentLookaheadActor
-        return ConcurrentLookaheadActor(dom, seed=seed, horizon=horizon)
+        return ConcurrentLookaheadActor(dom, seed=seed, horizon=horizon, on_trace=on_trace)
     raise ValueError(f"unknown mode {mode!r}")
 
 

@@ -107,7 +107,10 @@ class LookaheadActor:
             if st is not CommandStatus.RUNNING:
                 break
         if st is CommandStatus.FAILURE:
-            self._emit("command_failed", command=action,
+            obs = self.platform.observations(h)
+            if obs:
+                self.session.observe(obs)
+            self._emit("command_failed", command=action, observations=[list(o) for o in obs],
                        reason=getattr(self.platform, "failure_reason", lambda h: None)(h))
             return False
         obs = self.platform.observations(h)

@@ -53,7 +53,8 @@ class Platform(Protocol):
         """running, done or failure."""
 
     def observations(self, handle: int) -> list[Observation]:
-        """What the platform observed when the command ended (ξ is updated with it)."""
+        """What the platform observed when the command ended, done or failed
+        (ξ is updated with it)."""
 
     def exogenous(self, now: int) -> list[Observation]:
         """Changes of the world at time `now` that the actor observes."""
@@ -65,15 +66,16 @@ class Platform(Protocol):
 class SimulatedPlatform:
     """The true world and the domain's behaviour rules, in the logic engine."""
 
-    def __init__(self, session, seed: int = 0):
+    def __init__(self, session, seed: int = 0, draw_world: bool = True):
         self._s = session  # an ActingSession (actor.rae)
         self._rng = random.Random(seed)
         self._runs: dict[int, CommandRun] = {}
         self._next = 1
         self._exogenous_times: Optional[set] = None
         # the true values the world draws for this run (world_choice/2)
-        for k in range(1, int(session.call("rae_sim_world_choices")["count"]) + 1):
-            session.call("rae_sim_world_choose", k, self._rng.random())
+        if draw_world:
+            for k in range(1, int(session.call("rae_sim_world_choices")["count"]) + 1):
+                session.call("rae_sim_world_choose", k, self._rng.random())
 
     def trigger(self, command: str, now: int) -> int:
         u = self._rng.random()
@@ -94,6 +96,9 @@ class SimulatedPlatform:
                 run.observations = [tuple(p) for p in out["observations"]]
                 run.status = CommandStatus.DONE
             else:
+                if run.outcome != "cancelled":      # failure_effect/2: what failing did
+                    out = self._s.call("rae_sim_fail", run.command)
+                    run.observations = [tuple(p) for p in out["observations"]]
                 run.status = CommandStatus.FAILURE
         return run.status
 

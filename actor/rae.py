@@ -63,10 +63,18 @@ class ActingSession:
     """The logic side of one acting run: ξ, the simulated world and the code
     of every stack element, kept in the logic engine (logic/rae.pl)."""
 
-    def __init__(self, domain: Domain):
+    def __init__(self, domain: Domain, name: Optional[str] = None):
         self.domain = domain
         self._bridge: PrologBridge = domain._bridge
-        self.name = self._bridge.call("rae_actor_new", Atom(domain.module))["actor"]
+        self.name = name or self._bridge.call("rae_actor_new", Atom(domain.module))["actor"]
+
+    def fork(self, element_ids: list[int], draws: list[float]) -> "ActingSession":
+        """A session for a rollout: ξ and the code of the given stack
+        elements copied; the simulated world is ξ with the values it does not
+        know drawn (world_choice/2, ruled_out/3) from `draws`."""
+        import json
+        out = self.call("rae_actor_fork", json.dumps({"ids": element_ids, "draws": draws}))
+        return ActingSession(self.domain, out["actor"])
 
     def call(self, predicate: str, *args) -> dict:
         return self._bridge.call(predicate, Atom(self.name), *args)
@@ -274,9 +282,9 @@ class Rae:
     def __init__(self, domain: Domain, platform: Optional[Platform] = None, *, seed: int = 0,
                  chooser: Optional[Chooser] = None,
                  on_trace: Optional[Callable[[dict], None]] = None,
-                 problem_inputs: bool = True):
+                 problem_inputs: bool = True, session: Optional[ActingSession] = None):
         self.domain = domain
-        self.session = ActingSession(domain)
+        self.session = session or ActingSession(domain)
         self.platform = platform if platform is not None else SimulatedPlatform(self.session, seed)
         self.seed = seed
         self.chooser = chooser or FirstCandidate()
@@ -439,7 +447,11 @@ class Rae:
             top.command = top.command_text = None
             if status is CommandStatus.FAILURE:
                 why = getattr(self.platform, "failure_reason", lambda h: None)(h)
-                self._emit("command_failed", stack, command=text, reason=why)
+                obs = self.platform.observations(h)
+                if obs:
+                    self.session.observe(obs)
+                self._emit("command_failed", stack, command=text, reason=why,
+                           observations=[list(o) for o in obs])
                 self._retry(stack)
                 return True
             obs = self.platform.observations(h)

@@ -68,3 +68,5 @@ sense(perceive(_, L), pos(C), [pos(C) = L]).
 failure_probability(perceive(_, _), 0.3).
 world_choice(pos(c1), [loc1, loc2, loc3, loc4]).
 duration(move_to(_, _), 2).
+% For rollouts (UPOM): a site already viewed does not hide c1.
+ruled_out(pos(_), L, [view(r1, L) = t]).

@@ -38,3 +38,8 @@ method(m_with_helper(R, H, D), go_through(R, D),
 fails_if(pass(_, D), [held(D) = f]).
 failure_probability(open_door(_, _), 0.15).
 failure_probability(hold(_, _), 0.15).
+% A failed attempt uses the battery too, and a robot that pushes through
+% alone lets the door spring shut.
+failure_effect(pass(R, D), [door_open(D) := f, battery(R) := battery(R) - 1]).
+failure_effect(open_door(R, _), [battery(R) := battery(R) - 1]).
+failure_effect(hold(H, _), [battery(H) := battery(H) - 1]).

@@ -11,7 +11,8 @@
             rae_actor_observe/3, rae_actor_drop/3, rae_actor_hold/4, rae_actor_inputs/2, rae_actor_state/3,
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
-            rae_actor_classify/3, rae_sim_world_choices/2, rae_sim_world_choose/4
+            rae_actor_classify/3, rae_sim_world_choices/2, rae_sim_world_choose/4,
+            rae_actor_fork/3, rae_sim_fail/3
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -382,10 +383,22 @@ actor_state_(A, Which, _{state: Ps}) :-
     state_pairs(db(A, Which), Pairs),
     findall([SVT, VT], ( member(SV-V, Pairs), term_text(SV, SVT), term_text(V, VT) ), Ps).
 
+%! rae_actor_fork(+A, +JSON, -Out) is det.
+%  JSON: {"ids": [...], "draws": [...]}; a rollout session (actor_fork/4).
+rae_actor_fork(A, JSON, Out) :- reply(actor_fork_(A, JSON), Out).
+actor_fork_(A, JSON, _{actor: B}) :-
+    json_text_dict(JSON, O),
+    actor_fork(A, O.ids, O.draws, B).
+
 %! rae_sim_world_choices(+A, -Out) is det.
 %  How many state variables the simulated world draws (world_choice/2).
 rae_sim_world_choices(A, Out) :- reply(sim_world_choices_(A), Out).
-sim_world_choices_(A, _{count: N}) :- world_choices(A, Cs), length(Cs, N).
+sim_world_choices_(A, _{count: N, all: All}) :-
+    world_choices(A, Cs), length(Cs, N),
+    rae:domain_of(A, D),
+    (   current_predicate(D:world_choice/2) -> aggregate_all(count, D:world_choice(_, _), All)
+    ;   All = 0
+    ).
 
 %! rae_sim_world_choose(+A, +K, +U, -Out) is det.
 rae_sim_world_choose(A, K, U, Out) :- reply(sim_world_choose_(A, K, U), Out).
@@ -403,6 +416,10 @@ sim_start_(A, CmdText, U, _{ticks: T, outcome: O}) :-
 rae_sim_finish(A, CmdText, Out) :- reply(sim_finish_(A, CmdText), Out).
 sim_finish_(A, CmdText, _{observations: Js}) :-
     parse_text(CmdText, Cmd), sim_finish(A, Cmd, Obs), pairs_json(Obs, Js).
+
+rae_sim_fail(A, CmdText, Out) :- reply(sim_fail_(A, CmdText), Out).
+sim_fail_(A, CmdText, _{observations: Js}) :-
+    parse_text(CmdText, Cmd), sim_fail(A, Cmd, Obs), pairs_json(Obs, Js).
 
 rae_sim_exogenous_times(A, Out) :- reply(sim_exogenous_times_(A), Out).
 sim_exogenous_times_(A, _{times: Ts}) :-

@@ -13,11 +13,13 @@
             actor_inputs/2,       % +A, -Inputs
             sim_start/4,          % +A, +Command, +U, -Start
             sim_finish/3,         % +A, +Command, -Observations
+            sim_fail/3,           % +A, +Command, -Observations
             sim_exogenous/3,      % +A, +Time, -Observations
             actor_snapshot/2,     % +A, -S
             actor_simulate/3,     % +A, +Plan, -Result
             world_choices/2,      % +A, -Choices
-            world_choose/3        % +A, +K, +U
+            world_choose/3,       % +A, +K, +U
+            actor_fork/4          % +A, +Ids, +Us, -B
           ]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
@@ -45,12 +47,16 @@ relations, all optional:
     duration(Command, Ticks)            default 1
     failure_probability(Command, P)     chance that a triggered command fails
     fails_if(Command, Test)             the command fails when Test holds in the world
+    failure_effect(Command, Effects)    what a failure of the command does to the
+                                        world (observed by the actor)
     sense(Command, StateVar, Test)      after Command, ξ learns the world's
                                         value of each StateVar for which Test holds
     exogenous(Time, StateVar, Value)    the world changes at Time (ξ observes it)
     world_choice(StateVar, Values)      the world's value of StateVar is drawn
                                         uniformly from Values at the start of
                                         a run (unless world/2 fixes it)
+    ruled_out(StateVar, Value, Test)    for rollouts (UPOM): Value is not
+                                        possible once Test holds in ξ
     priority(TaskOrEvent, P)            the priority of its stack (default 0)
 
 A command also fails when its action model's precondition does not hold in
@@ -74,6 +80,51 @@ actor_new(D, A) :-
     forall(D:'$init'(SV, V), state_assign(db(A, xi), SV, V, _)),
     forall(D:'$init'(SV, V), state_assign(db(A, world), SV, V, _)),
     forall(D:'$world'(SV, V), state_assign(db(A, world), SV, V, _)).
+
+%! actor_fork(+A, +Ids, +Us, -B) is det.
+%  B is a new session for a rollout of A (UPOM): ξ is A's ξ; the code of
+%  the stack elements Ids is copied; the simulated world is ξ, with a value
+%  drawn (from the list of uniform draws Us) for each state variable of a
+%  world_choice/2 whose value ξ does not know (its value is not among the
+%  choices), leaving out values ruled_out(SV, V, Test) excludes (Test holds
+%  in ξ: what the actor has already seen).
+actor_fork(A, Ids, Us, B) :-
+    domain_of(A, D),
+    with_mutex(rae_actor, ( retract(actor_counter(N0)), N is N0 + 1, assertz(actor_counter(N)) )),
+    format(atom(B), 'rae_actor_~d', [N]),
+    set_module(B:class(temporary)),
+    dynamic(B:'$sv_value'/4), dynamic(B:'$code'/2), dynamic(B:'$branch'/3),
+    dynamic(B:'$cand'/3), dynamic(B:'$held'/2), dynamic(B:'$task_of'/2),
+    assertz(B:'$domain'(D)),
+    state_pairs(db(A, xi), Pairs),
+    forall(member(SV-V, Pairs), ( state_assign(db(B, xi), SV, V, _),
+                                  state_assign(db(B, world), SV, V, _) )),
+    forall(( member(Id, Ids), A:'$code'(Id, C) ), assertz(B:'$code'(Id, C))),
+    forall(( member(Id, Ids), A:'$task_of'(Id, T) ), assertz(B:'$task_of'(Id, T))),
+    forall(( member(Id, Ids), A:'$branch'(Id, K, C) ), assertz(B:'$branch'(Id, K, C))),
+    (   current_predicate(D:world_choice/2)
+    ->  findall(SV-Vs, D:world_choice(SV, Vs), Choices),
+        draw_unknown(Choices, Us, D, A, B)
+    ;   true
+    ).
+
+draw_unknown([], _, _, _, _).
+draw_unknown([SV-Vs|Cs], Us0, D, A, B) :-
+    (   Us0 = [U|Us] -> true ; U = 0.0, Us = [] ),
+    (   state_var_value(D, db(A, xi), SV, V0), memberchk(V0, Vs)
+    ->  true                                  % the actor knows it
+    ;   exclude(ruled_out(D, A, SV), Vs, Possible),
+        Possible \== []
+    ->  length(Possible, N), I is min(N - 1, floor(U * N)), nth0(I, Possible, V),
+        state_assign(db(B, world), SV, V, _)
+    ;   true
+    ),
+    draw_unknown(Cs, Us, D, A, B).
+
+ruled_out(D, A, SV, V) :-
+    current_predicate(D:ruled_out/3),
+    D:ruled_out(SV, V, Test),
+    holds_once(D, db(A, xi), Test), !.
 
 %! actor_free(+A) is det.
 actor_free(A) :-
@@ -236,6 +287,19 @@ sim_finish(A, Cmd, Obs) :-
     ),
     append(Pairs, Sensed, Obs0),
     list_to_set(Obs0, Obs).
+
+%! sim_fail(+A, +Command, -Observations) is det.
+%  Command has failed: the effects failure_effect(Command, Effects) gives
+%  (evaluated in the world) change the world, and the actor observes them.
+sim_fail(A, Cmd, Obs) :-
+    domain_of(A, D),
+    W = db(A, world),
+    (   current_predicate(D:failure_effect/2), D:failure_effect(Cmd, Effs)
+    ->  effects(Effs, D, W, Pairs0),
+        list_to_set(Pairs0, Obs),
+        forall(member(SV-V, Obs), state_assign(W, SV, V, _))
+    ;   Obs = []
+    ).
 
 %! sim_exogenous(+A, +Time, -Observations) is det.
 %  The exogenous changes of the world at Time; the actor observes them.

@@ -256,3 +256,62 @@ def test_a_task_sequence_can_be_planned(rae):
     res = json.loads(out)
     assert res["status"] == "solved" and len(res["trees"]) == 2
     assert res["plan"] == ["drive(car1,a,b)", "drive(car1,b,c)", "drive(car1,c,d)"]
+
+
+# ------------------------------------------------------------------ UPOM
+
+def test_rollouts_estimate_the_chance_of_each_candidate():
+    from actor.rae import Rae
+    from actor.upom import RolloutChooser
+    ch = RolloutChooser(rollouts=10, seed=1)
+    r = Rae(fetch_charge(), seed=1, chooser=ch).run()
+    assert r.tasks[0].status is TaskStatus.SUCCEEDED
+    first = next(e for e in r.trace if e["kind"] == "rollouts_chose")
+    est = first["estimates"]
+    # with half a battery and c1 anywhere, setting off at once fails often;
+    # charging first almost never does
+    assert first["task"] == "fetch(r1,c1)" and first["method"] == "m_fetch_charged(r1,c1)"
+    assert est["m_fetch_charged(r1,c1)"] > est["m_fetch_now(r1,c1)"]
+    assert ch.simulated >= 20 and r.planning_seconds > 0
+
+
+def test_rollouts_leave_the_actor_untouched():
+    """A rollout acts in its own session: ξ, the world and the trace of the
+    real run are not changed by simulating."""
+    from actor.rae import Rae
+    from actor.upom import RolloutChooser
+    plain = Rae(fetch_charge(), seed=4).run()
+    rolled = Rae(fetch_charge(), seed=4, chooser=RolloutChooser(rollouts=3, seed=4)).run()
+    # the true world is the same: c1 is found where the seed put it
+    where = lambda r: [e for e in r.trace if e["kind"] == "command_finished"
+                       and ["pos(c1)", "r1"] in e["observations"]]
+    assert where(plain) and where(rolled)
+    assert [c for c in _commands(rolled) if c.startswith("take")] == \
+        [c for c in _commands(plain) if c.startswith("take")]
+
+
+def test_upom_mode_from_the_cli(rae):
+    code, out, err = rae("act", DOMAINS / "fetch_charge.pl", DOMAINS / "fetch_charge_go.pl",
+                         "--mode", "upom", "--rollouts", "5", "--seed", "2", "-q")
+    assert code == 0, err
+    assert "succeeded" in out
+    code, out, err = rae("act", DOMAINS / "fetch_charge.pl", DOMAINS / "fetch_charge_go.pl",
+                         "--mode", "upom", "--rollouts", "0", "-q")
+    assert code == 2 and "rollouts" in err
+
+
+def test_a_failed_command_changes_the_world_by_its_failure_effect():
+    """Pushing through the spring door alone fails; the door springs shut and
+    the battery is used, and the actor observes both."""
+    from actor.rae import Rae
+    dom = load_domain(DOMAINS / "spring_door.pl", DOMAINS / "spring_door_go.pl")
+    failed = None
+    for seed in range(10):         # a run where opening the door alone worked
+        r = Rae(dom, seed=seed).run()
+        failed = next((e for e in r.trace if e["kind"] == "command_failed"
+                       and e["command"] == "pass(r1,d1)"), None)
+        if failed:
+            break
+    assert failed["reason"] == "fails_if"
+    assert ["door_open(d1)", "f"] in failed["observations"]
+    assert ["battery(r1)", "3"] in failed["observations"]      # 5 - open - failed pass
