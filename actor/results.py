@@ -148,6 +148,8 @@ class Stats:
     backtracks: int
     seconds: float
     depth: int
+    engine: str = "prolog"          # prolog (SeRPE) or asp (clingo)
+    asp: Optional[dict] = None      # the ASP engine's figures: horizon, ground size, times, cost
 
 
 @dataclass

@@ -12,7 +12,7 @@
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
             rae_actor_classify/3, rae_sim_world_choices/2, rae_sim_world_choose/4,
-            rae_actor_fork/3, rae_sim_fail/3
+            rae_actor_fork/3, rae_sim_fail/3, rae_ground/3
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -23,6 +23,7 @@
 :- use_module(refine).
 :- use_module(serpe).
 :- use_module(validate).
+:- use_module(ground).
 :- use_module(rae).
 
 /** <module> The bridge to Python
@@ -167,6 +168,28 @@ check_task(D, T) :-
         format(string(M), "unknown task ~w/~w: no method refines it", [N, A]),
         throw(bad_input(M))
     ).
+
+%! rae_ground(+D, +TaskText, -Out) is det.
+%  The control graph of the tasks, as facts for the ASP engine, with the
+%  symbol tables that turn its answers back into terms (ground.pl).
+rae_ground(D, TaskText, Out) :- reply(ground_(D, TaskText), Out).
+ground_(D, TaskText, Dict) :-
+    parse_tasks(D, TaskText, Tasks),
+    (   D:'$lifted'
+    ->  throw(bad_input("the ASP engine plans ground method instances: this domain leaves method parameters to later steps (an HDDL domain); use the Prolog engine"))
+    ;   true
+    ),
+    domain_initial_state(D, S0),
+    ground_program(D, S0, Tasks, [], program(Text, symbols(As, Ts, Ms, SVs, Vs), stats(NN, NC, NF))),
+    findall([I, AT], ( member(I-A, As), term_text(A, AT) ), AJ),
+    findall([I, TT], ( member(I-T, Ts), term_text(T, TT) ), TJ),
+    findall([I, HT, TT, BJ], ( member(I-info(H, T, Bs), Ms), term_text(H, HT), term_text(T, TT),
+                               findall([N, VT], ( member(N=V, Bs), term_text(V, VT) ), BJ) ), MJ),
+    findall([I, ST], ( member(I-SV, SVs), term_text(SV, ST) ), SJ),
+    findall([I, VT], ( member(I-V, Vs), term_text(V, VT) ), VJ),
+    maplist(term_text, Tasks, TasksT),
+    Dict = _{facts: Text, tasks: TasksT, actions: AJ, task_names: TJ, methods: MJ,
+             state_vars: SJ, values: VJ, nodes: NN, conditions: NC, facts_count: NF}.
 
 %! rae_plan(+D, +TaskText, +OptionsJSON, -Out) is det.
 rae_plan(D, TaskText, OptsJSON, Out) :- reply((plan_(D, TaskText, OptsJSON)), Out).

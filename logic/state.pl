@@ -35,6 +35,10 @@ to date in O(1) by each assignment, so that SeRPE can notice that it is
 back in a state it has seen (two states with equal hashes are compared
 before anything is concluded).
 
+A third, `part(Assoc)`, is a partial state for the ASP engine's grounder
+(ground.pl): reading a state variable it does not know throws
+`sym_need(SV)`.
+
 A second representation, `db(M, K)`, keeps the values as facts
 `M:'$sv_value'(K, Hash, SV, V)` of a module M: it is the state of an
 acting session (Rae's ξ, the simulated world), updated in place between
@@ -117,12 +121,19 @@ state_var_value(D, S, SV, V) :-
     ;   Default = default(_), enumerable(D, SV, ArgTypes)
     ->  enumerate_args(D, SV, ArgTypes),
         entry(S, SV, Default, V)
+    ;   S = part(_)
+    ->  part_entries(D, S, SV, ArgTypes, Default, V)
     ;   explicit_entry(S, SV, V)
     ).
 
 %  entry(+S, +SV, +Default, -V): the value of ground SV in either
 %  representation, its default when it has no entry.
 entry(state(T, _), SV, Default, V) :- lookup(T, SV, Default, V).
+entry(part(A), SV, _, V) :-              % a partial state (ground.pl)
+    (   get_assoc(SV, A, V0)
+    ->  V0 \== '$undef', V = V0
+    ;   throw(sym_need(SV))
+    ).
 entry(db(M, K), SV, Default, V) :-
     term_hash(SV, H),
     (   M:'$sv_value'(K, H, SV, V0) -> V = V0 ; Default = default(V) ).
@@ -130,6 +141,14 @@ entry(db(M, K), SV, Default, V) :-
 %  explicit_entry(+S, ?SV, ?V): the entries of S that unify with SV.
 explicit_entry(state(T, _), SV, V) :- matching(SV, T, V).
 explicit_entry(db(M, K), SV, V) :- M:'$sv_value'(K, _, SV, V).
+
+%  part_entries: the state variables matching SV in standard order (the
+%  order a state's AVL gives), each read from the partial state.
+part_entries(D, S, SV, ArgTypes, Default, V) :-
+    findall(SV, enumerate_args(D, SV, ArgTypes), L0),
+    msort(L0, L),
+    member(SV, L),
+    entry(S, SV, Default, V).
 
 lookup(T, SV, Default, V) :-
     (   get_assoc(SV, T, V0)

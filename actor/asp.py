@@ -1,0 +1,249 @@
+"""The ASP engine: refinement planning with clingo, to a horizon.
+
+The domain and problem are read once, by the logic engine's reader; the
+logic engine then computes the ground control graph of the tasks
+(logic/ground.pl: every test, body step, method precondition and action
+model evaluated with the same code SeRPE uses, on partial states) and hands
+it to clingo as integer facts. The encoding (logic/refine.lp) is
+domain-independent: refinement stacks, one per thread (a task of the
+problem, or a branch of `concurrent`), interleaved one step at a time. The
+horizon (steps of the stacks, not only actions) grows by multi-shot solving
+(program parts base / step(t) / check(t) with the external query(t)), so
+each step is grounded once. With `optimal`, the least total action cost
+among the plans of at most H steps, H the first horizon with a plan (or the
+one given).
+
+What comes back has the Prolog engine's shape (PlanResult: status, plan,
+refinement trees, stats), with the ASP figures in `stats.asp`.
+"""
+from __future__ import annotations
+
+import json
+import resource
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Optional
+
+from .errors import EngineError, RaeError
+from .results import PlanResult, Stats, Status, TreeNode
+
+ENCODING = Path(__file__).resolve().parent.parent / "logic" / "refine.lp"
+
+
+@dataclass
+class Grounded:
+    """The control graph as facts, and the tables to read an answer."""
+
+    facts: str
+    tasks: list[str]
+    actions: dict[int, str]
+    task_names: dict[int, str]
+    methods: dict[int, tuple[str, str, dict[str, str]]]
+    nodes: int
+    conditions: int
+    facts_count: int
+    seconds: float
+
+
+def ground(domain, task: Optional[str] = None) -> Grounded:
+    """The control graph of `task` (or the problem's tasks) from the initial state."""
+    t0 = time.perf_counter()
+    out = domain._bridge.call("rae_ground", domain._atom(), task or "")
+    return Grounded(
+        facts=out["facts"], tasks=out["tasks"],
+        actions={i: a for i, a in out["actions"]},
+        task_names={i: t for i, t in out["task_names"]},
+        methods={i: (h, t, {n: v for n, v in bs}) for i, h, t, bs in out["methods"]},
+        nodes=out["nodes"], conditions=out["conditions"], facts_count=out["facts_count"],
+        seconds=time.perf_counter() - t0)
+
+
+class _MemoryGuard:
+    """An address-space limit while clingo grounds and solves: an allocation
+    beyond it fails inside clingo (reported as memory_limit) instead of the
+    machine killing the process."""
+
+    def __init__(self, limit_mb: Optional[int]):
+        self.limit_mb = limit_mb
+        self.old = None
+
+    def __enter__(self):
+        if self.limit_mb:
+            with open("/proc/self/statm") as f:
+                pages = int(f.read().split()[0])
+            used = pages * resource.getpagesize()
+            self.old = resource.getrlimit(resource.RLIMIT_AS)
+            want = used + self.limit_mb * 1024 * 1024
+            hard = self.old[1]
+            if hard != resource.RLIM_INFINITY:
+                want = min(want, hard)
+            resource.setrlimit(resource.RLIMIT_AS, (want, hard))
+        return self
+
+    def __exit__(self, *exc):
+        if self.old is not None:
+            resource.setrlimit(resource.RLIMIT_AS, self.old)
+        return False
+
+
+def _memory_error(e: BaseException) -> bool:
+    return isinstance(e, MemoryError) or "bad_alloc" in str(e) or "memory" in str(e).lower()
+
+
+def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
+             horizon: Optional[int] = None, max_horizon: int = 200,
+             time_limit: Optional[float] = 60.0, memory_limit_mb: Optional[int] = 4096,
+             max_level: int = 40, validate: bool = True,
+             progress: Optional[Callable[[int], None]] = None,
+             grounded: Optional[Grounded] = None) -> PlanResult:
+    """Plan with clingo. `horizon`: solve at exactly this many steps (a plan
+    may finish earlier); otherwise grow it from 0 up to `max_horizon`."""
+    import clingo
+
+    t_start = time.perf_counter()
+    deadline = None if time_limit is None else t_start + time_limit
+    g = grounded or ground(domain, task)
+    info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
+            "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
+    ctl = clingo.Control(["--warn=none", f"-c maxlevel={max_level}", "--opt-strategy=usc"])
+    ctl.configuration.solve.opt_mode = "opt" if optimal else "ignore"
+    ctl.add("base", [], g.facts)
+    ctl.load(str(ENCODING))
+    grounding = solving = 0.0
+    best: dict = {}
+
+    def on_model(m):
+        best["symbols"] = m.symbols(shown=True)
+        best["cost"] = list(m.cost)
+        best["proven"] = m.optimality_proven
+
+    def timed_out() -> bool:
+        return deadline is not None and time.perf_counter() > deadline
+
+    status: Optional[Status] = None
+    t = 0
+    try:
+        with _MemoryGuard(memory_limit_mb):
+            g0 = time.perf_counter()
+            if horizon is not None:
+                parts = [("base", [])] + [("step", [clingo.Number(k)]) for k in range(1, horizon + 1)]
+                ctl.ground(parts + [("check", [clingo.Number(horizon)])])
+                t = horizon
+            else:
+                ctl.ground([("base", []), ("check", [clingo.Number(0)])])
+            grounding += time.perf_counter() - g0
+            while True:
+                if progress:
+                    progress(t)
+                ctl.assign_external(clingo.Function("query", [clingo.Number(t)]), True)
+                s0 = time.perf_counter()
+                remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+                with ctl.solve(on_model=on_model, async_=True) as h:
+                    finished = h.wait(remaining) if remaining is not None else h.wait()
+                    if not finished:
+                        h.cancel()
+                    res = h.get()
+                solving += time.perf_counter() - s0
+                if res.satisfiable:
+                    status = Status.SOLVED
+                    best["exhausted"] = res.exhausted and finished
+                    break
+                if not finished or res.interrupted:
+                    status = Status.TIME_LIMIT
+                    break
+                if horizon is not None or t >= max_horizon:
+                    status = Status.DEPTH_LIMIT     # no plan within the horizon
+                    break
+                if timed_out():
+                    status = Status.TIME_LIMIT
+                    break
+                ctl.release_external(clingo.Function("query", [clingo.Number(t)]))
+                t += 1
+                g0 = time.perf_counter()
+                ctl.ground([("step", [clingo.Number(t)]), ("check", [clingo.Number(t)])])
+                grounding += time.perf_counter() - g0
+    except RuntimeError as e:
+        if _memory_error(e):
+            status = Status.MEMORY_LIMIT
+        else:
+            raise EngineError(f"clingo: {e}") from None
+    except MemoryError:
+        status = Status.MEMORY_LIMIT
+
+    stats_ctl = ctl.statistics if status is not Status.MEMORY_LIMIT else {}
+    ground_size = None
+    try:
+        lp = stats_ctl["problem"]["lp"]
+        ground_size = {"atoms": int(lp["atoms"]), "rules": int(lp["rules"])}
+    except (KeyError, TypeError):
+        pass
+    info.update(horizon=t, grounding_seconds=round(grounding, 6), solving_seconds=round(solving, 6),
+                ground_size=ground_size)
+    plan: list[str] = []
+    trees: list[TreeNode] = []
+    if status is Status.SOLVED and "symbols" in best:
+        plan, trees = _decode(best["symbols"], g, len(g.tasks))
+        info["cost"] = best["cost"][0] if best["cost"] else len(plan)
+        # the search ran to its end: the last model's cost is the least
+        info["optimal"] = bool(optimal and (best.get("proven") or best.get("exhausted")))
+    elif status is Status.SOLVED:
+        status = Status.TIME_LIMIT
+    seconds = time.perf_counter() - t_start
+    stats = Stats(nodes=g.nodes, backtracks=0, seconds=seconds,
+                  depth=max((tr.depth() for tr in trees), default=0), engine="asp", asp=info)
+    result = PlanResult(status=status, tasks=g.tasks, plan=plan, trees=trees, stats=stats)
+    if validate and result.solved:
+        result.validation_errors = domain.validate(plan, trees, task)
+        result.valid = not result.validation_errors
+    return result
+
+
+def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode]]:
+    """The plan and the refinement trees from the shown atoms of a model:
+    act/3, call/4, reached/3, ret/2, fork/4, replayed per thread in time order."""
+    events = []
+    for s in symbols:
+        args = s.arguments
+        t = args[-1].number
+        events.append((t, s.name, args))
+    events.sort(key=lambda e: e[0])
+    roots: list[list[TreeNode]] = [[] for _ in range(ntasks)]
+    stacks: dict[str, list[list[TreeNode]]] = {f"r({k + 1})": [roots[k]] for k in range(ntasks)}
+    forks: dict[str, TreeNode] = {}
+    plan: list[str] = []
+
+    def frames(th) -> list[list[TreeNode]]:
+        key = str(th)
+        st = stacks.get(key)
+        if not st:                               # a branch starting: its list in the fork node
+            parent = th.arguments
+            node = forks[f"{parent[0]}|{parent[1]}|{parent[2]}"]
+            b = parent[3].number
+            while len(node.branches) < b:
+                node.branches.append([])
+            st = stacks[key] = [node.branches[b - 1]]
+        return st
+
+    for t, name, args in events:
+        th = args[0]
+        st = frames(th)
+        if name == "act":
+            a = g.actions[args[1].number]
+            plan.append(a)
+            st[-1].append(TreeNode(kind="action", action=a))
+        elif name == "call":
+            head, task, bindings = g.methods[args[2].number]
+            node = TreeNode(kind="method", task=task, method=head, bindings=dict(bindings))
+            st[-1].append(node)
+            st.append(node.children)
+        elif name == "reached":
+            st[-1].append(TreeNode(kind="reached", task=g.task_names[args[1].number]))
+        elif name == "ret":
+            st.pop()
+        elif name == "fork":
+            node = TreeNode(kind="concurrent", branches=[])
+            st[-1].append(node)
+            forks[f"{th}|{args[1]}|{args[2]}"] = node
+    trees = [r[0] for r in roots if r]
+    return plan, trees

@@ -1,0 +1,331 @@
+:- module(ground,
+          [ ground_program/5          % +D, +S0, +Tasks, +Options, -Program
+          ]).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(assoc)).
+:- use_module(state).
+:- use_module(refine).
+
+/** <module> The control graph of a refinement problem, as facts for clingo
+
+The ASP engine (logic/refine.lp, driven by actor/asp.py) searches over a
+ground *control graph* that this module computes from the domain with the
+logic engine's own semantics: every test, expression, body step, method
+precondition and action model is evaluated by the same code SeRPE and Rae
+use (state.pl, refine.pl), on *partial states*.
+
+A partial state `part(Assoc)` knows the values of some state variables
+only. Reading one it does not know throws `sym_need(SV)`; sym_leaves/5
+then runs the question again once for every possible value of SV. What
+comes out is a decision tree whose leaves are (condition, answer): the
+condition is the set of SV = V the evaluation read, and under any full
+state that agrees with it the concrete evaluation gives that answer. The
+leaves of one question are mutually exclusive and cover every state, so
+the ASP encoding can take "the leaf whose condition holds" as the answer
+at each time step. First-witness semantics (`some/2`, `if` with a
+binding) come out exactly, since the concrete code runs on each branch.
+
+Nodes of the graph are continuations of method bodies (the code still to
+run, and whether it belongs to a goal `achieve(G)` whose truth is checked
+before each step, as in Progress-to-finish). For each node, its outcomes
+are the leaves of one body step; for each reachable task, the method
+instances applicable under each condition; for each reachable command,
+its applicability, effects and cost under each condition.
+
+Value domains: a state variable with a finite range (a type, a list of
+constants and types, boolean, between(L, H)) takes the values of its
+range; one with an unbounded range (integer, number, any) takes the values
+reachable from the initial state by the effects and assignments met,
+computed to a fixpoint (an error names it when that does not end within
+Options' value_limit). Everything is numbered: the facts carry integers
+only, and the symbol tables turn the answer back into terms.
+
+The fact interface is documented in logic/README-asp.md.
+*/
+
+:- dynamic g_id/3, g_next/2, g_dom/2, g_fact/1, g_todo/2, g_new_value/2.
+
+%! ground_program(+D, +S0, +Tasks, +Options, -Program) is det.
+%  Program = program(FactsText, Symbols, Stats).
+ground_program(D, S0, Tasks, Options, Program) :-
+    option_value(value_limit, Options, 200, VLimit),
+    option_value(node_limit, Options, 20000, NLimit),
+    reset,
+    init_domains(D, S0),
+    fixpoint(D, S0, Tasks, VLimit, NLimit, 1),
+    program(D, S0, Program),
+    reset.
+
+option_value(K, Options, Def, V) :- ( Opt =.. [K, V0], memberchk(Opt, Options) -> V = V0 ; V = Def ).
+
+reset :-
+    retractall(g_id(_, _, _)), retractall(g_next(_, _)), retractall(g_dom(_, _)),
+    retractall(g_fact(_)), retractall(g_todo(_, _)), retractall(g_new_value(_, _)).
+
+%  Compile; when an unbounded state variable met a new value, widen its
+%  domain and compile again.
+fixpoint(D, S0, Tasks, VLimit, NLimit, Round) :-
+    retractall(g_id(_, _, _)), retractall(g_next(_, _)), retractall(g_fact(_)),
+    retractall(g_todo(_, _)), retractall(g_new_value(_, _)),
+    compile_all(D, S0, Tasks, NLimit),
+    (   g_new_value(_, _)
+    ->  forall(retract(g_new_value(SV, V)),
+               ( retract(g_dom(SV, Vs0)), append(Vs0, [V], Vs1), list_to_set(Vs1, Vs),
+                 length(Vs, N),
+                 (   N > VLimit
+                 ->  format(string(M), "the ASP engine needs finitely many values: ~q takes more than ~w (give it a range such as between(L, H))", [SV, VLimit]),
+                     throw(bad_input(M))
+                 ;   assertz(g_dom(SV, Vs))
+                 ) )),
+        Round1 is Round + 1,
+        fixpoint(D, S0, Tasks, VLimit, NLimit, Round1)
+    ;   true
+    ).
+
+% ------------------------------------------------------------ ids
+
+id(Kind, Term, Id) :-
+    variant_key(Term, Key),
+    (   g_id(Kind, Key, Id0) -> Id = Id0
+    ;   ( retract(g_next(Kind, N0)) -> true ; N0 = 0 ),
+        Id is N0 + 1, assertz(g_next(Kind, Id)),
+        assertz(g_id(Kind, Key, Id)),
+        (   memberchk(Kind, [node, task, action]) -> assertz(g_todo(Kind, Key)) ; true )
+    ).
+
+variant_key(T, K) :- copy_term(T, K), numbervars(K, 0, _).
+
+fact(F) :- ( g_fact(F) -> true ; assertz(g_fact(F)) ).
+
+% ------------------------------------------------------------ domains
+
+%  g_dom(SV, Values): the possible values of ground state variable SV;
+%  '$undef' stands for "no value" (no default, no initial value).
+init_domains(D, S0) :-
+    forall(ground_sv(D, SV),
+           ( sv_values(D, SV, S0, Vs), assertz(g_dom(SV, Vs)) )).
+
+ground_sv(D, SV) :-
+    D:'$sv'(N, A, ArgTypes, _, _),
+    length(Args, A),
+    maplist(arg_object(D), Args, ArgTypes),
+    SV =.. [N|Args].
+
+arg_object(D, X, T) :- D:'$isa'(X, T).
+
+sv_values(D, SV, S0, Vs) :-
+    functor(SV, N, A),
+    D:'$sv'(N, A, _, Range, Default),
+    (   finite_values(D, Range, Vs0)
+    ->  true
+    ;   Vs0 = []                              % unbounded: what is reached
+    ),
+    (   state_var_value(D, S0, SV, V0) -> Init = [V0] ; Init = [] ),
+    (   Init == [], Default \= default(_) -> Undef = ['$undef'] ; Undef = [] ),
+    append([Init, Vs0, Undef], Vs1),
+    list_to_set(Vs1, Vs).
+
+finite_values(_, boolean, [t, f]) :- !.
+finite_values(_, between(L, H), Vs) :- !, integer(L), integer(H), numlist(L, H, Vs).
+finite_values(D, T, Vs) :- atom(T), D:'$type'(T), !, findall(O, D:'$isa'(O, T), Vs).
+finite_values(_, [], []) :- !.
+finite_values(D, [X|Xs], Vs) :- !,
+    (   atom(X), D:'$type'(X) -> findall(O, D:'$isa'(O, X), V1) ; atomic(X) -> V1 = [X] ),
+    finite_values(D, Xs, V2),
+    append(V1, V2, Vs).
+
+domain_of(SV, Vs) :-
+    (   g_dom(SV, Vs0) -> Vs = Vs0
+    ;   Vs = ['$undef']            % e.g. top(nil): no such state variable, no value
+    ).
+
+%  An assigned value: record it if the domain of SV does not have it.
+assigned(SV, V) :-
+    (   g_dom(SV, Vs), memberchk(V, Vs) -> true
+    ;   g_new_value(SV, V) -> true
+    ;   assertz(g_new_value(SV, V))
+    ).
+
+% ---------------------------------------------- symbolic evaluation
+
+%! sym_leaves(+Template, +S, +Goal, -Leaves) is det.
+%  Leaves = [leaf(Assoc, Answers)]: Answers is findall(Template, Goal)
+%  with S bound to a partial state that knows exactly Assoc.
+sym_leaves(Tmpl, S, Goal, Leaves) :-
+    empty_assoc(A0),
+    sym_leaves(A0, Tmpl, S, Goal, Leaves, []).
+
+sym_leaves(A, Tmpl, S, Goal, L0, L) :-
+    copy_term(Tmpl-S-Goal, T1-S1-G1),
+    S1 = part(A),
+    catch(( findall(T1, G1, Ts), R = ok(Ts) ), sym_need(SV), R = need(SV)),
+    (   R = ok(Ts)
+    ->  L0 = [leaf(A, Ts)|L]
+    ;   R = need(SV),
+        domain_of(SV, Vs),
+        foldl(sym_branch(A, SV, Tmpl, S, Goal), Vs, L0, L)
+    ).
+
+sym_branch(A, SV, Tmpl, S, Goal, V, L0, L) :-
+    put_assoc(SV, A, V, A1),
+    sym_leaves(A1, Tmpl, S, Goal, L0, L).
+
+%  The condition of a leaf as an id, with its literals as facts.
+cond_id(A, C) :-
+    assoc_to_list(A, Pairs),
+    id(cond, Pairs, C),
+    (   g_fact(cond(C)) -> true
+    ;   fact(cond(C)),
+        forall(member(SV-V, Pairs), ( sv_id(SV, I), value_id(V, J), fact(lit(C, I, J)) ))
+    ).
+
+sv_id(SV, I) :- id(sv, SV, I).
+value_id(V, I) :- id(value, V, I).
+
+% ------------------------------------------------------------ compile
+
+compile_all(D, S0, Tasks, NLimit) :-
+    forall(nth1(K, Tasks, T),
+           ( root_node(T, N), fact(root(K, N)) )),
+    (   D:'$goal'(_) -> compile_problem_goal(D) ; true ),
+    work(D, NLimit),
+    S0 = _.
+
+root_node(T, N) :- node_id(none, [T], N).
+
+node_id(Owner, Code, N) :- id(node, Owner-Code, N).
+
+work(D, NLimit) :-
+    (   retract(g_todo(Kind, Key))
+    ->  (   Kind == node, g_next(node, NN), NN > NLimit
+        ->  format(string(M), "the control graph has more than ~w nodes (a body that builds ever new continuations?); the ASP engine cannot ground it", [NLimit]),
+            throw(bad_input(M))
+        ;   true
+        ),
+        compile(Kind, Key, D),
+        work(D, NLimit)
+    ;   true
+    ).
+
+compile(node, Key, D) :-
+    g_id(node, Key, N),
+    unnumber(Key, Owner-Code),
+    sym_leaves(R, S, node_step(D, S, Owner, Code, R), Leaves),
+    forall(nth1(I, Leaves, leaf(A, [R1|_])),
+           ( cond_id(A, C), fact(out(N, I, C)), outcome(R1, N, I, Owner, D) )).
+compile(task, Key, D) :-
+    g_id(task, Key, TI),
+    unnumber(Key, T),
+    (   T = achieve(G)
+    ->  fact(goal_task(TI)), Owner = goal(G),
+        sym_leaves(yes, S, holds_once(D, S, G), GL),
+        forall(member(leaf(A, [yes]), GL), ( cond_id(A, C), fact(gleaf(TI, C)) ))
+    ;   Owner = none
+    ),
+    sym_leaves(I, S, candidate(D, T, S, I), Leaves),
+    forall(member(leaf(A, Insts), Leaves),
+           ( cond_id(A, C),
+             forall(member(inst(H, _, Body, Bs), Insts),
+                    ( ground_instance(H),
+                      id(method, T-H, M),
+                      (   g_fact(inst(TI, M)) -> true
+                      ;   fact(inst(TI, M)),
+                          assertz(g_fact(method_info(M, H, T, Bs))),
+                          node_id(Owner, [Body], E), fact(entry(M, E))
+                      ),
+                      fact(cleaf(TI, C, M)) )) )).
+compile(action, A, D) :-
+    g_id(action, A, AI),                      % commands are ground
+    sym_leaves(R, S, action_answer(D, S, A, R), Leaves),
+    forall(member(leaf(Cd, [R1|_]), Leaves),
+           (   R1 = ok(Pairs, Cost)
+           ->  cond_id(Cd, C), fact(aleaf(AI, C)),
+               ( integer(Cost) -> true ; Cost1 is round(Cost), Cost1 >= 0 -> true
+               ; throw(bad_input("the ASP engine needs integer action costs")) ),
+               ( integer(Cost) -> CostI = Cost ; CostI is round(Cost) ),
+               fact(acost(AI, C, CostI)),
+               forall(member(SV-V, Pairs),
+                      ( assigned(SV, V), sv_id(SV, I), value_id(V, J), fact(aeff(AI, C, I, J)) ))
+           ;   true
+           )).
+
+ground_instance(H) :-
+    (   ground(H) -> true
+    ;   format(string(M), "method instance ~q has unbound parameters: the ASP engine plans ground instances only", [H]),
+        throw(bad_input(M))
+    ).
+
+unnumber(K, T) :- varnumbers(K, T).
+
+%  One step of a node's code, as SeRPE's Progress-to-finish takes it: a
+%  goal's truth first, then body_step/5.
+node_step(D, S, Owner, Code, R) :-
+    (   Owner = goal(G), holds_once(D, S, G)
+    ->  R = goal_reached
+    ;   body_step(D, S, Code, Step, Code1),
+        R = step(Step, Code1)
+    ).
+
+action_answer(D, S, A, R) :-
+    (   action_model(D, A, Pre, Eff, C0), holds_once(D, S, Pre)
+    ->  effects(Eff, D, S, Pairs0),
+        last_wins(Pairs0, Pairs),
+        once(eval(D, S, C0, Cost)),
+        R = ok(Pairs, Cost)
+    ;   R = no
+    ).
+
+%  Two assignments to one state variable: the later one stands (as γ's
+%  foldl over the assignments gives).
+last_wins(Pairs0, Pairs) :-
+    reverse(Pairs0, R), last_wins_(R, [], Pairs1), Pairs = Pairs1.
+last_wins_([], Acc, Acc).
+last_wins_([SV-V|Ps], Acc, Out) :-
+    (   memberchk(SV-_, Acc) -> last_wins_(Ps, Acc, Out) ; last_wins_(Ps, [SV-V|Acc], Out) ).
+
+outcome(goal_reached, N, I, _, _) :- fact(o_goal(N, I)).
+outcome(step(done, _), N, I, Owner, _) :-
+    (   Owner = goal(_) -> fact(o_fail(N, I)) ; fact(o_ret(N, I)) ).
+outcome(step(fail, _), N, I, _, _) :- fact(o_fail(N, I)).
+outcome(step(command(A), C1), N, I, Owner, _) :-
+    id(action, A, AI), node_id(Owner, C1, N2), fact(o_act(N, I, AI, N2)).
+outcome(step(task(T), C1), N, I, Owner, _) :-
+    id(task, T, TI), node_id(Owner, C1, N2), fact(o_call(N, I, TI, N2)).
+outcome(step(achieve(G), C1), N, I, Owner, _) :-
+    id(task, achieve(G), TI), node_id(Owner, C1, N2), fact(o_call(N, I, TI, N2)).
+outcome(step(assign(SV, V), C1), N, I, Owner, _) :-
+    assigned(SV, V), sv_id(SV, SI), value_id(V, VI),
+    node_id(Owner, C1, N2), fact(o_set(N, I, SI, VI, N2)).
+outcome(step(concurrent(Bs), C1), N, I, Owner, _) :-
+    node_id(Owner, C1, N2), fact(o_fork(N, I, N2)),
+    forall(nth1(K, Bs, B), ( node_id(none, [B], E), fact(o_branch(N, I, K, E)) )).
+outcome(step(acquire(_), C1), N, I, Owner, _) :- node_id(Owner, C1, N2), fact(o_nop(N, I, N2)).
+outcome(step(release(_), C1), N, I, Owner, _) :- node_id(Owner, C1, N2), fact(o_nop(N, I, N2)).
+
+compile_problem_goal(D) :-
+    findall(G, D:'$goal'(G), Gs),
+    sym_leaves(yes, S, forall(member(G, Gs), holds_once(D, S, G)), Leaves),
+    forall(member(leaf(A, [yes]), Leaves), ( cond_id(A, C), fact(pgoal(C)) )).
+
+% ------------------------------------------------------------ output
+
+program(D, S0, program(Text, Symbols, Stats)) :-
+    % the initial state and the value domains of the state variables met
+    forall(g_id(sv, SV, I),
+           ( ( state_var_value(D, S0, SV, V0) -> true ; V0 = '$undef' ),
+             value_id(V0, J), fact(init(I, J)),
+             domain_of(SV, Vs),
+             forall(member(V, Vs), ( value_id(V, K), fact(value(I, K)) )) )),
+    findall(F, ( g_fact(F), F \= method_info(_, _, _, _) ), Fs),
+    with_output_to(string(Text), forall(member(F, Fs), ( write_canonical(F), write('.\n') ))),
+    findall(I-A, g_id(action, A, I), As),
+    findall(I-T, ( g_id(task, K, I), unnumber(K, T) ), Ts),
+    findall(M-info(H, T, Bs), g_fact(method_info(M, H, T, Bs)), Ms),
+    findall(I-SV, g_id(sv, SV, I), SVs),
+    findall(I-V, g_id(value, V, I), Vals),
+    Symbols = symbols(As, Ts, Ms, SVs, Vals),
+    aggregate_all(count, g_id(node, _, _), NN),
+    aggregate_all(count, g_id(cond, _, _), NC),
+    length(Fs, NF),
+    Stats = stats(NN, NC, NF).

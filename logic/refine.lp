@@ -1,0 +1,136 @@
+% refine.lp: refinement planning as answer set programming, to a horizon.
+%
+% The input is the control graph ground.pl computes (the fact interface is
+% documented in logic/README-asp.md). This encoding is domain-independent:
+% it runs refinement stacks, one per thread, over time steps. A thread is
+% a root task of the problem (r(K)) or a branch of a concurrent statement
+% (c(Parent, Node, Outcome, Branch)). At each step one active thread takes
+% one step of the code at the top of its stack (the outcome of its node
+% whose condition holds), so the threads interleave: a sequential plan is
+% one interleaving among others. A task call pushes a frame for a method
+% instance applicable at that step (the choice SeRPE makes by
+% backtracking); a return pops it. The state is the value of every state
+% variable at every step, changed only by action effects and assignments.
+%
+% Program parts (multi-shot solving, horizon grown one step at a time):
+%   base        the threads, time 0: the initial state, the root frames
+%   step(t)     the step from t-1 to t
+%   check(t)    with the external query(t): every thread has finished at t,
+%               and the problem's goal (pgoal/1) holds there
+% Constants: maxlevel (stack depth per thread), maxfork (nesting of
+% concurrent statements).
+
+#const maxlevel = 40.
+#const maxfork = 3.
+
+#program base.
+
+thread(r(K)) :- root(K, _).
+tdepth(r(K), 0) :- root(K, _).
+thread(c(P, N, I, B)) :- thread(P), tdepth(P, D), D < maxfork, o_branch(N, I, B, _).
+tdepth(c(P, N, I, B), D + 1) :- thread(c(P, N, I, B)), tdepth(P, D).
+
+fr(r(K), 1, N, 0) :- root(K, N).
+top(r(K), 1, 0) :- root(K, _).
+val(S, V, 0) :- init(S, V).
+
+holds(C, 0) :- cond(C), val(S, V, 0) : lit(C, S, V).
+haspgoal :- pgoal(_).
+
+running(Th, 0) :- top(Th, L, 0), L > 0.
+waiting(P, 0) :- thread(c(P, N, I, B)), running(c(P, N, I, B), 0).
+active(Th, 0) :- running(Th, 0), not waiting(Th, 0).
+someactive(0) :- active(_, 0).
+
+poss(A, 0) :- aleaf(A, C), holds(C, 0).
+app(T, M, 0) :- cleaf(T, C, M), holds(C, 0).
+gtrue(T, 0) :- gleaf(T, C), holds(C, 0).
+
+#program step(t).
+
+% one active thread moves
+{ move(Th, t-1) : active(Th, t-1) } = 1 :- someactive(t-1).
+
+cur(Th, L, N, t-1) :- move(Th, t-1), top(Th, L, t-1), fr(Th, L, N, t-1).
+take(Th, N, I, t-1) :- cur(Th, _, N, t-1), out(N, I, C), holds(C, t-1).
+
+% fail: the body fails here
+:- take(Th, N, I, t-1), o_fail(N, I).
+
+% a command: applicable, its effects; the frame goes on
+occ(A, t-1) :- take(Th, N, I, t-1), o_act(N, I, A, _).
+act(Th, A, t-1) :- take(Th, N, I, t-1), o_act(N, I, A, _).
+:- occ(A, t-1), not poss(A, t-1).
+set(S, V, t) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), aeff(A, C, S, V).
+fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_act(N, I, _, N2).
+
+% a state assignment
+set(S, V, t) :- take(Th, N, I, t-1), o_set(N, I, S, V, _).
+fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_set(N, I, _, _, N2).
+
+% a step that changes nothing (acquire, release)
+fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_nop(N, I, N2).
+
+% a task: the frame keeps its return point; a goal that holds needs no
+% method; otherwise one applicable instance is pushed
+calling(Th, L, T, t-1) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_call(N, I, T, _).
+fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_call(N, I, _, N2).
+reached(Th, T, t-1) :- calling(Th, _, T, t-1), gtrue(T, t-1).
+{ pick(Th, L + 1, M, t-1) : inst(T, M), app(T, M, t-1) } = 1 :-
+    calling(Th, L, T, t-1), not gtrue(T, t-1), L < maxlevel.
+:- calling(Th, maxlevel, T, t-1), not gtrue(T, t-1).
+fr(Th, L, E, t) :- pick(Th, L, M, t-1), entry(M, E).
+call(Th, T, M, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1).
+
+% a return (the body ended, or its goal was reached)
+ret(Th, t-1) :- take(Th, N, I, t-1), o_ret(N, I).
+ret(Th, t-1) :- take(Th, N, I, t-1), o_goal(N, I).
+
+% concurrent branches: child threads, the parent waits at its return point
+fork(Th, N, I, t-1) :- take(Th, N, I, t-1), o_fork(N, I, _).
+fr(Th, L, N2, t) :- fork(Th, N, I, t-1), cur(Th, L, N, t-1), o_fork(N, I, N2).
+:- fork(Th, N, I, t-1), o_branch(N, I, B, _), not thread(c(Th, N, I, B)).
+fr(c(Th, N, I, B), 1, E, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, E), thread(c(Th, N, I, B)).
+top(c(Th, N, I, B), 1, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, _), thread(c(Th, N, I, B)).
+
+% the stack height after the step
+top(Th, L + 1, t) :- pick(Th, L + 1, _, t-1).
+top(Th, L, t) :- move(Th, t-1), top(Th, L, t-1), not pick(Th, L + 1, _, t-1), not ret(Th, t-1).
+top(Th, L - 1, t) :- ret(Th, t-1), top(Th, L, t-1).
+top(Th, L, t) :- top(Th, L, t-1), not move(Th, t-1), not spawned(Th, t-1).
+spawned(c(Th, N, I, B), t-1) :- fork(Th, N, I, t-1), o_branch(N, I, B, _).
+
+% frames below the top stay; a thread that did not move keeps its stack
+fr(Th, L, N, t) :- fr(Th, L, N, t-1), move(Th, t-1), top(Th, Lt, t-1), L < Lt.
+fr(Th, L, N, t) :- fr(Th, L, N, t-1), top(Th, Lt, t-1), L <= Lt, not move(Th, t-1),
+                   not spawned(Th, t-1).
+
+% the state: inertia, except where set
+changed(S, t) :- set(S, _, t).
+val(S, V, t) :- set(S, V, t).
+val(S, V, t) :- val(S, V, t-1), not changed(S, t).
+
+holds(C, t) :- cond(C), val(S, V, t) : lit(C, S, V).
+running(Th, t) :- top(Th, L, t), L > 0.
+waiting(P, t) :- thread(c(P, N, I, B)), running(c(P, N, I, B), t).
+active(Th, t) :- running(Th, t), not waiting(Th, t).
+someactive(t) :- active(_, t).
+poss(A, t) :- aleaf(A, C), holds(C, t).
+app(T, M, t) :- cleaf(T, C, M), holds(C, t).
+gtrue(T, t) :- gleaf(T, C), holds(C, t).
+
+% cost of the plan (plan length when actions have the default cost 1)
+cost(A, K, t-1) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), acost(A, C, K).
+#minimize { K, A, t-1 : cost(A, K, t-1) }.
+
+#program check(t).
+#external query(t).
+finished(t) :- not running(_, t), not haspgoal.
+finished(t) :- not running(_, t), pgoal(C), holds(C, t).
+:- query(t), not finished(t).
+
+#show act/3.
+#show call/4.
+#show reached/3.
+#show ret/2.
+#show fork/4.
