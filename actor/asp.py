@@ -201,13 +201,19 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
 
 def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode]]:
     """The plan and the refinement trees from the shown atoms of a model:
-    act/3, call/4, reached/3, ret/2, fork/4, replayed per thread in time order."""
+    act/3, call/4, reached/3, ret/2, pop/3, fork/4, replayed per thread in
+    time order."""
+    # within a step: its event first, then the return of the top frame,
+    # then the frames left as it unwinds (pop/3), from the top down
+    rank = {"act": 0, "call": 0, "reached": 0, "fork": 0, "ret": 1, "pop": 2}
     events = []
     for s in symbols:
         args = s.arguments
         t = args[-1].number
-        events.append((t, s.name, args))
-    events.sort(key=lambda e: e[0])
+        level = -args[1].number if s.name == "pop" else 0
+        events.append((t, rank[s.name], level, s.name, args))
+    events.sort(key=lambda e: e[:3])
+    events = [(t, name, args) for t, _, _, name, args in events]
     roots: list[list[TreeNode]] = [[] for _ in range(ntasks)]
     stacks: dict[str, list[list[TreeNode]]] = {f"r({k + 1})": [roots[k]] for k in range(ntasks)}
     forks: dict[str, TreeNode] = {}
@@ -239,7 +245,7 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
             st.append(node.children)
         elif name == "reached":
             st[-1].append(TreeNode(kind="reached", task=g.task_names[args[1].number]))
-        elif name == "ret":
+        elif name in ("ret", "pop"):
             st.pop()
         elif name == "fork":
             node = TreeNode(kind="concurrent", branches=[])
@@ -247,3 +253,25 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
             forks[f"{th}|{args[1]}|{args[2]}"] = node
     trees = [r[0] for r in roots if r]
     return plan, trees
+
+
+def instances_asp(domain, task: str) -> list:
+    """Instances(M, τ, s0) by clingo: the method instances whose condition
+    leaf holds in the initial state, in method order."""
+    import clingo
+    from .results import Instance
+
+    out = domain._bridge.call("rae_ground_instances", domain._atom(), task)
+    methods = {i: (h, t, {n: v for n, v in bs}) for i, h, t, bs in out["methods"]}
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], out["facts"])
+    ctl.load(str(ENCODING))
+    ctl.ground([("base", [])])
+    found: list[tuple[int, int]] = []
+    with ctl.solve(yield_=True) as h:
+        for m in h:
+            found = [(s.arguments[2].number, s.arguments[1].number)
+                     for s in m.symbols(atoms=True) if s.name == "instance"]
+            break
+    # method order: the position of each instance in the leaf that holds
+    return [Instance(method=methods[i][0], bindings=dict(methods[i][2])) for _, i in sorted(found)]

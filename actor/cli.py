@@ -97,10 +97,19 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
          dot: Annotated[Optional[Path], typer.Option(help="Write the refinement tree as Graphviz dot.")] = None,
          fmt: Annotated[str, typer.Option("--format", help="text, json or ipc (the planning "
                                           "competition's plan format).")] = "text",
+         backend: Annotated[str, typer.Option(help="prolog (SeRPE), asp (clingo: interleaves "
+                                              "tasks and concurrent branches) or portfolio "
+                                              "(both at once, the first valid plan).")] = "prolog",
+         optimal: Annotated[bool, typer.Option("--optimal", help="asp: least total action cost "
+                                               "within the horizon.")] = False,
+         horizon: Annotated[Optional[int], typer.Option(help="asp: solve at this many steps "
+                                                        "(default: grow until a plan).")] = None,
          ) -> None:
-    """Plan a task with SeRPE; print the plan and refinement tree.
+    """Plan a task with SeRPE (or clingo); print the plan and refinement tree.
 
     Example: rae plan domains/containers.pl --task 'put_in_pile(c1,p2)'
+
+    Example: rae plan domains/containers_interleave.pl --backend asp --optimal
 
     Example: rae plan domains/hddl/tiny_domain.hddl domains/hddl/tiny_problem.hddl --format ipc
     """
@@ -108,11 +117,24 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
         _fail(f"error: unknown strategy {strategy!r}: use dfs or id", 2)
     if fmt not in ("text", "json", "ipc"):
         _fail(f"error: unknown format {fmt!r}: use text, json or ipc", 2)
+    if backend not in ("prolog", "asp", "portfolio"):
+        _fail(f"error: unknown backend {backend!r}: use prolog, asp or portfolio", 2)
+    if horizon is not None and horizon < 0:
+        _fail("error: --horizon must be at least 0", 2)
     json_out = json_out or fmt == "json"
     dom = _load(domain, problem)
     try:
-        result = dom.plan(task, strategy=strategy, time_limit=time_limit,
-                          node_limit=node_limit, depth_limit=depth_limit)
+        if backend == "asp":
+            from .asp import plan_asp
+            result = plan_asp(dom, task, optimal=optimal, horizon=horizon, time_limit=time_limit)
+        elif backend == "portfolio":
+            from .portfolio import plan_portfolio
+            result = plan_portfolio(dom, task, optimal=optimal, horizon=horizon,
+                                    time_limit=time_limit, node_limit=node_limit,
+                                    depth_limit=depth_limit)
+        else:
+            result = dom.plan(task, strategy=strategy, time_limit=time_limit,
+                              node_limit=node_limit, depth_limit=depth_limit)
     except RaeError as e:
         _engine_error(e)
     if dot and result.trees:
@@ -156,14 +178,21 @@ def import_(domain: Annotated[Path, typer.Argument(help="HDDL domain file.")],
 
 @app.command()
 def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
-              json_out: JsonOpt = False) -> None:
+              json_out: JsonOpt = False,
+              backend: Annotated[str, typer.Option(help="prolog or asp.")] = "prolog") -> None:
     """Instances(M, τ, s0): the applicable method instances for a task, in method order.
 
     Example: rae instances domains/containers.pl --task 'put_in_pile(c1,p2)'
     """
+    if backend not in ("prolog", "asp"):
+        _fail(f"error: unknown backend {backend!r}: use prolog or asp", 2)
     dom = _load(domain, problem)
     try:
-        found = dom.instances(task or "")
+        if backend == "asp":
+            from .asp import instances_asp
+            found = instances_asp(dom, task or "")
+        else:
+            found = dom.instances(task or "")
     except RaeError as e:
         _engine_error(e)
     if json_out:

@@ -42,8 +42,22 @@ def tree_lines(node: TreeNode) -> list[str]:
 
 def result_text(result: PlanResult) -> str:
     s = result.stats
-    out = [f"status: {result.status.value}  ({s.nodes} nodes, {s.backtracks} backtracks, "
-           f"depth {s.depth}, {s.seconds * 1000:.1f} ms)"]
+    if s.engine == "asp" and s.asp:
+        a = s.asp
+        size = a.get("ground_size") or {}
+        line = (f"status: {result.status.value}  (clingo: horizon {a.get('horizon')}, "
+                f"{a.get('ground_nodes')} graph nodes, {size.get('atoms', '?')} atoms, "
+                f"{size.get('rules', '?')} rules, grounding {a.get('grounding_seconds', 0) * 1000:.0f} ms, "
+                f"solving {a.get('solving_seconds', 0) * 1000:.0f} ms, {s.seconds * 1000:.0f} ms in all)")
+        out = [line]
+        if result.solved:
+            out.append(f"cost: {a.get('cost')}" + (" (optimal within the horizon)" if a.get("optimal") else ""))
+    else:
+        out = [f"status: {result.status.value}  ({s.nodes} nodes, {s.backtracks} backtracks, "
+               f"depth {s.depth}, {s.seconds * 1000:.1f} ms)"]
+    if s.asp and "portfolio" in s.asp:
+        pf = s.asp["portfolio"]
+        out.append(f"portfolio: {pf['winner']} answered first ({pf['seconds']:.2f} s); the other: {pf['other']}")
     if result.solved:
         out.append(f"plan ({len(result.plan)} actions):")
         out += [f"  {i:3d}. {a}" for i, a in enumerate(result.plan, 1)]

@@ -12,7 +12,7 @@
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
             rae_actor_classify/3, rae_sim_world_choices/2, rae_sim_world_choose/4,
-            rae_actor_fork/3, rae_sim_fail/3, rae_ground/3
+            rae_actor_fork/3, rae_sim_fail/3, rae_ground/3, rae_ground_instances/3
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -172,15 +172,17 @@ check_task(D, T) :-
 %! rae_ground(+D, +TaskText, -Out) is det.
 %  The control graph of the tasks, as facts for the ASP engine, with the
 %  symbol tables that turn its answers back into terms (ground.pl).
-rae_ground(D, TaskText, Out) :- reply(ground_(D, TaskText), Out).
-ground_(D, TaskText, Dict) :-
+rae_ground(D, TaskText, Out) :- reply(ground_(D, TaskText, false), Out).
+%  rae_ground_instances: the task's method instances only (Instances in ASP).
+rae_ground_instances(D, TaskText, Out) :- reply(ground_(D, TaskText, true), Out).
+ground_(D, TaskText, IO, Dict) :-
     parse_tasks(D, TaskText, Tasks),
     (   D:'$lifted'
     ->  throw(bad_input("the ASP engine plans ground method instances: this domain leaves method parameters to later steps (an HDDL domain); use the Prolog engine"))
     ;   true
     ),
     domain_initial_state(D, S0),
-    ground_program(D, S0, Tasks, [], program(Text, symbols(As, Ts, Ms, SVs, Vs), stats(NN, NC, NF))),
+    ground_program(D, S0, Tasks, [instances_only(IO)], program(Text, symbols(As, Ts, Ms, SVs, Vs), stats(NN, NC, NF))),
     findall([I, AT], ( member(I-A, As), term_text(A, AT) ), AJ),
     findall([I, TT], ( member(I-T, Ts), term_text(T, TT) ), TJ),
     findall([I, HT, TT, BJ], ( member(I-info(H, T, Bs), Ms), term_text(H, HT), term_text(T, TT),

@@ -51,6 +51,8 @@ The fact interface is documented in logic/README-asp.md.
 ground_program(D, S0, Tasks, Options, Program) :-
     option_value(value_limit, Options, 200, VLimit),
     option_value(node_limit, Options, 20000, NLimit),
+    option_value(instances_only, Options, false, IO),
+    b_setval(ground_instances_only, IO),
     reset,
     init_domains(D, S0),
     fixpoint(D, S0, Tasks, VLimit, NLimit, 1),
@@ -186,8 +188,11 @@ value_id(V, I) :- id(value, V, I).
 % ------------------------------------------------------------ compile
 
 compile_all(D, S0, Tasks, NLimit) :-
-    forall(nth1(K, Tasks, T),
-           ( root_node(T, N), fact(root(K, N)) )),
+    (   b_getval(ground_instances_only, true)
+    ->  forall(member(T, Tasks), ( id(task, T, TI), fact(query_task(TI)) ))
+    ;   forall(nth1(K, Tasks, T),
+               ( root_node(T, N), fact(root(K, N)) ))
+    ),
     (   D:'$goal'(_) -> compile_problem_goal(D) ; true ),
     work(D, NLimit),
     S0 = _.
@@ -198,13 +203,17 @@ node_id(Owner, Code, N) :- id(node, Owner-Code, N).
 
 work(D, NLimit) :-
     (   retract(g_todo(Kind, Key))
-    ->  (   Kind == node, g_next(node, NN), NN > NLimit
+    ->  (   b_getval(ground_instances_only, true), Kind == node
+        ->  work(D, NLimit)                 % Instances: the task's methods only
+        ;
+        (   Kind == node, g_next(node, NN), NN > NLimit
         ->  format(string(M), "the control graph has more than ~w nodes (a body that builds ever new continuations?); the ASP engine cannot ground it", [NLimit]),
             throw(bad_input(M))
         ;   true
         ),
         compile(Kind, Key, D),
         work(D, NLimit)
+        )
     ;   true
     ).
 
@@ -226,7 +235,7 @@ compile(task, Key, D) :-
     sym_leaves(I, S, candidate(D, T, S, I), Leaves),
     forall(member(leaf(A, Insts), Leaves),
            ( cond_id(A, C),
-             forall(member(inst(H, _, Body, Bs), Insts),
+             forall(nth1(Pos, Insts, inst(H, _, Body, Bs)),
                     ( ground_instance(H),
                       id(method, T-H, M),
                       (   g_fact(inst(TI, M)) -> true
@@ -234,7 +243,7 @@ compile(task, Key, D) :-
                           assertz(g_fact(method_info(M, H, T, Bs))),
                           node_id(Owner, [Body], E), fact(entry(M, E))
                       ),
-                      fact(cleaf(TI, C, M)) )) )).
+                      fact(cleaf(TI, C, M)), fact(cpos(TI, C, M, Pos)) )) )).
 compile(action, A, D) :-
     g_id(action, A, AI),                      % commands are ground
     sym_leaves(R, S, action_answer(D, S, A, R), Leaves),

@@ -37,6 +37,12 @@ val(S, V, 0) :- init(S, V).
 holds(C, 0) :- cond(C), val(S, V, 0) : lit(C, S, V).
 haspgoal :- pgoal(_).
 
+% A node whose only step is to return whatever the state (the end of a
+% body) is left in the same step that reaches it, and so on down the stack:
+% a tail-recursive refinement does not spend a step per level to unwind.
+haslit(C) :- lit(C, _, _).
+pureret(N) :- out(N, 1, C), o_ret(N, 1), not haslit(C), not out(N, 2, _).
+
 running(Th, 0) :- top(Th, L, 0), L > 0.
 waiting(P, 0) :- thread(c(P, N, I, B)), running(c(P, N, I, B), 0).
 active(Th, 0) :- running(Th, 0), not waiting(Th, 0).
@@ -45,6 +51,9 @@ someactive(0) :- active(_, 0).
 poss(A, 0) :- aleaf(A, C), holds(C, 0).
 app(T, M, 0) :- cleaf(T, C, M), holds(C, 0).
 gtrue(T, 0) :- gleaf(T, C), holds(C, 0).
+
+% Instances(M, τ, s0) for the tasks asked (rae instances --backend asp)
+instance(T, M, K) :- query_task(T), cleaf(T, C, M), holds(C, 0), cpos(T, C, M, K).
 
 #program step(t).
 
@@ -91,13 +100,18 @@ fork(Th, N, I, t-1) :- take(Th, N, I, t-1), o_fork(N, I, _).
 fr(Th, L, N2, t) :- fork(Th, N, I, t-1), cur(Th, L, N, t-1), o_fork(N, I, N2).
 :- fork(Th, N, I, t-1), o_branch(N, I, B, _), not thread(c(Th, N, I, B)).
 fr(c(Th, N, I, B), 1, E, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, E), thread(c(Th, N, I, B)).
-top(c(Th, N, I, B), 1, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, _), thread(c(Th, N, I, B)).
+ntop(c(Th, N, I, B), 1, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, _), thread(c(Th, N, I, B)).
 
-% the stack height after the step
-top(Th, L + 1, t) :- pick(Th, L + 1, _, t-1).
-top(Th, L, t) :- move(Th, t-1), top(Th, L, t-1), not pick(Th, L + 1, _, t-1), not ret(Th, t-1).
-top(Th, L - 1, t) :- ret(Th, t-1), top(Th, L, t-1).
-top(Th, L, t) :- top(Th, L, t-1), not move(Th, t-1), not spawned(Th, t-1).
+% the stack height after the step, then frames that only return are left
+ntop(Th, L + 1, t) :- pick(Th, L + 1, _, t-1).
+ntop(Th, L, t) :- move(Th, t-1), top(Th, L, t-1), not pick(Th, L + 1, _, t-1), not ret(Th, t-1).
+ntop(Th, L - 1, t) :- ret(Th, t-1), top(Th, L, t-1).
+ntop(Th, L, t) :- top(Th, L, t-1), not move(Th, t-1), not spawned(Th, t-1).
+popped(Th, L, t) :- ntop(Th, L, t), L > 0, fr(Th, L, N, t), pureret(N).
+popped(Th, L - 1, t) :- popped(Th, L, t), L > 1, fr(Th, L - 1, N, t), pureret(N).
+top(Th, L, t) :- ntop(Th, L, t), not popped(Th, L, t).
+top(Th, L - 1, t) :- popped(Th, L, t), not popped(Th, L - 1, t).
+pop(Th, L, t-1) :- popped(Th, L, t).
 spawned(c(Th, N, I, B), t-1) :- fork(Th, N, I, t-1), o_branch(N, I, B, _).
 
 % frames below the top stay; a thread that did not move keeps its stack
@@ -119,6 +133,22 @@ poss(A, t) :- aleaf(A, C), holds(C, t).
 app(T, M, t) :- cleaf(T, C, M), holds(C, t).
 gtrue(T, t) :- gleaf(T, C), holds(C, t).
 
+% Symmetry: two steps in a row by different threads that do not touch
+% what the other reads or writes can be done in either order; only the one
+% with the smaller thread first is kept (every plan has such a form, so no
+% plan is lost, and the solver does not prove every ordering impossible).
+reads(S, t-1) :- take(_, N, I, t-1), out(N, I, C), lit(C, S, _).
+reads(S, t-1) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), lit(C, S, _).
+reads(S, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1), cleaf(T, C, M),
+                 holds(C, t-1), lit(C, S, _).
+reads(S, t-1) :- calling(_, _, T, t-1), gleaf(T, C), lit(C, S, _).
+wrote(S, t-1) :- set(S, _, t).
+dep(t-2) :- wrote(S, t-2), reads(S, t-1), t > 1.
+dep(t-2) :- reads(S, t-2), wrote(S, t-1), t > 1.
+dep(t-2) :- wrote(S, t-2), wrote(S, t-1), t > 1.
+dep(t-2) :- move(Th, t-1), not active(Th, t-2), t > 1.
+:- move(Th1, t-2), move(Th2, t-1), Th2 < Th1, not dep(t-2), t > 1.
+
 % cost of the plan (plan length when actions have the default cost 1)
 cost(A, K, t-1) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), acost(A, C, K).
 #minimize { K, A, t-1 : cost(A, K, t-1) }.
@@ -133,4 +163,5 @@ finished(t) :- not running(_, t), pgoal(C), holds(C, t).
 #show call/4.
 #show reached/3.
 #show ret/2.
+#show pop/3.
 #show fork/4.

@@ -26,7 +26,24 @@ Errors is a list of strings, empty when the plan is valid.
 */
 
 %! validate_plan(+D, +S0, +Tasks, +Plan, +Trees, -Errors) is det.
+%  The plan is valid when its trees, walked one after the other, give it
+%  (SeRPE's plans), or, failing that, when the trees' steps can be
+%  interleaved so that they give it (the ASP engine's interleaved plans,
+%  see interleaving/6).
 validate_plan(D, S0, Tasks, Plan, Trees, Errors) :-
+    validate_sequential(D, S0, Tasks, Plan, Trees, Errors0),
+    (   Errors0 == [] -> Errors = []
+    ;   length(Tasks, N), length(Trees, N),
+        replay(Plan, 1, D, S0, []),
+        catch(interleaving(D, S0, Tasks, Plan, Trees, SF), validate_gave_up, fail)
+    ->  (   D:'$goal'(G), \+ holds_once(D, SF, G)
+        ->  format(string(GM), "the goal ~q does not hold at the end of the plan", [G]), Errors = [GM]
+        ;   Errors = []
+        )
+    ;   Errors = Errors0
+    ).
+
+validate_sequential(D, S0, Tasks, Plan, Trees, Errors) :-
     replay(Plan, 1, D, S0, E1),
     (   length(Tasks, N), length(Trees, N)
     ->  catch(( trees(Tasks, Trees, D, S0, Leaves, []), E2 = [] ),
@@ -134,3 +151,92 @@ branches([], [], _, S, S, L, L, _).
 branches([B|Bs], [K|Ks], D, S0, S, L0, L, Head) :-
     run([B], branch, K, D, S0, S1, L0, L1, Head),
     branches(Bs, Ks, D, S1, S, L1, L, Head).
+
+
+/* Interleaved refinement trees (the notes' IRT, the ASP engine's plans).
+
+Each tree is walked by its own refinement stack, as Rae would run it: a
+stack of frames f(Task, Code, Kids, Head) (the code still to run and the
+children of the tree still to meet). At each point one walker takes one
+step with body_step/5 in the current state; a command must be the next
+action of the plan and is applied to the state; a task must be refined by
+the next child of the tree, with a method instance applicable in the
+current state; concurrent branches become walkers of their own. The plan
+is valid if some order of the walkers' steps consumes the plan exactly and
+ends every walker; the search for that order is depth first and gives up
+after 200,000 steps.
+*/
+interleaving(D, S0, Tasks, Plan, Trees, S) :-
+    findall(w(K, [f(root, [T], [Tr], root)], active),
+            ( nth1(K, Tasks, T), nth1(K, Trees, Tr) ), Ws),
+    Budget = budget(200000),
+    il_search(Ws, D, S0, Plan, Budget, S).
+
+il_search(Ws, D, S0, Plan, Budget, S) :-
+    arg(1, Budget, B0), B is B0 - 1, nb_setarg(1, Budget, B),
+    (   B < 0 -> throw(validate_gave_up) ; true ),
+    (   \+ memberchk(w(_, _, active), Ws), \+ memberchk(w(_, _, wait(_)), Ws)
+    ->  Plan == [], S = S0
+    ;   select(w(Id, Frames, active), Ws, Others),
+        il_step(Frames, Id, D, S0, Plan, S1, Plan1, Frames1, New),
+        il_update(Id, Frames1, New, Others, Ws1),
+        il_search(Ws1, D, S1, Plan1, Budget, S)
+    ).
+
+%  il_update: the walker's new frames (done when none are left), its
+%  child walkers, and parents whose children have all ended resumed.
+il_update(Id, Frames1, New, Others, Ws) :-
+    (   New = [_|_]
+    ->  findall(C, member(w(C, _, _), New), Cs),
+        W = w(Id, Frames1, wait(Cs))
+    ;   Frames1 == []
+    ->  W = w(Id, [], done)
+    ;   W = w(Id, Frames1, active)
+    ),
+    append([Others, [W], New], Ws0),
+    maplist(il_resume(Ws0), Ws0, Ws).
+
+il_resume(All, w(Id, F, wait(Cs)), W) :- !,
+    (   forall(member(C, Cs), memberchk(w(C, _, done), All))
+    ->  W = w(Id, F, active)
+    ;   W = w(Id, F, wait(Cs))
+    ).
+il_resume(_, W, W).
+
+il_step([f(Task, Code0, Kids, Head)|Up], Id, D, S0, Plan0, S, Plan, Frames, New) :-
+    (   goal_of(Task, G), holds_once(D, S0, G)
+    ->  Kids == [], S = S0, Plan = Plan0, Frames = Up, New = []
+    ;   body_step(D, S0, Code0, Step, Code),
+        il_do(Step, Code, Task, Kids, Head, Up, Id, D, S0, Plan0, S, Plan, Frames, New)
+    ).
+
+il_do(done, _, Task, [], _, Up, _, _, S, P, S, P, Up, []) :- \+ goal_of(Task, _).
+il_do(assign(X, V), Code, T, Kids, H, Up, _, _, S0, P, S, P, [f(T, Code, Kids, H)|Up], []) :-
+    state_assign(S0, X, V, S).
+il_do(command(A), Code, T, [action(A1)|Kids], H, Up, _, D, S0, [A2|P], S, P,
+      [f(T, Code, Kids, H)|Up], []) :-
+    A1 =@= A, A2 =@= A,
+    gamma(D, S0, A, S, _).
+il_do(task(T1), Code, T, Kids, H, Up, Id, D, S0, P0, S, P, Frames, New) :-
+    il_call(T1, Code, T, Kids, H, Up, Id, D, S0, P0, S, P, Frames, New).
+il_do(achieve(G), Code, T, Kids, H, Up, Id, D, S0, P0, S, P, Frames, New) :-
+    il_call(achieve(G), Code, T, Kids, H, Up, Id, D, S0, P0, S, P, Frames, New).
+il_do(concurrent(Bs), Code, T, [concurrent(BKs)|Kids], H, Up, Id, _, S, P, S, P,
+      [f(T, Code, Kids, H)|Up], New) :-
+    length(Bs, N), length(BKs, N),
+    findall(w(Id-K, [f(branch, [B], BK, H)], active),
+            ( nth1(K, Bs, B), nth1(K, BKs, BK) ), New).
+il_do(acquire(_), Code, T, Kids, H, Up, _, _, S, P, S, P, [f(T, Code, Kids, H)|Up], []).
+il_do(release(_), Code, T, Kids, H, Up, _, _, S, P, S, P, [f(T, Code, Kids, H)|Up], []).
+
+il_call(Sub, Code, T, [K|Kids], H, Up, _, D, S, P, S, P, Frames, []) :-
+    (   K = reached(achieve(G))
+    ->  Sub =@= achieve(G), holds_once(D, S, G),
+        Frames = [f(T, Code, Kids, H)|Up]
+    ;   K = node(T1, M, Kids1),
+        T1 =@= Sub,
+        ( M = inst(Head, _, _, _) -> true ; Head = M ),
+        ground(Head),
+        candidate(D, Sub, S, inst(Head1, _, Body, _)), Head1 =@= Head, !,
+        Frames = [f(Sub, [Body], Kids1, Head), f(T, Code, Kids, H)|Up]
+    ).
