@@ -9,7 +9,10 @@ domain-independent: refinement stacks, one per thread (a task of the
 problem, or a branch of `concurrent`), interleaved one step at a time. The
 horizon (steps of the stacks, not only actions) grows by multi-shot solving
 (program parts base / step(t) / check(t) with the external query(t)), so
-each step is grounded once. With `optimal`, the least total action cost
+each step is grounded once; it grows one step at a time up to 4, then by
+half of itself (0, 1, 2, 3, 4, 6, 9, 13, 19, ...), since a plan may finish
+before the horizon and proving that none fits just below the needed
+length is the expensive part. With `optimal`, the least total action cost
 among the plans of at most H steps, H the first horizon with a plan (or the
 one given).
 
@@ -96,9 +99,12 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
              time_limit: Optional[float] = 60.0, memory_limit_mb: Optional[int] = 4096,
              max_level: int = 40, validate: bool = True,
              progress: Optional[Callable[[int], None]] = None,
-             grounded: Optional[Grounded] = None) -> PlanResult:
+             grounded: Optional[Grounded] = None, slack: int = 6) -> PlanResult:
     """Plan with clingo. `horizon`: solve at exactly this many steps (a plan
-    may finish earlier); otherwise grow it from 0 up to `max_horizon`."""
+    may finish earlier); otherwise grow it from 0 up to `max_horizon`. With
+    `optimal` and no `horizon`, the least cost is sought up to `slack` steps
+    beyond the first horizon with a plan (a cheaper plan may need more
+    steps of the refinement stacks)."""
     import clingo
 
     t_start = time.perf_counter()
@@ -106,7 +112,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     g = grounded or ground(domain, task)
     info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
             "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
-    ctl = clingo.Control(["--warn=none", f"-c maxlevel={max_level}", "--opt-strategy=usc"])
+    ctl = clingo.Control(["--warn=none", f"-c maxlevel={max_level}"])
     ctl.configuration.solve.opt_mode = "opt" if optimal else "ignore"
     ctl.add("base", [], g.facts)
     ctl.load(str(ENCODING))
@@ -122,6 +128,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
         return deadline is not None and time.perf_counter() > deadline
 
     status: Optional[Status] = None
+    unknown: list[int] = []          # horizons left undecided (see budget below)
     t = 0
     try:
         with _MemoryGuard(memory_limit_mb):
@@ -139,17 +146,46 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
                 ctl.assign_external(clingo.Function("query", [clingo.Number(t)]), True)
                 s0 = time.perf_counter()
                 remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+                # a horizon below the last one tried may take long to prove
+                # plan-free: give it a share of the time spent so far, then
+                # move on to a larger horizon (where a plan is easier found)
+                budget = None
+                if horizon is None and t < max_horizon:
+                    budget = max(0.25, 0.5 * (time.perf_counter() - t_start))
+                    if remaining is not None:
+                        budget = min(budget, remaining)
+                wait_for = budget if budget is not None else remaining
                 with ctl.solve(on_model=on_model, async_=True) as h:
-                    finished = h.wait(remaining) if remaining is not None else h.wait()
+                    finished = h.wait(wait_for) if wait_for is not None else h.wait()
                     if not finished:
                         h.cancel()
                     res = h.get()
                 solving += time.perf_counter() - s0
+                if not finished and budget is not None and not res.satisfiable and not timed_out():
+                    unknown.append(t)              # undecided: try further out
+                    finished = True
+                if res.satisfiable and optimal and not (finished and res.exhausted) \
+                        and budget is not None and not timed_out():
+                    # a plan at this horizon: now the whole remaining time
+                    # for proving the least cost
+                    s0 = time.perf_counter()
+                    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+                    with ctl.solve(on_model=on_model, async_=True) as h:
+                        finished = h.wait(remaining) if remaining is not None else h.wait()
+                        if not finished:
+                            h.cancel()
+                        res2 = h.get()
+                    solving += time.perf_counter() - s0
+                    if res2.satisfiable:
+                        res = res2
                 if res.satisfiable:
                     status = Status.SOLVED
                     best["exhausted"] = res.exhausted and finished
+                    best["horizon"] = t
+                    if optimal and horizon is None and slack > 0:
+                        _widen(ctl, t, slack, best, on_model, deadline)
                     break
-                if not finished or res.interrupted:
+                if not finished:
                     status = Status.TIME_LIMIT
                     break
                 if horizon is not None or t >= max_horizon:
@@ -159,10 +195,15 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
                     status = Status.TIME_LIMIT
                     break
                 ctl.release_external(clingo.Function("query", [clingo.Number(t)]))
-                t += 1
+                # the next horizon: one step at a time at first, then ~1.5
+                # times further (proving that no plan fits in one step less
+                # than needed is the expensive part; plans may finish early)
+                t_next = min(max_horizon, t + 1 if t < 4 else t + max(1, t // 2))
                 g0 = time.perf_counter()
-                ctl.ground([("step", [clingo.Number(t)]), ("check", [clingo.Number(t)])])
+                ctl.ground([("step", [clingo.Number(k)]) for k in range(t + 1, t_next + 1)]
+                           + [("check", [clingo.Number(t_next)])])
                 grounding += time.perf_counter() - g0
+                t = t_next
     except RuntimeError as e:
         if _memory_error(e):
             status = Status.MEMORY_LIMIT
@@ -178,15 +219,19 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
         ground_size = {"atoms": int(lp["atoms"]), "rules": int(lp["rules"])}
     except (KeyError, TypeError):
         pass
-    info.update(horizon=t, grounding_seconds=round(grounding, 6), solving_seconds=round(solving, 6),
+    info.update(undecided_horizons=unknown)
+    info.update(horizon=best.get("horizon", t), grounding_seconds=round(grounding, 6), solving_seconds=round(solving, 6),
                 ground_size=ground_size)
     plan: list[str] = []
     trees: list[TreeNode] = []
+    info["optimal"] = False
     if status is Status.SOLVED and "symbols" in best:
         plan, trees = _decode(best["symbols"], g, len(g.tasks))
         info["cost"] = best["cost"][0] if best["cost"] else len(plan)
         # the search ran to its end: the last model's cost is the least
-        info["optimal"] = bool(optimal and (best.get("proven") or best.get("exhausted")))
+        # (a plan of cost 0 cannot be bettered: costs are not negative)
+        info["optimal"] = bool(optimal and (best.get("proven") or best.get("exhausted")
+                                            or info["cost"] == 0))
     elif status is Status.SOLVED:
         status = Status.TIME_LIMIT
     seconds = time.perf_counter() - t_start
@@ -197,6 +242,32 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
         result.validation_errors = domain.validate(plan, trees, task)
         result.valid = not result.validation_errors
     return result
+
+
+def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline) -> None:
+    """Optimal mode: look for cheaper plans at horizons t+1 .. t+slack."""
+    import clingo
+
+    found = dict(best)
+    for k in range(t + 1, t + slack + 1):
+        if deadline is not None and time.perf_counter() > deadline:
+            break
+        ctl.release_external(clingo.Function("query", [clingo.Number(k - 1)]))
+        ctl.ground([("step", [clingo.Number(k)]), ("check", [clingo.Number(k)])])
+        ctl.assign_external(clingo.Function("query", [clingo.Number(k)]), True)
+        best.clear()
+        remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+        with ctl.solve(on_model=on_model, async_=True) as h:
+            done = h.wait(remaining) if remaining is not None else h.wait()
+            if not done:
+                h.cancel()
+            res = h.get()
+        if res.satisfiable and "cost" in best and best["cost"] < found["cost"]:
+            found = dict(best, exhausted=res.exhausted and done, horizon=k)
+        if not done:
+            break
+    best.clear()
+    best.update(found)
 
 
 def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode]]:

@@ -52,6 +52,8 @@ ground_program(D, S0, Tasks, Options, Program) :-
     option_value(value_limit, Options, 200, VLimit),
     option_value(node_limit, Options, 20000, NLimit),
     option_value(instances_only, Options, false, IO),
+    option_value(leaf_limit, Options, 5000, LL),
+    nb_setval(ground_leaf_limit, LL),
     b_setval(ground_instances_only, IO),
     reset,
     init_domains(D, S0),
@@ -73,7 +75,8 @@ fixpoint(D, S0, Tasks, VLimit, NLimit, Round) :-
     compile_all(D, S0, Tasks, NLimit),
     (   g_new_value(_, _)
     ->  forall(retract(g_new_value(SV, V)),
-               ( retract(g_dom(SV, Vs0)), append(Vs0, [V], Vs1), list_to_set(Vs1, Vs),
+               ( ( retract(g_dom(SV, Vs0)) -> true ; Vs0 = ['$undef'] ),   % e.g. clear(table)
+                 append(Vs0, [V], Vs1), list_to_set(Vs1, Vs),
                  length(Vs, N),
                  (   N > VLimit
                  ->  format(string(M), "the ASP engine needs finitely many values: ~q takes more than ~w (give it a range such as between(L, H))", [SV, VLimit]),
@@ -140,7 +143,7 @@ finite_values(D, [X|Xs], Vs) :- !,
 domain_of(SV, Vs) :-
     (   g_dom(SV, Vs0) -> Vs = Vs0
     ;   Vs = ['$undef']            % e.g. top(nil): no such state variable, no value
-    ).
+    ).                             % (until an assignment gives it one: fixpoint/6)
 
 %  An assigned value: record it if the domain of SV does not have it.
 assigned(SV, V) :-
@@ -156,6 +159,7 @@ assigned(SV, V) :-
 %  with S bound to a partial state that knows exactly Assoc.
 sym_leaves(Tmpl, S, Goal, Leaves) :-
     empty_assoc(A0),
+    nb_setval(ground_leaves, 0),
     sym_leaves(A0, Tmpl, S, Goal, Leaves, []).
 
 sym_leaves(A, Tmpl, S, Goal, L0, L) :-
@@ -163,11 +167,30 @@ sym_leaves(A, Tmpl, S, Goal, L0, L) :-
     S1 = part(A),
     catch(( findall(T1, G1, Ts), R = ok(Ts) ), sym_need(SV), R = need(SV)),
     (   R = ok(Ts)
-    ->  L0 = [leaf(A, Ts)|L]
+    ->  L0 = [leaf(A, Ts)|L],
+        nb_getval(ground_leaves, N0), N is N0 + 1, nb_setval(ground_leaves, N),
+        leaf_limit(N, Goal)
     ;   R = need(SV),
         domain_of(SV, Vs),
         foldl(sym_branch(A, SV, Tmpl, S, Goal), Vs, L0, L)
     ).
+
+%  The decision tree of one question (a body step, a task's Instances, an
+%  action's model) has more leaves than the limit: the question reads too
+%  many state variables for a ground control graph.
+leaf_limit(N, Goal) :-
+    nb_getval(ground_leaf_limit, Max),
+    (   N > Max
+    ->  question(Goal, Q),
+        format(string(M), "the ASP engine cannot ground this problem: ~w depends on more than ~w combinations of state-variable values (the Prolog engine evaluates it in one state at a time)", [Q, Max]),
+        throw(bad_input(M))
+    ;   true
+    ).
+
+question(node_step(_, _, _, Code, _), Q) :- !, format(string(Q), "the body step ~q", [Code]).
+question(candidate(_, T, _, _), Q) :- !, format(string(Q), "Instances for ~q", [T]).
+question(action_answer(_, _, A, _), Q) :- !, format(string(Q), "the action model of ~q", [A]).
+question(_, "a test").
 
 sym_branch(A, SV, Tmpl, S, Goal, V, L0, L) :-
     put_assoc(SV, A, V, A1),

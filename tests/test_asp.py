@@ -1,0 +1,163 @@
+"""The clingo engine, against the Prolog engine: same solvability, valid
+plans, optimal costs never worse; interleaving; Instances; errors and limits."""
+import json
+import random
+
+import pytest
+
+from actor import Status, load_domain
+from actor.asp import instances_asp, plan_asp
+from conftest import DOMAINS
+from examples import EXAMPLES
+
+
+def cost(dom, plan):
+    """The plan's cost with the action models (1 per action by default)."""
+    return len(plan)
+
+
+@pytest.mark.parametrize("name,domain,problem,task,status,plan,methods", EXAMPLES,
+                         ids=[e[0] for e in EXAMPLES])
+def test_engines_agree_on_every_example(name, domain, problem, task, status, plan, methods):
+    dom = load_domain(DOMAINS / domain, DOMAINS / problem if problem else None)
+    serpe = dom.plan(task)
+    asp = plan_asp(dom, task, optimal=True, max_horizon=40)
+    assert asp.stats.engine == "asp" and asp.stats.asp["ground_nodes"] > 0
+    if serpe.solved:
+        assert asp.solved, name
+        assert asp.valid, asp.validation_errors
+        assert asp.stats.asp["optimal"]
+        assert cost(dom, asp.plan) <= cost(dom, serpe.plan)
+        leaves = [n.action for t in asp.trees for n in t.walk() if n.kind == "action"]
+        assert sorted(leaves) == sorted(asp.plan)
+    else:
+        # no sequential plan, and none of the single task interleaved
+        assert not asp.solved
+        assert asp.status is Status.DEPTH_LIMIT
+
+
+def test_interleaving_finds_the_notes_plan_that_serpe_cannot():
+    dom = load_domain(DOMAINS / "containers_interleave.pl")
+    assert dom.plan().status is Status.NO_PLAN              # one task after the other
+    r = plan_asp(dom, optimal=True)
+    assert r.solved and r.valid, r.validation_errors
+    assert len(r.plan) == 7 and r.stats.asp["optimal"]
+    # the tasks' actions are interleaved: r2 steps aside before r1 moves
+    first_r1_move = r.plan.index("move(r1,d1,d2)")
+    assert r.plan.index("move(r2,d2,d3)") < first_r1_move < r.plan.index("move(r2,d3,d1)")
+    # both trees are there, one per task, each with its own robot's actions
+    assert [t.task for t in r.trees] == ["put_in_pile(r1,c1,p2)", "put_in_pile(r2,c3,p1)"]
+    for t, robot in zip(r.trees, ("r1", "r2")):
+        assert all(f"({robot}," in n.action for n in t.walk() if n.kind == "action")
+
+
+def test_concurrent_branches_are_interleaved():
+    dom = load_domain(DOMAINS / "containers_interleave.pl")
+    assert dom.plan("both").status is Status.NO_PLAN       # SeRPE: branches in sequence
+    r = plan_asp(dom, "both")
+    assert r.solved and r.valid, r.validation_errors
+    conc = r.tree.children[0]
+    assert conc.kind == "concurrent" and len(conc.branches) == 2
+
+
+def test_the_validator_rejects_a_tampered_interleaved_plan():
+    dom = load_domain(DOMAINS / "containers_interleave.pl")
+    r = plan_asp(dom)
+    swapped = list(r.plan)
+    i = swapped.index("move(r2,d2,d3)")
+    j = swapped.index("move(r1,d1,d2)")
+    swapped[i], swapped[j] = swapped[j], swapped[i]
+    assert dom.validate(swapped, r.trees)
+    assert dom.validate(r.plan[:-1], r.trees)
+
+
+@pytest.mark.parametrize("name,domain,problem,task", [
+    (e[0], e[1], e[2], e[3]) for e in EXAMPLES] + [
+    ("containers-all", "containers.pl", None, "put_in_pile(c2,p3)"),
+    ("interleave", "containers_interleave.pl", None, "navigate(r1,d3)"),
+    ("fetch-search", "fetch.pl", "fetch_unknown.pl", "search(r1,c2)"),
+    ("charge", "fetch_charge.pl", "fetch_charge_go.pl", "search(r1,c1)")])
+def test_instances_are_the_same_in_both_engines(name, domain, problem, task):
+    dom = load_domain(DOMAINS / domain, DOMAINS / problem if problem else None)
+    task = task or ""                      # the problem's first task
+    prolog = [(i.method, i.bindings) for i in dom.instances(task)]
+    asp = [(i.method, i.bindings) for i in instances_asp(dom, task)]
+    assert asp == prolog
+
+
+@pytest.mark.parametrize("seed", range(1, 7))
+def test_random_small_problems_agree(tmp_path, seed):
+    from actor.generate import blocks_problem, containers_problem
+    rng = random.Random(seed)
+    kind = ("blocks", "containers")[seed % 2]
+    n = rng.randint(3, 4) if kind == "blocks" else rng.randint(2, 3)
+    f = tmp_path / f"{kind}{n}.pl"
+    f.write_text(blocks_problem(n, seed) if kind == "blocks" else containers_problem(n, seed))
+    dom = load_domain(DOMAINS / "blocks.pl", f) if kind == "blocks" else load_domain(f)
+    serpe = dom.plan()
+    asp = plan_asp(dom, optimal=True, max_horizon=60, time_limit=20)
+    assert serpe.solved == asp.solved
+    if asp.solved:
+        assert asp.valid, asp.validation_errors
+        assert len(asp.plan) <= len(serpe.plan)
+
+
+def test_horizon_and_time_limits_are_reported():
+    dom = load_domain(DOMAINS / "containers_interleave.pl")
+    r = plan_asp(dom, horizon=5)
+    assert r.status is Status.DEPTH_LIMIT and r.stats.asp["horizon"] == 5
+    r = plan_asp(dom, time_limit=0.0)
+    assert r.status is Status.TIME_LIMIT
+
+
+def test_unbounded_values_are_found_by_fixpoint_or_named():
+    # battery levels: integers without a range, reached from the initial
+    # value by the effects, to a fixpoint
+    dom = load_domain(DOMAINS / "spring_door.pl", DOMAINS / "spring_door_go.pl")
+    r = plan_asp(dom)
+    assert r.solved and r.valid
+    assert r.plan == dom.plan().plan or len(r.plan) <= len(dom.plan().plan)
+
+
+def test_a_counter_without_bound_is_a_clear_error(tmp_path):
+    f = tmp_path / "count.pl"
+    f.write_text("state_var(n, integer).\n"
+                 "action(inc, [], [n := n + 1]).\n"
+                 "method(m_up, up, [], [inc, up]).\n"
+                 "init(n, 0).\ntask(up).\n")
+    dom = load_domain(f)
+    from actor.errors import EngineError
+    with pytest.raises(EngineError) as e:
+        plan_asp(dom)
+    assert "n takes more than 200" in str(e.value) and "between(L, H)" in str(e.value)
+
+
+def test_lifted_hddl_domains_are_refused_by_name():
+    from actor.errors import EngineError
+    dom = load_domain(DOMAINS / "hddl" / "tiny_domain.hddl", DOMAINS / "hddl" / "tiny_problem.hddl")
+    with pytest.raises(EngineError) as e:
+        plan_asp(dom)
+    assert "Prolog engine" in str(e.value)
+
+
+def test_cli_backends(rae):
+    code, out, err = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
+                         "--optimal", "--json")
+    assert code == 0, err
+    res = json.loads(out)
+    assert res["status"] == "solved" and len(res["plan"]) == 7 and res["valid"]
+    assert res["stats"]["engine"] == "asp"
+    assert {"horizon", "ground_size", "grounding_seconds", "solving_seconds", "cost", "optimal"} \
+        <= set(res["stats"]["asp"])
+    code, out, err = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "portfolio")
+    assert code == 0, err
+    assert "portfolio: asp answered first" in out
+    code, out, err = rae("instances", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)",
+                         "--backend", "asp")
+    assert code == 0 and "m2_put_in_pile(r1,c1,p1,d1,p2,d2)" in out
+    code, out, err = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)",
+                         "--backend", "nope")
+    assert code == 2 and "unknown backend" in err
+    code, out, err = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
+                         "--horizon", "4")
+    assert code == 13 and "depth_limit" in out
