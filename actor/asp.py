@@ -276,7 +276,7 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
     time order."""
     # within a step: its event first, then the return of the top frame,
     # then the frames left as it unwinds (pop/3), from the top down
-    rank = {"act": 0, "call": 0, "reached": 0, "fork": 0, "ret": 1, "pop": 2}
+    rank = {"act": 0, "call": 0, "clcall": 0, "reached": 0, "fork": 0, "ret": 1, "pop": 2}
     events = []
     for s in symbols:
         args = s.arguments
@@ -312,6 +312,10 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
         elif name == "call":
             head, task, bindings = g.methods[args[2].number]
             node = TreeNode(kind="method", task=task, method=head, bindings=dict(bindings))
+            st[-1].append(node)
+            st.append(node.children)
+        elif name == "clcall":                   # the classical fallback for a goal
+            node = TreeNode(kind="method", task=g.task_names[args[1].number], method="classical")
             st[-1].append(node)
             st.append(node.children)
         elif name == "reached":

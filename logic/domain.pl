@@ -672,7 +672,7 @@ reaches(Edges, [X|Xs], Seen, To) :-
 ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
-                      '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2,
+                      '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$ground_actions'/1,
                       '$test'/3, '$derived_c'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 

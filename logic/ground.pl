@@ -251,6 +251,7 @@ compile(task, Key, D) :-
     unnumber(Key, T),
     (   T = achieve(G)
     ->  fact(goal_task(TI)), Owner = goal(G),
+        classical_actions(D),
         sym_leaves(yes, S, holds_once(D, S, G), GL),
         forall(member(leaf(A, [yes]), GL), ( cond_id(A, C), fact(gleaf(TI, C)) ))
     ;   Owner = none
@@ -281,6 +282,15 @@ compile(action, A, D) :-
                       ( assigned(SV, V), sv_id(SV, I), value_id(V, J), fact(aeff(AI, C, I, J)) ))
            ;   true
            )).
+
+%  A goal may have no applicable method: the encoding then plans for it
+%  with any ground action (the classical fallback), so all are compiled.
+classical_actions(D) :-
+    (   g_fact(cl_actions_done) -> true
+    ;   assertz(g_fact(cl_actions_done)),
+        ground_actions(D, As),
+        forall(member(A, As), ( id(action, A, AI), fact(cl_action(AI)) ))
+    ).
 
 ground_instance(H) :-
     (   ground(H) -> true
@@ -349,7 +359,7 @@ program(D, S0, program(Text, Symbols, Stats)) :-
              value_id(V0, J), fact(init(I, J)),
              domain_of(SV, Vs),
              forall(member(V, Vs), ( value_id(V, K), fact(value(I, K)) )) )),
-    findall(F, ( g_fact(F), F \= method_info(_, _, _, _) ), Fs),
+    findall(F, ( g_fact(F), F \= method_info(_, _, _, _), F \== cl_actions_done ), Fs),
     with_output_to(string(Text), forall(member(F, Fs), ( write_canonical(F), write('.\n') ))),
     findall(I-A, g_id(action, A, I), As),
     findall(I-T, ( g_id(task, K, I), unnumber(K, T) ), Ts),

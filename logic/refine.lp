@@ -50,6 +50,7 @@ someactive(0) :- active(_, 0).
 
 poss(A, 0) :- aleaf(A, C), holds(C, 0).
 app(T, M, 0) :- cleaf(T, C, M), holds(C, 0).
+someapp(T, 0) :- app(T, _, 0).
 gtrue(T, 0) :- gleaf(T, C), holds(C, 0).
 
 % Instances(M, τ, s0) for the tasks asked (rae instances --backend asp)
@@ -86,10 +87,26 @@ calling(Th, L, T, t-1) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_call(N, I, 
 fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_call(N, I, _, N2).
 reached(Th, T, t-1) :- calling(Th, _, T, t-1), gtrue(T, t-1).
 { pick(Th, L + 1, M, t-1) : inst(T, M), app(T, M, t-1) } = 1 :-
-    calling(Th, L, T, t-1), not gtrue(T, t-1), L < maxlevel.
+    calling(Th, L, T, t-1), not gtrue(T, t-1), someapp(T, t-1), L < maxlevel.
 :- calling(Th, maxlevel, T, t-1), not gtrue(T, t-1).
+:- calling(Th, L, T, t-1), not gtrue(T, t-1), not someapp(T, t-1), not goal_task(T).
 fr(Th, L, E, t) :- pick(Th, L, M, t-1), entry(M, E).
 call(Th, T, M, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1).
+
+% the classical fallback: a goal with no applicable method gets a frame
+% cl(T) that runs any applicable action (cl_action/1) until the goal holds
+clpush(Th, L + 1, T, t-1) :- calling(Th, L, T, t-1), goal_task(T), not gtrue(T, t-1),
+                             not someapp(T, t-1), L < maxlevel.
+fr(Th, L, cl(T), t) :- clpush(Th, L, T, t-1).
+clcall(Th, T, t-1) :- clpush(Th, _, T, t-1).
+clcur(Th, L, T, t-1) :- cur(Th, L, cl(T), t-1).
+ret(Th, t-1) :- clcur(Th, _, T, t-1), gtrue(T, t-1).
+{ clocc(Th, A, t-1) : cl_action(A), poss(A, t-1) } = 1 :- clcur(Th, _, T, t-1), not gtrue(T, t-1).
+occ(A, t-1) :- clocc(_, A, t-1).
+act(Th, A, t-1) :- clocc(Th, A, t-1).
+fr(Th, L, cl(T), t) :- clcur(Th, L, T, t-1), not gtrue(T, t-1).
+pushed(Th, L, t-1) :- pick(Th, L, _, t-1).
+pushed(Th, L, t-1) :- clpush(Th, L, _, t-1).
 
 % a return (the body ended, or its goal was reached)
 ret(Th, t-1) :- take(Th, N, I, t-1), o_ret(N, I).
@@ -103,8 +120,8 @@ fr(c(Th, N, I, B), 1, E, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, E), thread
 ntop(c(Th, N, I, B), 1, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, _), thread(c(Th, N, I, B)).
 
 % the stack height after the step, then frames that only return are left
-ntop(Th, L + 1, t) :- pick(Th, L + 1, _, t-1).
-ntop(Th, L, t) :- move(Th, t-1), top(Th, L, t-1), not pick(Th, L + 1, _, t-1), not ret(Th, t-1).
+ntop(Th, L + 1, t) :- pushed(Th, L + 1, t-1).
+ntop(Th, L, t) :- move(Th, t-1), top(Th, L, t-1), not pushed(Th, L + 1, t-1), not ret(Th, t-1).
 ntop(Th, L - 1, t) :- ret(Th, t-1), top(Th, L, t-1).
 ntop(Th, L, t) :- top(Th, L, t-1), not move(Th, t-1), not spawned(Th, t-1).
 popped(Th, L, t) :- ntop(Th, L, t), L > 0, fr(Th, L, N, t), pureret(N).
@@ -131,6 +148,7 @@ active(Th, t) :- running(Th, t), not waiting(Th, t).
 someactive(t) :- active(_, t).
 poss(A, t) :- aleaf(A, C), holds(C, t).
 app(T, M, t) :- cleaf(T, C, M), holds(C, t).
+someapp(T, t) :- app(T, _, t).
 gtrue(T, t) :- gleaf(T, C), holds(C, t).
 
 % Symmetry: two steps in a row by different threads that do not touch
@@ -142,6 +160,8 @@ reads(S, t-1) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), lit(C, S, _).
 reads(S, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1), cleaf(T, C, M),
                  holds(C, t-1), lit(C, S, _).
 reads(S, t-1) :- calling(_, _, T, t-1), gleaf(T, C), lit(C, S, _).
+reads(S, t-1) :- calling(_, _, T, t-1), cleaf(T, C, _), lit(C, S, _), not someapp(T, t-1).
+reads(S, t-1) :- clcur(_, _, T, t-1), gleaf(T, C), lit(C, S, _).
 wrote(S, t-1) :- set(S, _, t).
 dep(t-2) :- wrote(S, t-2), reads(S, t-1), t > 1.
 dep(t-2) :- reads(S, t-2), wrote(S, t-1), t > 1.
@@ -165,3 +185,4 @@ finished(t) :- not running(_, t), pgoal(C), holds(C, t).
 #show ret/2.
 #show pop/3.
 #show fork/4.
+#show clcall/3.

@@ -3,7 +3,9 @@
             candidate/4,           % +D, +Task, +S, -Instance
             body_step/5,           % +D, +S, +Code0, -Step, -Code
             goal_of/2,             % +Task, -Goal
-            method_name/2          % +Instance, -Head
+            method_name/2,         % +Instance, -Head
+            ground_actions/2,      % +D, -Actions
+            classical_plan/6       % +D, +Goal, +S0, +MaxLength, -Plan, -S
           ]).
 :- use_module(library(lists)).
 :- use_module(library(solution_sequences)).
@@ -139,3 +141,76 @@ eval_ground_args(D, S, T, T1) :-
     ;   T1 = T
     ).
 eval_once(D, S, X, V) :- once(eval(D, S, X, V)).
+
+
+/* The classical-planning fallback (the notes' caveat on SeRPE: when no
+method applies to a goal, "fall back on classical planning until it finds
+something that matches a method").
+
+SeRPE meets achieve(G) with no applicable method: it searches for a
+sequence of commands, with their action models, after which G holds
+(iterative deepening up to MaxLength actions, no state twice on a path).
+The refinement tree records it as a node for achieve(G) with the method
+`classical` and the actions as children; the validator checks that no
+method applied, that the actions apply in turn and that G holds after
+them. The ASP engine does the same search inside its encoding.
+*/
+
+%! ground_actions(+D, -Actions) is det.
+%  Every ground instance of the domain's action models: each parameter
+%  ranges over the type of the first state-variable argument it is, else
+%  over the range of a state variable it is compared with, else over all
+%  objects. Computed once per domain.
+ground_actions(D, As) :-
+    (   D:'$ground_actions'(As0) -> As = As0
+    ;   findall(H, ( D:'$action'(H, Pre, Eff, _), bind_action(D, H, Pre-Eff) ), As1),
+        list_to_set(As1, As),
+        assertz(D:'$ground_actions'(As))
+    ).
+
+bind_action(D, H, Where) :-
+    term_variables(H, Vs),
+    maplist(bind_action_var(D, Where), Vs),
+    ground(H).
+
+bind_action_var(D, Where, V) :-
+    (   nonvar(V) -> true
+    ;   sv_arg_type(D, V, Where, T) -> D:'$isa'(V, T)
+    ;   compared_range(D, V, Where, Vals) -> member(V, Vals)
+    ;   D:'$isa'(V, _)
+    ).
+
+sv_arg_type(D, V, Where, T) :-
+    sub_term(S, Where), compound(S), compound_name_arguments(S, N, Args),
+    length(Args, A), D:'$sv'(N, A, ATs, _, _),
+    nth1(K, Args, X), X == V, nth1(K, ATs, T), D:'$type'(T), !.
+
+compared_range(D, V, Where, Vals) :-
+    sub_term(C, Where), compound(C), C =.. [Op, X, Y], memberchk(Op, [=, :=]),
+    (   Y == V, compound(X) -> SV = X ; X == V, compound(Y) -> SV = Y ),
+    functor(SV, N, A), D:'$sv'(N, A, _, Range, _),
+    range_values(D, Range, Vals), !.
+
+range_values(_, boolean, [t, f]) :- !.
+range_values(_, between(L, H), Vs) :- !, integer(L), integer(H), numlist(L, H, Vs).
+range_values(D, T, Vs) :- atom(T), D:'$type'(T), !, findall(O, D:'$isa'(O, T), Vs).
+range_values(_, [], []) :- !.
+range_values(D, [X|Xs], Vs) :- !,
+    (   atom(X), D:'$type'(X) -> findall(O, D:'$isa'(O, X), V1) ; V1 = [X] ),
+    range_values(D, Xs, V2), append(V1, V2, Vs).
+
+%! classical_plan(+D, +Goal, +S0, +MaxLength, -Plan, -S) is semidet.
+%  A shortest sequence of at most MaxLength ground actions after which
+%  Goal holds (iterative deepening; no state repeated on a path).
+classical_plan(D, G, S0, Max, Plan, S) :-
+    ground_actions(D, As),
+    between(0, Max, K),
+    length(Plan, K),
+    classical_dfs(Plan, D, G, As, S0, [S0], S), !.
+
+classical_dfs([], D, G, _, S, _, S) :- holds_once(D, S, G).
+classical_dfs([A|Plan], D, G, As, S0, Seen, S) :-
+    member(A, As),
+    gamma(D, S0, A, S1, _),
+    \+ ( member(S2, Seen), same_state(D, S1, S2) ),
+    classical_dfs(Plan, D, G, As, S1, [S1|Seen], S).

@@ -152,6 +152,16 @@ serpe(Ctx, S0, with_method(Task, Head), Depth, Anc, S, P0, P, Tree) :- !,
     candidate(D, Task, S0, Inst), Inst = inst(H, _, Body, _), H =@= Head, !,
     count_node(Ctx),
     progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids).
+serpe(Ctx, S0, achieve(G), _, _, S, P0, P, node(achieve(G), Inst, Kids)) :-
+    Ctx = ctx(D, _, _, _, _),
+    \+ candidate(D, achieve(G), S0, _), !,
+    % no method applies to the goal: classical planning with the action
+    % models (refine.pl), as the notes suggest
+    Inst = inst(classical, achieve(G), [], []),
+    count_node(Ctx),
+    classical_plan(D, G, S0, 8, Acts, S),
+    findall(action(A), member(A, Acts), Kids),
+    append(Acts, P, P0).
 serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     Ctx = ctx(D, Bound, _, _, Counters),
     (   Depth >= Bound

@@ -85,6 +85,19 @@ tree(reached(achieve(G)), Task, D, S0, S, L, L) :- !,
     (   Task =@= achieve(G), holds_once(D, S0, G) -> S = S0
     ;   invalid("~q is marked as reached but does not hold", [Task])
     ).
+tree(node(T, M, Kids), Task, D, S0, S, L0, L) :-
+    ( M = inst(classical, _, _, _) ; M == classical ), !,
+    (   T =@= Task, Task = achieve(G) -> true
+    ;   invalid("a classical refinement of ~q, which is not a goal", [T])
+    ),
+    (   candidate(D, Task, S0, _)
+    ->  invalid("~q is refined by classical planning although a method applies", [Task])
+    ;   true
+    ),
+    classical_kids(Kids, D, S0, S, L0, L),
+    (   holds_once(D, S, G) -> true
+    ;   invalid("the goal ~q does not hold after its classical plan", [G])
+    ).
 tree(node(T, M, Kids), Task, D, S0, S, L0, L) :- !,
     (   T =@= Task -> true ; invalid("a tree node refines ~q where ~q is expected", [T, Task]) ),
     (   M = inst(Head, _, _, _) -> true ; Head = M ),
@@ -95,6 +108,15 @@ tree(node(T, M, Kids), Task, D, S0, S, L0, L) :- !,
     run(Body, Task, Kids, D, S0, S, L0, L, Head).
 tree(Other, Task, _, _, _, _, _) :-
     invalid("~q is not a refinement of ~q", [Other, Task]).
+
+classical_kids([], _, S, S, L, L).
+classical_kids([action(A)|Ks], D, S0, S, [A|L0], L) :- !,
+    (   gamma(D, S0, A, S1, _) -> true
+    ;   invalid("the classical plan's ~q is not applicable", [A])
+    ),
+    classical_kids(Ks, D, S1, S, L0, L).
+classical_kids([K|_], _, _, _, _, _) :-
+    invalid("a classical plan holds actions only, not ~q", [K]).
 
 %  run(+Code, +Task, +Kids, ...): the body meets the children in order.
 run(Code0, Task, Kids, D, S0, S, L0, L, Head) :-
@@ -203,6 +225,13 @@ il_resume(All, w(Id, F, wait(Cs)), W) :- !,
     ).
 il_resume(_, W, W).
 
+il_step([f(achieve(G), '$classical', Kids, H)|Up], _, D, S0, Plan0, S, Plan, Frames, []) :- !,
+    (   holds_once(D, S0, G)
+    ->  Kids == [], S = S0, Plan = Plan0, Frames = Up
+    ;   Kids = [action(A)|Rest], Plan0 = [A1|Plan], A1 =@= A,
+        gamma(D, S0, A, S, _),
+        Frames = [f(achieve(G), '$classical', Rest, H)|Up]
+    ).
 il_step([f(Task, Code0, Kids, Head)|Up], Id, D, S0, Plan0, S, Plan, Frames, New) :-
     (   goal_of(Task, G), holds_once(D, S0, G)
     ->  Kids == [], S = S0, Plan = Plan0, Frames = Up, New = []
@@ -233,6 +262,10 @@ il_call(Sub, Code, T, [K|Kids], H, Up, _, D, S, P, S, P, Frames, []) :-
     (   K = reached(achieve(G))
     ->  Sub =@= achieve(G), holds_once(D, S, G),
         Frames = [f(T, Code, Kids, H)|Up]
+    ;   K = node(T1, M, Kids1), ( M = inst(classical, _, _, _) ; M == classical )
+    ->  T1 =@= Sub, Sub = achieve(_),
+        \+ candidate(D, Sub, S, _),
+        Frames = [f(Sub, '$classical', Kids1, classical), f(T, Code, Kids, H)|Up]
     ;   K = node(T1, M, Kids1),
         T1 =@= Sub,
         ( M = inst(Head, _, _, _) -> true ; Head = M ),

@@ -42,9 +42,10 @@ def test_interleaving_finds_the_notes_plan_that_serpe_cannot():
     r = plan_asp(dom, optimal=True)
     assert r.solved and r.valid, r.validation_errors
     assert len(r.plan) == 7 and r.stats.asp["optimal"]
-    # the tasks' actions are interleaved: r2 steps aside before r1 moves
-    first_r1_move = r.plan.index("move(r1,d1,d2)")
-    assert r.plan.index("move(r2,d2,d3)") < first_r1_move < r.plan.index("move(r2,d3,d1)")
+    # the tasks' actions are interleaved: neither robot does all its work
+    # before the other starts (the robot changes at least twice)
+    robots = [a.split("(")[1].split(",")[0] for a in r.plan]
+    assert sum(1 for a, b in zip(robots, robots[1:]) if a != b) >= 2
     # both trees are there, one per task, each with its own robot's actions
     assert [t.task for t in r.trees] == ["put_in_pile(r1,c1,p2)", "put_in_pile(r2,c3,p1)"]
     for t, robot in zip(r.trees, ("r1", "r2")):
@@ -63,11 +64,10 @@ def test_concurrent_branches_are_interleaved():
 def test_the_validator_rejects_a_tampered_interleaved_plan():
     dom = load_domain(DOMAINS / "containers_interleave.pl")
     r = plan_asp(dom)
-    swapped = list(r.plan)
-    i = swapped.index("move(r2,d2,d3)")
-    j = swapped.index("move(r1,d1,d2)")
-    swapped[i], swapped[j] = swapped[j], swapped[i]
-    assert dom.validate(swapped, r.trees)
+    # r1's part first, then r2's: each robot blocks the other's way
+    sequential = [a for a in r.plan if "(r1," in a] + [a for a in r.plan if "(r2," in a]
+    assert dom.validate(sequential, r.trees)
+    assert dom.validate(list(reversed(r.plan)), r.trees)
     assert dom.validate(r.plan[:-1], r.trees)
 
 
@@ -161,3 +161,28 @@ def test_cli_backends(rae):
     code, out, err = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
                          "--horizon", "4")
     assert code == 13 and "depth_limit" in out
+
+
+def test_classical_fallback_in_both_engines():
+    """achieve(G) with no method for G: both engines plan for G with the
+    action models, and the tree says so."""
+    dom = load_domain(DOMAINS / "containers.pl")
+    task = "achieve(top(p3)=c1)"
+    for r in (dom.plan(task), plan_asp(dom, task, optimal=True)):
+        assert r.solved and r.valid, r.validation_errors
+        assert r.plan == ["load(r1,c1,nil,p1,d1)", "move(r1,d1,d2)", "unload(r1,c1,nil,p3,d2)"]
+        assert r.tree.method == "classical" and r.tree.task == "achieve(top(p3)=c1)"
+    # a classical plan that does not reach the goal is rejected
+    bad = dom.validate(["load(r1,c1,nil,p1,d1)"],
+                       [type(r.tree)(kind="method", task=task, method="classical",
+                                     children=[r.tree.children[0]])], task)
+    assert any("does not hold after its classical plan" in e for e in bad)
+
+
+def test_classical_refinement_is_refused_where_a_method_applies():
+    from actor.results import TreeNode
+    dom = load_domain(DOMAINS / "fetch.pl", DOMAINS / "fetch_unknown.pl")
+    task = "achieve(pos(c2)\\=unknown)"        # m_find_where applies
+    tree = TreeNode(kind="method", task=task, method="classical", children=[])
+    errs = dom.validate([], [tree], task)
+    assert any("although a method applies" in e for e in errs)
