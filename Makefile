@@ -1,6 +1,6 @@
 # make demo : install what is missing, then plan the notes' containers example
 # make test : install what is missing, then run the whole test suite
-# make bench, bench-rae, bench-ipc, bench-gtpyhop: benchmarks (not tests)
+# make bench, bench-rae, bench-ipc, bench-gtpyhop, bench-asp: benchmarks (not tests)
 
 PY      ?= $(shell command -v python3.11 || command -v python3)
 SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
@@ -8,7 +8,7 @@ VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: setup demo test bench bench-rae bench-ipc bench-gtpyhop clean
+.PHONY: setup demo test bench bench-rae bench-ipc bench-gtpyhop bench-asp clean
 
 setup: $(STAMP)
 
@@ -38,6 +38,9 @@ test: setup
 
 bench: setup
 	$(BIN)/python bench/scaling.py
+
+bench-asp: setup
+	$(BIN)/python bench/asp.py
 
 bench-rae: setup
 	$(BIN)/python bench/rae_steps.py

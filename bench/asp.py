@@ -1,0 +1,106 @@
+"""Benchmark: the clingo engine against SeRPE (not a test).
+
+Three tables:
+
+  horizon   the notes' interleaving example (domains/containers_interleave.pl)
+            and a generated containers problem: ground size (atoms, rules),
+            grounding and solving seconds at each horizon, solved at
+            exactly that horizon (the multi-shot solver grows it the same
+            way, one part per step)
+  engines   generated containers problems with 1 to N put_in_pile tasks:
+            SeRPE's time and plan length, the ASP engine's (first plan, and
+            --optimal), their ratio
+  instances Instances(M, τ, s0) for put_in_pile on generated problems of
+            10 to 200 containers, by the Prolog engine and by clingo
+
+    python bench/asp.py [--max-tasks 4] [--sizes 10,50,100,150,200]
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from actor import load_domain  # noqa: E402
+from actor.asp import instances_asp, plan_asp  # noqa: E402
+from actor.errors import EngineError  # noqa: E402
+from actor.generate import containers_problem  # noqa: E402
+
+
+def horizon_table(dom, name: str, horizons) -> None:
+    print(f"\n{name}: solved at exactly H steps")
+    print(f"{'H':>4} {'status':>12} {'actions':>8} {'atoms':>8} {'rules':>8} {'ground s':>9} {'solve s':>8}")
+    for h in horizons:
+        r = plan_asp(dom, horizon=h, validate=False, time_limit=60)
+        a = r.stats.asp
+        size = a.get("ground_size") or {}
+        print(f"{h:>4} {r.status.value:>12} {len(r.plan):>8} {size.get('atoms', 0):>8} "
+              f"{size.get('rules', 0):>8} {a['grounding_seconds']:>9.3f} {a['solving_seconds']:>8.3f}")
+
+
+def engines_table(max_tasks: int, tmp: Path) -> None:
+    print("\ncontainers with k containers, a put_in_pile task each (seed 7): SeRPE against clingo")
+    print(f"{'k':>3} {'serpe s':>8} {'len':>4} {'asp s':>7} {'len':>4} {'ratio':>7} "
+          f"{'opt s':>7} {'len':>4} {'proved':>6}")
+    for k in range(1, max_tasks + 1):
+        f = tmp / f"c{k}.pl"
+        f.write_text(containers_problem(k, 7))
+        dom = load_domain(f)
+        t0 = time.perf_counter()
+        s = dom.plan(validate=False)
+        ts = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        a = plan_asp(dom, validate=False, time_limit=60)
+        ta = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        o = plan_asp(dom, validate=False, optimal=True, time_limit=60)
+        to = time.perf_counter() - t0
+        print(f"{k:>3} {ts:>8.3f} {len(s.plan):>4} {ta:>7.2f} {len(a.plan):>4} {ta / ts:>7.0f} "
+              f"{to:>7.2f} {len(o.plan):>4} {str(o.stats.asp.get('optimal')):>6}")
+
+
+def instances_table(sizes, tmp: Path) -> None:
+    print("\nInstances(M, put_in_pile(c1, p1), s0) on containers with n containers")
+    print(f"{'n':>5} {'prolog s':>9} {'asp s':>8} {'same':>5}")
+    for n in sizes:
+        f = tmp / f"i{n}.pl"
+        f.write_text(containers_problem(n, 3))
+        dom = load_domain(f)
+        task = "put_in_pile(c1,p1)"
+        t0 = time.perf_counter()
+        p = dom.instances(task)
+        tp = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        try:
+            a = instances_asp(dom, task)
+        except EngineError as e:
+            print(f"{n:>5} {tp:>9.4f} {'-':>8} {'-':>5}   asp: {str(e)[:70]}...")
+            continue
+        ta = time.perf_counter() - t0
+        same = [(i.method, i.bindings) for i in p] == [(i.method, i.bindings) for i in a]
+        print(f"{n:>5} {tp:>9.4f} {ta:>8.4f} {str(same):>5}")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--max-tasks", type=int, default=4)
+    ap.add_argument("--sizes", default="10,50,100,150,200")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d)
+        horizon_table(load_domain(ROOT / "domains" / "containers_interleave.pl"),
+                      "interleaving example", [8, 12, 13, 14, 16, 20, 30])
+        f = tmp / "c2.pl"
+        f.write_text(containers_problem(2, 7))
+        horizon_table(load_domain(f), "containers, 2 tasks", [5, 10, 15, 20, 30, 40])
+        engines_table(args.max_tasks, tmp)
+        instances_table([int(x) for x in args.sizes.split(",")], tmp)
+
+
+if __name__ == "__main__":
+    main()
