@@ -21,7 +21,7 @@ refinement trees, stats), with the ASP figures in `stats.asp`.
 """
 from __future__ import annotations
 
-import json
+import contextlib
 import resource
 import time
 from dataclasses import dataclass
@@ -62,41 +62,15 @@ def ground(domain, task: Optional[str] = None) -> Grounded:
         seconds=time.perf_counter() - t0)
 
 
-class _MemoryGuard:
-    """An address-space limit while clingo grounds and solves: an allocation
-    beyond it fails inside clingo (reported as memory_limit) instead of the
-    machine killing the process."""
-
-    def __init__(self, limit_mb: Optional[int]):
-        self.limit_mb = limit_mb
-        self.old = None
-
-    def __enter__(self):
-        if self.limit_mb:
-            with open("/proc/self/statm") as f:
-                pages = int(f.read().split()[0])
-            used = pages * resource.getpagesize()
-            self.old = resource.getrlimit(resource.RLIMIT_AS)
-            want = used + self.limit_mb * 1024 * 1024
-            hard = self.old[1]
-            if hard != resource.RLIM_INFINITY:
-                want = min(want, hard)
-            resource.setrlimit(resource.RLIMIT_AS, (want, hard))
-        return self
-
-    def __exit__(self, *exc):
-        if self.old is not None:
-            resource.setrlimit(resource.RLIMIT_AS, self.old)
-        return False
-
-
 def _memory_error(e: BaseException) -> bool:
-    return isinstance(e, MemoryError) or "bad_alloc" in str(e) or "memory" in str(e).lower()
+    text = str(e).lower()
+    return isinstance(e, MemoryError) or any(
+        w in text for w in ("bad_alloc", "memory", "resource temporarily unavailable"))
 
 
 def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
              horizon: Optional[int] = None, max_horizon: int = 200,
-             time_limit: Optional[float] = 60.0, memory_limit_mb: Optional[int] = 4096,
+             time_limit: Optional[float] = 60.0, memory_limit_mb: Optional[int] = None,
              max_level: int = 40, validate: bool = True,
              progress: Optional[Callable[[int], None]] = None,
              grounded: Optional[Grounded] = None, slack: int = 6) -> PlanResult:
@@ -104,136 +78,35 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     may finish earlier); otherwise grow it from 0 up to `max_horizon`. With
     `optimal` and no `horizon`, the least cost is sought up to `slack` steps
     beyond the first horizon with a plan (a cheaper plan may need more
-    steps of the refinement stacks)."""
-    import clingo
-
+    steps of the refinement stacks). With `memory_limit_mb`, clingo runs in
+    a child process under that address-space limit: running out of memory
+    ends that process, and the answer is memory_limit."""
     t_start = time.perf_counter()
-    deadline = None if time_limit is None else t_start + time_limit
     g = grounded or ground(domain, task)
     info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
             "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
-    ctl = clingo.Control(["--warn=none", f"-c maxlevel={max_level}"])
-    ctl.configuration.solve.opt_mode = "opt" if optimal else "ignore"
-    ctl.add("base", [], g.facts)
-    ctl.load(str(ENCODING))
-    grounding = solving = 0.0
-    best: dict = {}
-
-    def on_model(m):
-        best["symbols"] = m.symbols(shown=True)
-        best["cost"] = list(m.cost)
-        best["proven"] = m.optimality_proven
-
-    def timed_out() -> bool:
-        return deadline is not None and time.perf_counter() > deadline
-
-    status: Optional[Status] = None
-    unknown: list[int] = []          # horizons left undecided (see budget below)
-    t = 0
-    try:
-        with _MemoryGuard(memory_limit_mb):
-            g0 = time.perf_counter()
-            if horizon is not None:
-                parts = [("base", [])] + [("step", [clingo.Number(k)]) for k in range(1, horizon + 1)]
-                ctl.ground(parts + [("check", [clingo.Number(horizon)])])
-                t = horizon
-            else:
-                ctl.ground([("base", []), ("check", [clingo.Number(0)])])
-            grounding += time.perf_counter() - g0
-            while True:
-                if progress:
-                    progress(t)
-                ctl.assign_external(clingo.Function("query", [clingo.Number(t)]), True)
-                s0 = time.perf_counter()
-                remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-                # a horizon below the last one tried may take long to prove
-                # plan-free: give it a share of the time spent so far, then
-                # move on to a larger horizon (where a plan is easier found)
-                budget = None
-                if horizon is None and t < max_horizon:
-                    budget = max(0.25, 0.5 * (time.perf_counter() - t_start))
-                    if remaining is not None:
-                        budget = min(budget, remaining)
-                wait_for = budget if budget is not None else remaining
-                with ctl.solve(on_model=on_model, async_=True) as h:
-                    finished = h.wait(wait_for) if wait_for is not None else h.wait()
-                    if not finished:
-                        h.cancel()
-                    res = h.get()
-                solving += time.perf_counter() - s0
-                if not finished and budget is not None and not res.satisfiable and not timed_out():
-                    unknown.append(t)              # undecided: try further out
-                    finished = True
-                if res.satisfiable and optimal and not (finished and res.exhausted) \
-                        and budget is not None and not timed_out():
-                    # a plan at this horizon: now the whole remaining time
-                    # for proving the least cost
-                    s0 = time.perf_counter()
-                    remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-                    with ctl.solve(on_model=on_model, async_=True) as h:
-                        finished = h.wait(remaining) if remaining is not None else h.wait()
-                        if not finished:
-                            h.cancel()
-                        res2 = h.get()
-                    solving += time.perf_counter() - s0
-                    if res2.satisfiable:
-                        res = res2
-                if res.satisfiable:
-                    status = Status.SOLVED
-                    best["exhausted"] = res.exhausted and finished
-                    best["horizon"] = t
-                    if optimal and horizon is None and slack > 0:
-                        _widen(ctl, t, slack, best, on_model, deadline)
-                    break
-                if not finished:
-                    status = Status.TIME_LIMIT
-                    break
-                if horizon is not None or t >= max_horizon:
-                    status = Status.DEPTH_LIMIT     # no plan within the horizon
-                    break
-                if timed_out():
-                    status = Status.TIME_LIMIT
-                    break
-                ctl.release_external(clingo.Function("query", [clingo.Number(t)]))
-                # the next horizon: one step at a time at first, then ~1.5
-                # times further (proving that no plan fits in one step less
-                # than needed is the expensive part; plans may finish early)
-                t_next = min(max_horizon, t + 1 if t < 4 else t + max(1, t // 2))
-                g0 = time.perf_counter()
-                ctl.ground([("step", [clingo.Number(k)]) for k in range(t + 1, t_next + 1)]
-                           + [("check", [clingo.Number(t_next)])])
-                grounding += time.perf_counter() - g0
-                t = t_next
-    except RuntimeError as e:
-        if _memory_error(e):
-            status = Status.MEMORY_LIMIT
-        else:
-            raise EngineError(f"clingo: {e}") from None
-    except MemoryError:
-        status = Status.MEMORY_LIMIT
-
-    stats_ctl = ctl.statistics if status is not Status.MEMORY_LIMIT else {}
-    ground_size = None
-    try:
-        lp = stats_ctl["problem"]["lp"]
-        ground_size = {"atoms": int(lp["atoms"]), "rules": int(lp["rules"])}
-    except (KeyError, TypeError):
-        pass
-    info.update(undecided_horizons=unknown)
-    info.update(horizon=best.get("horizon", t), grounding_seconds=round(grounding, 6), solving_seconds=round(solving, 6),
-                ground_size=ground_size)
+    opts = dict(optimal=optimal, horizon=horizon, max_horizon=max_horizon,
+                time_limit=None if time_limit is None else max(0.0, time_limit - g.seconds),
+                max_level=max_level, slack=slack)
+    if memory_limit_mb:
+        out = _solve_in_child(g.facts, opts, memory_limit_mb)
+    else:
+        out = solve_facts(g.facts, opts, progress)
+    status = Status(out["status"])
+    for k in ("horizon", "grounding_seconds", "solving_seconds", "ground_size", "undecided_horizons"):
+        info[k] = out.get(k)
+    if out.get("error"):
+        info["error"] = out["error"]
     plan: list[str] = []
     trees: list[TreeNode] = []
     info["optimal"] = False
-    if status is Status.SOLVED and "symbols" in best:
-        plan, trees = _decode(best["symbols"], g, len(g.tasks))
-        info["cost"] = best["cost"][0] if best["cost"] else len(plan)
+    if status is Status.SOLVED:
+        plan, trees = _decode(out["symbols"], g, len(g.tasks))
+        info["cost"] = out["cost"][0] if out["cost"] else len(plan)
         # the search ran to its end: the last model's cost is the least
         # (a plan of cost 0 cannot be bettered: costs are not negative)
-        info["optimal"] = bool(optimal and (best.get("proven") or best.get("exhausted")
+        info["optimal"] = bool(optimal and (out.get("proven") or out.get("exhausted")
                                             or info["cost"] == 0))
-    elif status is Status.SOLVED:
-        status = Status.TIME_LIMIT
     seconds = time.perf_counter() - t_start
     stats = Stats(nodes=g.nodes, backtracks=0, seconds=seconds,
                   depth=max((tr.depth() for tr in trees), default=0), engine="asp", asp=info)
@@ -242,6 +115,194 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
         result.validation_errors = domain.validate(plan, trees, task)
         result.valid = not result.validation_errors
     return result
+
+
+def _solve_child(conn, facts: str, opts: dict, memory_limit_mb: int) -> None:
+    import os
+
+    import clingo  # noqa: F401  (loaded before the limit: the limit is for solving)
+
+    # clingo's own last words when it cannot allocate go nowhere: the parent
+    # reports memory_limit
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 2)
+
+    with open("/proc/self/statm") as f:
+        used = int(f.read().split()[0]) * resource.getpagesize()
+    limit = used + memory_limit_mb * 1024 * 1024
+    with contextlib.suppress(ValueError, OSError):
+        resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+    try:
+        conn.send(solve_facts(facts, opts))
+    except BaseException as e:  # MemoryError and the like: the parent reports it
+        with contextlib.suppress(Exception):
+            conn.send({"status": Status.MEMORY_LIMIT.value
+                       if _memory_error(e) or isinstance(e, EngineError) and _memory_error(e)
+                       else "error",
+                       "error": f"{type(e).__name__}: {e}"})
+
+
+def _solve_in_child(facts: str, opts: dict, memory_limit_mb: int) -> dict:
+    """solve_facts in a spawned process under an address-space limit."""
+    import multiprocessing as mp
+
+    ctx = mp.get_context("spawn")
+    mine, theirs = ctx.Pipe(duplex=False)
+    p = ctx.Process(target=_solve_child, args=(theirs, facts, opts, memory_limit_mb), daemon=True)
+    p.start()
+    theirs.close()
+    wait = None if opts.get("time_limit") is None else opts["time_limit"] + 10.0
+    try:
+        if mine.poll(wait):
+            try:
+                out = mine.recv()
+            except EOFError:
+                out = None
+        else:
+            out = {"status": Status.TIME_LIMIT.value}
+    finally:
+        if p.is_alive():
+            p.terminate()
+        p.join(timeout=5)
+    if out is None:          # the process died: clingo aborts when memory runs out
+        out = {"status": Status.MEMORY_LIMIT.value,
+               "error": f"clingo stopped (exit {p.exitcode}) under the {memory_limit_mb} MB limit"}
+    if out.get("status") == "error":
+        raise EngineError(f"clingo: {out.get('error')}")
+    return out
+
+
+def _plain(sym):
+    """A clingo symbol as plain data (picklable): numbers as int, functions
+    as (name, args)."""
+    import clingo
+
+    if sym.type == clingo.SymbolType.Number:
+        return sym.number
+    return (sym.name, tuple(_plain(a) for a in sym.arguments))
+
+
+def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]] = None) -> dict:
+    """The multi-shot solving loop over the facts of a control graph; plain
+    data out: status, the shown atoms of the best model, cost, horizon,
+    ground size and times."""
+    import clingo
+
+    optimal, horizon = opts.get("optimal", False), opts.get("horizon")
+    max_horizon, slack = opts.get("max_horizon", 200), opts.get("slack", 6)
+    time_limit = opts.get("time_limit")
+    t_start = time.perf_counter()
+    deadline = None if time_limit is None else t_start + time_limit
+    ctl = clingo.Control(["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"])
+    ctl.configuration.solve.opt_mode = "opt" if optimal else "ignore"
+    ctl.add("base", [], facts)
+    ctl.load(str(ENCODING))
+    grounding = solving = 0.0
+    best: dict = {}
+
+    def on_model(m):
+        best["symbols"] = [_plain(x) for x in m.symbols(shown=True)]
+        best["cost"] = list(m.cost)
+        best["proven"] = m.optimality_proven
+
+    def timed_out() -> bool:
+        return deadline is not None and time.perf_counter() > deadline
+
+    status: Optional[Status] = None
+    unknown: list[int] = []          # horizons left undecided (see budget below)
+    error = None
+    t = 0
+    try:
+        g0 = time.perf_counter()
+        if horizon is not None:
+            parts = [("base", [])] + [("step", [clingo.Number(k)]) for k in range(1, horizon + 1)]
+            ctl.ground(parts + [("check", [clingo.Number(horizon)])])
+            t = horizon
+        else:
+            ctl.ground([("base", []), ("check", [clingo.Number(0)])])
+        grounding += time.perf_counter() - g0
+        while True:
+            if progress:
+                progress(t)
+            ctl.assign_external(clingo.Function("query", [clingo.Number(t)]), True)
+            s0 = time.perf_counter()
+            remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+            # a horizon below the last one tried may take long to prove
+            # plan-free: give it a share of the time spent so far, then
+            # move on to a larger horizon (where a plan is easier found)
+            budget = None
+            if horizon is None and t < max_horizon:
+                budget = max(0.25, 0.5 * (time.perf_counter() - t_start))
+                if remaining is not None:
+                    budget = min(budget, remaining)
+            wait_for = budget if budget is not None else remaining
+            with ctl.solve(on_model=on_model, async_=True) as h:
+                finished = h.wait(wait_for) if wait_for is not None else h.wait()
+                if not finished:
+                    h.cancel()
+                res = h.get()
+            solving += time.perf_counter() - s0
+            if not finished and budget is not None and not res.satisfiable and not timed_out():
+                unknown.append(t)              # undecided: try further out
+                finished = True
+            if res.satisfiable and optimal and not (finished and res.exhausted) \
+                    and budget is not None and not timed_out():
+                # a plan at this horizon: now the whole remaining time
+                # for proving the least cost
+                s0 = time.perf_counter()
+                remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
+                with ctl.solve(on_model=on_model, async_=True) as h:
+                    finished = h.wait(remaining) if remaining is not None else h.wait()
+                    if not finished:
+                        h.cancel()
+                    res2 = h.get()
+                solving += time.perf_counter() - s0
+                if res2.satisfiable:
+                    res = res2
+            if res.satisfiable:
+                status = Status.SOLVED
+                best["exhausted"] = res.exhausted and finished
+                best["horizon"] = t
+                if optimal and horizon is None and slack > 0:
+                    _widen(ctl, t, slack, best, on_model, deadline)
+                break
+            if not finished:
+                status = Status.TIME_LIMIT
+                break
+            if horizon is not None or t >= max_horizon:
+                status = Status.DEPTH_LIMIT     # no plan within the horizon
+                break
+            if timed_out():
+                status = Status.TIME_LIMIT
+                break
+            ctl.release_external(clingo.Function("query", [clingo.Number(t)]))
+            t_next = min(max_horizon, t + 1 if t < 4 else t + max(1, t // 2))
+            g0 = time.perf_counter()
+            ctl.ground([("step", [clingo.Number(k)]) for k in range(t + 1, t_next + 1)]
+                       + [("check", [clingo.Number(t_next)])])
+            grounding += time.perf_counter() - g0
+            t = t_next
+    except RuntimeError as e:
+        if not _memory_error(e):
+            raise EngineError(f"clingo: {e}") from None
+        status, error = Status.MEMORY_LIMIT, str(e)
+    except MemoryError as e:
+        status, error = Status.MEMORY_LIMIT, str(e) or "out of memory"
+
+    ground_size = None
+    if status is not Status.MEMORY_LIMIT:
+        with contextlib.suppress(KeyError, TypeError, RuntimeError):
+            lp = ctl.statistics["problem"]["lp"]
+            ground_size = {"atoms": int(lp["atoms"]), "rules": int(lp["rules"])}
+    if status is Status.SOLVED and "symbols" not in best:
+        status = Status.TIME_LIMIT
+    out = {"status": status.value, "horizon": best.get("horizon", t),
+           "grounding_seconds": round(grounding, 6), "solving_seconds": round(solving, 6),
+           "ground_size": ground_size, "undecided_horizons": unknown, "error": error}
+    if status is Status.SOLVED:
+        out.update(symbols=best["symbols"], cost=best["cost"], proven=best.get("proven"),
+                   exhausted=best.get("exhausted"))
+    return out
 
 
 def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline) -> None:
@@ -271,61 +332,57 @@ def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline) -> None:
 
 
 def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode]]:
-    """The plan and the refinement trees from the shown atoms of a model:
-    act/3, call/4, reached/3, ret/2, pop/3, fork/4, replayed per thread in
-    time order."""
+    """The plan and the refinement trees from the shown atoms of a model
+    (as plain (name, args) data): act/3, call/4, clcall/3, reached/3, ret/2,
+    pop/3, fork/4, replayed per thread in time order."""
     # within a step: its event first, then the return of the top frame,
     # then the frames left as it unwinds (pop/3), from the top down
     rank = {"act": 0, "call": 0, "clcall": 0, "reached": 0, "fork": 0, "ret": 1, "pop": 2}
     events = []
-    for s in symbols:
-        args = s.arguments
-        t = args[-1].number
-        level = -args[1].number if s.name == "pop" else 0
-        events.append((t, rank[s.name], level, s.name, args))
+    for name, args in symbols:
+        t = args[-1]
+        level = -args[1] if name == "pop" else 0
+        events.append((t, rank[name], level, name, args))
     events.sort(key=lambda e: e[:3])
-    events = [(t, name, args) for t, _, _, name, args in events]
     roots: list[list[TreeNode]] = [[] for _ in range(ntasks)]
-    stacks: dict[str, list[list[TreeNode]]] = {f"r({k + 1})": [roots[k]] for k in range(ntasks)}
-    forks: dict[str, TreeNode] = {}
+    stacks: dict = {("r", (k + 1,)): [roots[k]] for k in range(ntasks)}
+    forks: dict = {}
     plan: list[str] = []
 
     def frames(th) -> list[list[TreeNode]]:
-        key = str(th)
-        st = stacks.get(key)
+        st = stacks.get(th)
         if not st:                               # a branch starting: its list in the fork node
-            parent = th.arguments
-            node = forks[f"{parent[0]}|{parent[1]}|{parent[2]}"]
-            b = parent[3].number
+            parent, n, i, b = th[1]
+            node = forks[(parent, n, i)]
             while len(node.branches) < b:
                 node.branches.append([])
-            st = stacks[key] = [node.branches[b - 1]]
+            st = stacks[th] = [node.branches[b - 1]]
         return st
 
-    for t, name, args in events:
+    for _, _, _, name, args in events:
         th = args[0]
         st = frames(th)
         if name == "act":
-            a = g.actions[args[1].number]
+            a = g.actions[args[1]]
             plan.append(a)
             st[-1].append(TreeNode(kind="action", action=a))
         elif name == "call":
-            head, task, bindings = g.methods[args[2].number]
+            head, task, bindings = g.methods[args[2]]
             node = TreeNode(kind="method", task=task, method=head, bindings=dict(bindings))
             st[-1].append(node)
             st.append(node.children)
         elif name == "clcall":                   # the classical fallback for a goal
-            node = TreeNode(kind="method", task=g.task_names[args[1].number], method="classical")
+            node = TreeNode(kind="method", task=g.task_names[args[1]], method="classical")
             st[-1].append(node)
             st.append(node.children)
         elif name == "reached":
-            st[-1].append(TreeNode(kind="reached", task=g.task_names[args[1].number]))
+            st[-1].append(TreeNode(kind="reached", task=g.task_names[args[1]]))
         elif name in ("ret", "pop"):
             st.pop()
         elif name == "fork":
             node = TreeNode(kind="concurrent", branches=[])
             st[-1].append(node)
-            forks[f"{th}|{args[1]}|{args[2]}"] = node
+            forks[(th, args[1], args[2])] = node
     trees = [r[0] for r in roots if r]
     return plan, trees
 

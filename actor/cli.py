@@ -104,6 +104,9 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
                                                "within the horizon.")] = False,
          horizon: Annotated[Optional[int], typer.Option(help="asp: solve at this many steps "
                                                         "(default: grow until a plan).")] = None,
+         memory_limit: Annotated[int, typer.Option(help="asp: megabytes for clingo (it runs "
+                                                   "in its own process; 0: no limit, in this "
+                                                   "process).")] = 4096,
          ) -> None:
     """Plan a task with SeRPE (or clingo); print the plan and refinement tree.
 
@@ -126,7 +129,8 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
     try:
         if backend == "asp":
             from .asp import plan_asp
-            result = plan_asp(dom, task, optimal=optimal, horizon=horizon, time_limit=time_limit)
+            result = plan_asp(dom, task, optimal=optimal, horizon=horizon, time_limit=time_limit,
+                              memory_limit_mb=memory_limit or None)
         elif backend == "portfolio":
             from .portfolio import plan_portfolio
             result = plan_portfolio(dom, task, optimal=optimal, horizon=horizon,

@@ -47,8 +47,8 @@ def result_text(result: PlanResult) -> str:
         size = a.get("ground_size") or {}
         line = (f"status: {result.status.value}  (clingo: horizon {a.get('horizon')}, "
                 f"{a.get('ground_nodes')} graph nodes, {size.get('atoms', '?')} atoms, "
-                f"{size.get('rules', '?')} rules, grounding {a.get('grounding_seconds', 0) * 1000:.0f} ms, "
-                f"solving {a.get('solving_seconds', 0) * 1000:.0f} ms, {s.seconds * 1000:.0f} ms in all)")
+                f"{size.get('rules', '?')} rules, grounding {(a.get('grounding_seconds') or 0) * 1000:.0f} ms, "
+                f"solving {(a.get('solving_seconds') or 0) * 1000:.0f} ms, {s.seconds * 1000:.0f} ms in all)")
         out = [line]
         if result.solved:
             out.append(f"cost: {a.get('cost')}" + (" (optimal within the horizon)" if a.get("optimal") else ""))

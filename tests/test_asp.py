@@ -110,6 +110,14 @@ def test_horizon_and_time_limits_are_reported():
     assert r.status is Status.TIME_LIMIT
 
 
+def test_memory_limit_stops_clingo_with_a_status():
+    dom = load_domain(DOMAINS / "containers_interleave.pl")
+    r = plan_asp(dom, memory_limit_mb=30)          # clingo in a child process
+    assert r.status is Status.MEMORY_LIMIT
+    r = plan_asp(dom, memory_limit_mb=2048)
+    assert r.solved and r.valid
+
+
 def test_unbounded_values_are_found_by_fixpoint_or_named():
     # battery levels: integers without a range, reached from the initial
     # value by the effects, to a fixpoint
