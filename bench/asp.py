@@ -10,6 +10,8 @@ Three tables:
   engines   generated containers problems with 1 to N put_in_pile tasks:
             SeRPE's time and plan length, the ASP engine's (first plan, and
             --optimal), their ratio
+  dead ends n independent choices checked only at the end: depth-first
+            search meets 2^n - 1 failing checks, clingo propagates the check
   instances Instances(M, τ, s0) for put_in_pile on generated problems of
             10 to 200 containers, by the Prolog engine and by clingo
 
@@ -64,6 +66,37 @@ def engines_table(max_tasks: int, tmp: Path) -> None:
               f"{to:>7.2f} {len(o.plan):>4} {str(o.stats.asp.get('optimal')):>6}")
 
 
+def dead_ends_text(n: int) -> str:
+    """domains/dead_ends.pl with n choices."""
+    text = (ROOT / "domains" / "dead_ends.pl").read_text()
+    bits = ", ".join(f"b{i}" for i in range(1, n + 1))
+    body = ", ".join(f"choose(b{i})" for i in range(1, n + 1))
+    lines = []
+    for line in text.splitlines():
+        if line.startswith("type(bit,"):
+            line = f"type(bit, [{bits}])."
+        elif line.startswith("method(m_all,"):
+            line = f"method(m_all, all, [], [{body}, check])."
+        lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def dead_ends_table(sizes, tmp: Path) -> None:
+    print("\ndead ends (domains/dead_ends.pl with n choices): SeRPE against clingo, 60 s each")
+    print(f"{'n':>3} {'serpe s':>8} {'nodes':>9} {'status':>10} {'asp s':>7} {'status':>8}")
+    for n in sizes:
+        f = tmp / f"dead{n}.pl"
+        f.write_text(dead_ends_text(n))
+        dom = load_domain(f)
+        t0 = time.perf_counter()
+        s = dom.plan(validate=False, time_limit=60)
+        ts = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        a = plan_asp(dom, validate=False, time_limit=60)
+        ta = time.perf_counter() - t0
+        print(f"{n:>3} {ts:>8.2f} {s.stats.nodes:>9} {s.status.value:>10} {ta:>7.2f} {a.status.value:>8}")
+
+
 def instances_table(sizes, tmp: Path) -> None:
     print("\nInstances(M, put_in_pile(c1, p1), s0) on containers with n containers")
     print(f"{'n':>5} {'prolog s':>9} {'asp s':>8} {'same':>5}")
@@ -99,6 +132,7 @@ def main() -> None:
         f.write_text(containers_problem(2, 7))
         horizon_table(load_domain(f), "containers, 2 tasks", [5, 10, 15, 20, 30, 40])
         engines_table(args.max_tasks, tmp)
+        dead_ends_table([8, 12, 16, 18, 20], tmp)
         instances_table([int(x) for x in args.sizes.split(",")], tmp)
 
 

@@ -194,3 +194,11 @@ def test_classical_refinement_is_refused_where_a_method_applies():
     tree = TreeNode(kind="method", task=task, method="classical", children=[])
     errs = dom.validate([], [tree], task)
     assert any("although a method applies" in e for e in errs)
+
+
+def test_dead_end_heavy_choices_are_easy_for_asp_and_hard_for_dfs():
+    dom = load_domain(DOMAINS / "dead_ends.pl")
+    assert dom.plan(node_limit=20000).status is Status.NODE_LIMIT
+    r = plan_asp(dom)
+    assert r.solved and r.valid
+    assert r.plan == [f"set_on(b{i})" for i in range(1, 17)]
