@@ -236,11 +236,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
                 if remaining is not None:
                     budget = min(budget, remaining)
             wait_for = budget if budget is not None else remaining
-            with ctl.solve(on_model=on_model, async_=True) as h:
-                finished = h.wait(wait_for) if wait_for is not None else h.wait()
-                if not finished:
-                    h.cancel()
-                res = h.get()
+            finished, res = _solve(ctl, on_model, wait_for)
             solving += time.perf_counter() - s0
             if not finished and budget is not None and not res.satisfiable and not timed_out():
                 unknown.append(t)              # undecided: try further out
@@ -251,11 +247,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
                 # for proving the least cost
                 s0 = time.perf_counter()
                 remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-                with ctl.solve(on_model=on_model, async_=True) as h:
-                    finished = h.wait(remaining) if remaining is not None else h.wait()
-                    if not finished:
-                        h.cancel()
-                    res2 = h.get()
+                finished, res2 = _solve(ctl, on_model, remaining)
                 solving += time.perf_counter() - s0
                 if res2.satisfiable:
                     res = res2
@@ -305,6 +297,16 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     return out
 
 
+def _solve(ctl, on_model, seconds: Optional[float]):
+    """One solve call, interrupted after `seconds` (None: no limit):
+    (finished, result)."""
+    with ctl.solve(on_model=on_model, async_=True) as h:
+        finished = h.wait(seconds) if seconds is not None else h.wait()
+        if not finished:
+            h.cancel()
+        return finished, h.get()
+
+
 def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline) -> None:
     """Optimal mode: look for cheaper plans at horizons t+1 .. t+slack."""
     import clingo
@@ -318,11 +320,7 @@ def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline) -> None:
         ctl.assign_external(clingo.Function("query", [clingo.Number(k)]), True)
         best.clear()
         remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-        with ctl.solve(on_model=on_model, async_=True) as h:
-            done = h.wait(remaining) if remaining is not None else h.wait()
-            if not done:
-                h.cancel()
-            res = h.get()
+        done, res = _solve(ctl, on_model, remaining)
         if res.satisfiable and "cost" in best and best["cost"] < found["cost"]:
             found = dict(best, exhausted=res.exhausted and done, horizon=k)
         if not done:
