@@ -11,26 +11,11 @@ type(container, [c1, c2, c3]).
 type(pile, [p1, p2, p3]).
 type(dock, [d1, d2, d3]).
 
-state_var(loc(robot), dock).
-state_var(cargo(robot), [nil | container]).
-state_var(occupied(dock), boolean).
-state_var(pos(container), [nil | container]).
-state_var(pile(container), [nil | pile]).
-state_var(top(pile), [nil | container]).
+include('containers/actions.pl').
 
 at(p1, d1).  at(p2, d2).  at(p3, d3).
 link(d1, d2). link(d2, d3). link(d3, d1).
 adj(X, Y) :- link(X, Y) ; link(Y, X).
-
-action(load(R, C, C1, P, D),
-       [at(P, D), cargo(R) = nil, loc(R) = D, pos(C) = C1, top(P) = C],
-       [cargo(R) := C, pile(C) := nil, pos(C) := R, top(P) := C1]).
-action(unload(R, C, C1, P, D),
-       [at(P, D), pos(C) = R, loc(R) = D, top(P) = C1],
-       [cargo(R) := nil, pile(C) := P, pos(C) := C1, top(P) := C]).
-action(move(R, D, D1),
-       [adj(D, D1), loc(R) = D, occupied(D1) = f],
-       [loc(R) := D1, occupied(D) := f, occupied(D1) := t]).
 
 % put_in_pile(R, C, P1): robot R puts container C into pile P1.
 method(m1_put_in_pile(R, C, P1), put_in_pile(R, C, P1), [pile(C) = P1], []).

@@ -67,16 +67,20 @@ and observed by the actor.
 :- dynamic actor_counter/1.
 actor_counter(0).
 
+%  A fresh module for a session over domain D, with its dynamic predicates.
+session_module(D, A) :-
+    with_mutex(rae_actor, ( retract(actor_counter(N0)), N is N0 + 1, assertz(actor_counter(N)) )),
+    format(atom(A), 'rae_actor_~d', [N]),
+    set_module(A:class(temporary)),
+    forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$cand'/3, '$held'/2, '$task_of'/2]),
+           dynamic(A:P)),
+    assertz(A:'$domain'(D)).
+
 %! actor_new(+D, -A) is det.
 %  A new acting session over domain D: ξ from init/2, the world from
 %  init/2 overridden by world/2.
 actor_new(D, A) :-
-    with_mutex(rae_actor, ( retract(actor_counter(N0)), N is N0 + 1, assertz(actor_counter(N)) )),
-    format(atom(A), 'rae_actor_~d', [N]),
-    set_module(A:class(temporary)),
-    dynamic(A:'$sv_value'/4), dynamic(A:'$code'/2), dynamic(A:'$branch'/3),
-    dynamic(A:'$cand'/3), dynamic(A:'$held'/2), dynamic(A:'$task_of'/2),
-    assertz(A:'$domain'(D)),
+    session_module(D, A),
     forall(D:'$init'(SV, V), state_assign(db(A, xi), SV, V, _)),
     forall(D:'$init'(SV, V), state_assign(db(A, world), SV, V, _)),
     forall(D:'$world'(SV, V), state_assign(db(A, world), SV, V, _)).
@@ -90,12 +94,7 @@ actor_new(D, A) :-
 %  in ξ: what the actor has already seen).
 actor_fork(A, Ids, Us, B) :-
     domain_of(A, D),
-    with_mutex(rae_actor, ( retract(actor_counter(N0)), N is N0 + 1, assertz(actor_counter(N)) )),
-    format(atom(B), 'rae_actor_~d', [N]),
-    set_module(B:class(temporary)),
-    dynamic(B:'$sv_value'/4), dynamic(B:'$code'/2), dynamic(B:'$branch'/3),
-    dynamic(B:'$cand'/3), dynamic(B:'$held'/2), dynamic(B:'$task_of'/2),
-    assertz(B:'$domain'(D)),
+    session_module(D, B),
     state_pairs(db(A, xi), Pairs),
     forall(member(SV-V, Pairs), ( state_assign(db(B, xi), SV, V, _),
                                   state_assign(db(B, world), SV, V, _) )),

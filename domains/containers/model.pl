@@ -1,14 +1,10 @@
-% The containers model of the notes (section 3.3): state variables,
-% action models and methods. Objects, the layout (at/2, adj/2) and the
-% state come from the file that includes this one: ../containers.pl (the
-% notes' s0) or a generated problem (rae generate containers N).
+% The containers model of the notes (section 3.3): the methods, over the
+% state variables and action models of actions.pl. Objects, the layout
+% (at/2, adj/2) and the state come from the file that includes this one:
+% ../containers.pl (the notes' s0) or a generated problem (rae generate
+% containers N).
 
-state_var(loc(robot), dock).
-state_var(cargo(robot), [nil | container]).
-state_var(occupied(dock), boolean).
-state_var(pos(container), [nil | container] ).
-state_var(pile(container), [nil | pile]).
-state_var(top(pile), [nil | container]).
+include('actions.pl').
 
 % next_hop(From, To, Next): the first move of a shortest route, a derived
 % rigid relation computed by breadth-first search over adj/2.
@@ -19,17 +15,6 @@ bfs([[X|Rest]|Queue], To, Seen, Path) :-
     findall(Y, member([Y|_], New), Ys), append(Seen, Ys, Seen1),
     append(Queue, New, Queue1),
     bfs(Queue1, To, Seen1, Path).
-
-% Descriptive action models of the commands.
-action(load(R, C, C1, P, D),
-       [at(P, D), cargo(R) = nil, loc(R) = D, pos(C) = C1, top(P) = C],
-       [cargo(R) := C, pile(C) := nil, pos(C) := R, top(P) := C1]).
-action(unload(R, C, C1, P, D),
-       [at(P, D), pos(C) = R, loc(R) = D, top(P) = C1],
-       [cargo(R) := nil, pile(C) := P, pos(C) := C1, top(P) := C]).
-action(move(R, D, D1),
-       [adj(D, D1), loc(R) = D, occupied(D1) = f],
-       [loc(R) := D1, occupied(D) := f, occupied(D1) := t]).
 
 % put_in_pile(C, P1): put container C into pile P1 if it is not there.
 method(m1_put_in_pile(C, P1), put_in_pile(C, P1),
