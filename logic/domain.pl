@@ -393,12 +393,63 @@ check_decl(d(parameters/1, [P], C), _, _, D) :-
     \+ memberchk(P, [lifted, ground]),
     err(C, P, "parameters/1 takes lifted or ground, not ~q", [P], D).
 check_decl(d(rigid, H, C), _, Env, D) :-
+    acting_relation(C, H, Env, D).
+check_decl(d(rigid, H, C), _, Env, D) :-
     functor(H, N, A),
     Env = env(_, _, _, Cmds, Tasks, _, _, _, _, _),
     (   memberchk(N/A, Cmds) -> Kind = command
     ;   memberchk(N/A, Tasks) -> Kind = task
     ),
     err(C, H, "~w/~w is defined as a rigid relation and is also a ~w", [N, A, Kind], D).
+
+%  The relations the simulated platform and the acting planners read
+%  (logic/rae.pl, serpe.pl): their arguments, where given, have the
+%  shapes those programs expect.
+acting_relation(C, world_choice(SV, Vs), Env, D) :- !,
+    (   nonvar(SV), \+ is_sv(Env, SV)
+    ->  err(C, SV, "world_choice/2: ~q is not a declared state variable", [SV], D)
+    ;   nonvar(Vs), \+ ( is_list(Vs), Vs \== [] )
+    ->  err(C, Vs, "world_choice/2 takes a non-empty list of values, not ~q", [Vs], D)
+    ;   nonvar(SV), is_list(Vs), sv_decl(Env, SV, sv(_, _, _, R, _)),
+        member(V, Vs), nonvar(V), \+ in_range(Env, V, R)
+    ->  err(C, V, "world_choice/2: value ~q of ~q is outside its range ~q", [V, SV, R], D)
+    ).
+acting_relation(C, failure_effect(Cmd, Effs), Env, D) :- !,
+    (   acting_command(C, failure_effect/2, Cmd, Env, D)
+    ;   acting_effects(C, failure_effect/2, Effs, Env, D)
+    ).
+acting_relation(C, outcome(Cmd, Test, Effs), Env, D) :- !,
+    (   acting_command(C, outcome/3, Cmd, Env, D)
+    ;   nonvar(Test), check_test(C, Test, Env, D)
+    ;   acting_effects(C, outcome/3, Effs, Env, D)
+    ).
+acting_relation(C, ruled_out(SV, _, Test), Env, D) :- !,
+    (   nonvar(SV), \+ is_sv(Env, SV)
+    ->  err(C, SV, "ruled_out/3: ~q is not a declared state variable", [SV], D)
+    ;   nonvar(Test), check_test(C, Test, Env, D)
+    ).
+acting_relation(C, failure_probability(Cmd, P), Env, D) :- !,
+    (   acting_command(C, failure_probability/2, Cmd, Env, D)
+    ;   nonvar(P), \+ ( number(P), P >= 0, P =< 1 )
+    ->  err(C, P, "failure_probability/2 takes a probability between 0 and 1, not ~q", [P], D)
+    ).
+acting_relation(C, fails_if(Cmd, Test), Env, D) :- !,
+    (   acting_command(C, fails_if/2, Cmd, Env, D)
+    ;   nonvar(Test), check_test(C, Test, Env, D)
+    ).
+
+acting_command(C, Rel, Cmd, Env, D) :-
+    nonvar(Cmd),
+    Env = env(_, _, _, Cmds, _, _, _, _, _, _),
+    \+ ( callable(Cmd), functor(Cmd, N, A), memberchk(N/A, Cmds) ),
+    err(C, Cmd, "~w: ~q is not a command of the domain", [Rel, Cmd], D).
+
+acting_effects(C, Rel, Effs, Env, D) :-
+    nonvar(Effs),
+    (   \+ is_list(Effs)
+    ->  err(C, Effs, "~w: the effects must be a list of assignments, not ~q", [Rel, Effs], D)
+    ;   member(E, Effs), check_effect(C, E, Env, D)
+    ).
 
 global_check(Decls, Env, D) :-
     Env = env(_, Objs, _, _, _, _, _, _, _, _),
