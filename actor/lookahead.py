@@ -25,7 +25,7 @@ receding horizon: with `horizon=H` it returns the first H actions of a
 plan. Simulate checks the remaining plan against the current ξ with the
 action models (ActingSession.simulate). Planning and acting share the one
 engine thread; the concurrent variant, with the planner in its own process,
-is not here yet.
+is actor/concurrent.py.
 """
 from __future__ import annotations
 
