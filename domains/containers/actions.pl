@@ -4,7 +4,7 @@
 state_var(loc(robot), dock).
 state_var(cargo(robot), [nil | container]).
 state_var(occupied(dock), boolean).
-state_var(pos(container), [nil | container] ).
+state_var(pos(container), [nil, robot | container]).   % on a container, on a robot, or at the bottom of a pile
 state_var(pile(container), [nil | pile]).
 state_var(top(pile), [nil | container]).
 
