@@ -15,6 +15,10 @@
                 a ← pop-first-action(π); perform a
                 s ← abstraction of observed state ξ
 
+Refine-Lookahead goes on with its plan, instead of replanning, after an
+action that changed nothing observable: SeRPE is deterministic, so it would
+plan the same thing again from the same state, that action first, forever.
+
 A task is accomplished (s ⊨ τ) when SeRPE, from the observed state, finds
 that nothing is left to do (a goal `achieve(G)` that holds, an empty plan),
 or when the last action of a complete plan has been performed. When no plan
@@ -178,6 +182,7 @@ class LookaheadActor:
                         break
                 action = plan.pop(0)
                 performed += 1
+                before = self.session.state() if self.mode == "lookahead" else None
                 if not self._perform(rec, action):
                     rec.retries += 1
                     self._emit("replan", task=task, reason="command failed", action=action)
@@ -185,6 +190,12 @@ class LookaheadActor:
                 if self.mode == "lookahead":
                     if complete and not plan:
                         return end(TaskStatus.SUCCEEDED)  # the last action of a whole plan
+                    if plan and self.session.state() == before:
+                        # nothing observable changed: SeRPE would give the same
+                        # plan again, first action included (a move to where
+                        # the robot is), and never get further; go on instead
+                        self._emit("plan_kept", task=task, reason="state unchanged")
+                        continue
                     break                               # replan after every action
             else:
                 if complete and self.mode == "lazy":

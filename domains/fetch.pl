@@ -35,6 +35,10 @@ action(move_to(R, L),
 action(perceive(R, L),
        [loc(R) = L, sensor(R) = working],
        [view(R, L) := t]).
+% What perceiving may show, for planners that replan when the world
+% disagrees (acting with planning): a container whose position is unknown
+% may be at the place perceived. `rae plan` does not assume it.
+outcome(perceive(_, L), pos(C) = unknown, [pos(C) := L]).
 action(address_emergency(R, L, I),
        [loc(R) = L],
        [addressed(I) := t, emergency_handling(R) := f]).

@@ -1,6 +1,8 @@
 """Acting with planning: Refine-Lookahead and Refine-Lazy-Lookahead."""
 import json
 
+import pytest
+
 from actor import load_domain
 from actor.lookahead import LookaheadActor
 from actor.rae import TaskStatus
@@ -315,3 +317,33 @@ def test_a_failed_command_changes_the_world_by_its_failure_effect():
     assert failed["reason"] == "fails_if"
     assert ["door_open(d1)", "f"] in failed["observations"]
     assert ["battery(r1)", "3"] in failed["observations"]      # 5 - open - failed pass
+
+
+# The notes' examples. The open-door methods are Rae's operational model:
+# they are not written to be planned again from the middle (monitor_status
+# and grasp cannot run twice), which is the notes' caveat on lookahead, so
+# the modes that replan from the observed state are not run on them.
+NOTES_EXAMPLES = [("fetch.pl", "fetch_known.pl", None, True),
+                  ("fetch.pl", "fetch_unknown.pl", None, True),
+                  ("containers.pl", None, "put_in_pile(c1,p2)", True),
+                  ("containers.pl", None, "put_in_pile(c3,p1)", True),
+                  ("opendoor.pl", None, "opendoor(r1,d1)", False),
+                  ("opendoor.pl", None, "opendoor(r1,d2)", False),
+                  ("opendoor.pl", None, "opendoor(r1,d3)", False)]
+
+
+@pytest.mark.parametrize("mode", ["rae", "reap", "lookahead", "lazy", "concurrent", "upom"])
+def test_every_mode_acts_out_the_notes_examples(mode, tmp_path):
+    from actor.experiment import make_actor
+    for domain, problem, task, replannable in NOTES_EXAMPLES:
+        if not replannable and mode in ("lookahead", "lazy", "concurrent"):
+            continue
+        if task:
+            problem_file = tmp_path / "task.pl"
+            problem_file.write_text(f"task({task}).\n")
+        else:
+            problem_file = DOMAINS / problem
+        dom = load_domain(DOMAINS / domain, problem_file)
+        r = make_actor(dom, mode, 1, rollouts=3).run()
+        assert r.tasks and all(t.status is TaskStatus.SUCCEEDED for t in r.tasks), \
+            (mode, domain, problem, task, [t.message for t in r.tasks])

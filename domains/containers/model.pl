@@ -28,6 +28,21 @@ method(m2_put_in_pile(R, C, P, D, P1, D1), put_in_pile(C, P1),
          if(loc(R) \= D1, [navigate(R, D1)]),
          unload(R, C, top(P1), P1, D1) ]).
 
+% put_in_pile(C, P1) when a robot already carries C: a state that acting
+% reaches (after load, a lookahead actor plans again from there).
+method(m3_put_in_pile(R, C, P1, D1), put_in_pile(C, P1),
+       [pos(C) = R, isa(R, robot), at(P1, D1)],
+       [ if(loc(R) \= D1, [navigate(R, D1)]),
+         unload(R, C, top(P1), P1, D1) ]).
+
+% Recovery (see README, "Recovery methods"): a robot that carries another
+% container when no method applies puts it down here, on a pile other than
+% the one of the container to move.
+method(m_put_aside(R, C1, P, D), recover(put_in_pile(C, _)),
+       [isa(R, robot), cargo(R) = C1, C1 \= nil, C1 \= C, loc(R) = D, at(P, D),
+        pile(C) \= P],
+       [ unload(R, C1, top(P), P, D) ]).
+
 % uncover(C): remove everything that is on C.
 method(m1_uncover(C), uncover(C),
        [top(pile(C)) = C],
