@@ -683,6 +683,23 @@ class Translator:
         a = self.n.atom(name)
         return f"{a}({', '.join(self.arg(x, vars_, node, reader) for x in args)})" if args else a
 
+    def hoisted(self, me, vars_: dict) -> tuple[list[str], list[str]]:
+        """The precondition of a method's first subtask, when that is an
+        action, in the method's variables: it is tested in the same state as
+        the method's own precondition (nothing runs in between), so adding
+        it changes no plan; it only rejects the method, and binds its free
+        parameters, before the search commits to it."""
+        if not me.subtasks:
+            return [], []
+        name, args = me.subtasks[0]
+        a = self.m.actions.get(name)
+        if a is None or a.pre is None or len(args) != len(a.params):
+            return [], []
+        mapping = {p: self.arg(x, vars_, me.node, self.rd) for (p, _), x in zip(a.params, args)}
+        pos, neg = [], []
+        self.formula(a.pre, mapping, self.rd, f"action {a.name}", pos, neg)
+        return pos, neg
+
     def translate(self) -> str:
         m, p, n = self.m, self.p, self.n
         out = [f"% Imported from {Path(m.file).name} and {Path(p.file).name} by `rae import`.",
@@ -734,6 +751,9 @@ class Translator:
             task = self.call(tname, targs, vars_, me.node, self.rd, f"method {me.name}")
             pos, neg = [], []
             self.formula(me.pre, vars_, self.rd, f"method {me.name}", pos, neg)
+            hp, hn = self.hoisted(me, vars_)
+            pos += [x for x in hp if x not in pos]
+            neg += [x for x in hn if x not in neg]
             # parameters in negative literals and (in)equalities must be bound
             # before those are tested: a type check binds (or checks) them;
             # the task's own arguments may be unbound too (lifted)
