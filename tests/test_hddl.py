@@ -199,3 +199,11 @@ def test_position_of_an_hddl_error(tmp_path):
     lines = bad.splitlines()
     row = next(i for i, l in enumerate(lines, 1) if "(lnk ?a ?b)" in l)
     assert (diag.line, diag.col) == (row, lines[row - 1].index("lnk") + 1)
+
+
+def test_the_first_actions_precondition_is_hoisted_into_the_method():
+    text = translate_files(ROOT / "domains/hddl/tiny_domain.hddl", ROOT / "domains/hddl/tiny_problem.hddl")
+    m_step = text[text.index("method(m_step"):].split(").\n")[0]
+    pre = m_step.split("[")[1]
+    # m_step's own test, then move's: link(?from, ?to) in the method's variables
+    assert "at(V_from)" in pre and "link(V_from, V_to)" in pre
