@@ -213,11 +213,12 @@ def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = Non
 def experiment(domain: DomainArg,
                problems: Annotated[list[Path], typer.Argument(help="Problem files.")],
                modes: Annotated[str, typer.Option(help="Comma-separated: rae, reap, lookahead, "
-                                                  "lazy, concurrent.")] = "rae,reap,lazy",
+                                                  "lazy, concurrent, upom.")] = "rae,reap,lazy",
                runs: Annotated[int, typer.Option(help="Seeded runs per problem and mode.")] = 100,
                seed: Annotated[int, typer.Option(help="First seed.")] = 1,
                horizon: Annotated[Optional[int], typer.Option(help="SeRPE-Lookahead horizon.")] = None,
                out: Annotated[Path, typer.Option(help="Folder for the CSV files and the plot.")] = Path("results"),
+               rollouts: Annotated[int, typer.Option(help="upom: rollouts per candidate.")] = 20,
                ) -> None:
     """Compare acting modes over seeded runs: a table, CSV files and a plot (PNG, SVG).
 
@@ -231,11 +232,13 @@ def experiment(domain: DomainArg,
         _fail(f"error: unknown mode(s) {', '.join(bad) or '(none)'}: use {', '.join(MODES)}", 2)
     if runs < 1:
         _fail("error: --runs must be at least 1", 2)
+    if rollouts < 1:
+        _fail("error: --rollouts must be at least 1", 2)
     for p in [domain, *problems]:
         _load(domain, p if p != domain else None)   # bad input: a located error, now
     try:
         rows, summary = run_experiment(domain, problems, wanted, runs, seed, horizon,
-                                       lambda s: typer.echo(s, err=True))
+                                       lambda s: typer.echo(s, err=True), rollouts=rollouts)
     except RaeError as e:
         _engine_error(e)
     typer.echo(table(summary))

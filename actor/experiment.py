@@ -42,7 +42,8 @@ def make_actor(dom, mode: str, seed: int, horizon: Optional[int] = None, *,
 
 def run_experiment(domain: Path, problems: list[Path], modes: list[str], runs: int, seed: int,
                    horizon: Optional[int] = None,
-                   progress: Optional[Callable[[str], None]] = None) -> tuple[list[dict], list[dict]]:
+                   progress: Optional[Callable[[str], None]] = None,
+                   rollouts: int = 20) -> tuple[list[dict], list[dict]]:
     rows: list[dict] = []
     summary: list[dict] = []
     for prob in problems:
@@ -50,7 +51,7 @@ def run_experiment(domain: Path, problems: list[Path], modes: list[str], runs: i
         for mode in modes:
             results: list[RunResult] = []
             for i in range(runs):
-                results.append(make_actor(dom, mode, seed + i, horizon).run())
+                results.append(make_actor(dom, mode, seed + i, horizon, rollouts=rollouts).run())
             for r in results:
                 rows.append({"problem": prob.name, "mode": mode, "seed": r.seed,
                              "success_ratio": r.success_ratio, "retries": r.retries,
