@@ -11,11 +11,6 @@ from conftest import DOMAINS
 from examples import EXAMPLES
 
 
-def cost(dom, plan):
-    """The plan's cost with the action models (1 per action by default)."""
-    return len(plan)
-
-
 @pytest.mark.parametrize("name,domain,problem,task,status,plan,methods", EXAMPLES,
                          ids=[e[0] for e in EXAMPLES])
 def test_engines_agree_on_every_example(name, domain, problem, task, status, plan, methods):
@@ -27,7 +22,8 @@ def test_engines_agree_on_every_example(name, domain, problem, task, status, pla
         assert asp.solved, name
         assert asp.valid, asp.validation_errors
         assert asp.stats.asp["optimal"]
-        assert cost(dom, asp.plan) <= cost(dom, serpe.plan)
+        # every action of these domains costs 1: the cost is the length
+        assert asp.stats.asp["cost"] == len(asp.plan) <= len(serpe.plan)
         leaves = [n.action for t in asp.trees for n in t.walk() if n.kind == "action"]
         assert sorted(leaves) == sorted(asp.plan)
     else:
