@@ -28,7 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Optional
 
-from .errors import EngineError, RaeError
+from .errors import EngineError
 from .results import PlanResult, Stats, Status, TreeNode
 
 ENCODING = Path(__file__).resolve().parent.parent / "logic" / "refine.lp"
@@ -49,6 +49,11 @@ class Grounded:
     seconds: float
 
 
+def _methods(out: dict) -> dict[int, tuple[str, str, dict[str, str]]]:
+    """The method table of a grounding answer: id -> (head, task, bindings)."""
+    return {i: (h, t, {n: v for n, v in bs}) for i, h, t, bs in out["methods"]}
+
+
 def ground(domain, task: Optional[str] = None) -> Grounded:
     """The control graph of `task` (or the problem's tasks) from the initial state."""
     t0 = time.perf_counter()
@@ -57,7 +62,7 @@ def ground(domain, task: Optional[str] = None) -> Grounded:
         facts=out["facts"], tasks=out["tasks"],
         actions={i: a for i, a in out["actions"]},
         task_names={i: t for i, t in out["task_names"]},
-        methods={i: (h, t, {n: v for n, v in bs}) for i, h, t, bs in out["methods"]},
+        methods=_methods(out),
         nodes=out["nodes"], conditions=out["conditions"], facts_count=out["facts_count"],
         seconds=time.perf_counter() - t0)
 
@@ -137,8 +142,7 @@ def _solve_child(conn, facts: str, opts: dict, memory_limit_mb: int) -> None:
     except BaseException as e:  # MemoryError and the like: the parent reports it
         with contextlib.suppress(Exception):
             conn.send({"status": Status.MEMORY_LIMIT.value
-                       if _memory_error(e) or isinstance(e, EngineError) and _memory_error(e)
-                       else "error",
+                       if _memory_error(e) else "error",
                        "error": f"{type(e).__name__}: {e}"})
 
 
@@ -392,7 +396,7 @@ def instances_asp(domain, task: str) -> list:
     from .results import Instance
 
     out = domain._bridge.call("rae_ground_instances", domain._atom(), task)
-    methods = {i: (h, t, {n: v for n, v in bs}) for i, h, t, bs in out["methods"]}
+    methods = _methods(out)
     ctl = clingo.Control(["--warn=none"])
     ctl.add("base", [], out["facts"])
     ctl.load(str(ENCODING))

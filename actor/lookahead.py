@@ -182,7 +182,8 @@ class LookaheadActor:
                         break
                 action = plan.pop(0)
                 performed += 1
-                before = self.session.state() if self.mode == "lookahead" else None
+                if self.mode == "lookahead":
+                    self.session.mark()
                 if not self._perform(rec, action):
                     rec.retries += 1
                     self._emit("replan", task=task, reason="command failed", action=action)
@@ -190,7 +191,7 @@ class LookaheadActor:
                 if self.mode == "lookahead":
                     if complete and not plan:
                         return end(TaskStatus.SUCCEEDED)  # the last action of a whole plan
-                    if plan and self.session.state() == before:
+                    if plan and self.session.unchanged():
                         # nothing observable changed: SeRPE would give the same
                         # plan again, first action included (a move to where
                         # the robot is), and never get further; go on instead

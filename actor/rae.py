@@ -147,6 +147,14 @@ class ActingSession:
         out = self.call("rae_actor_simulate", json.dumps(plan))
         return (True, None, None) if out["ok"] else (False, out["step"], out["action"])
 
+    def mark(self) -> None:
+        """Remember ξ as it is now, for unchanged()."""
+        self.call("rae_actor_mark")
+
+    def unchanged(self) -> bool:
+        """ξ is the same state as at the last mark() (the logic engine decides)."""
+        return self.call("rae_actor_unchanged")["unchanged"]
+
     def free(self) -> None:
         self.call("rae_actor_free")
 

@@ -12,7 +12,8 @@
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
             rae_actor_classify/3, rae_sim_world_choices/2, rae_sim_world_choose/4,
-            rae_actor_fork/3, rae_sim_fail/3, rae_ground/3, rae_ground_instances/3
+            rae_actor_fork/3, rae_sim_fail/3, rae_ground/3, rae_ground_instances/3,
+            rae_actor_mark/2, rae_actor_unchanged/2
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -407,6 +408,13 @@ rae_actor_state(A, Which, Out) :- reply(actor_state_(A, Which), Out).
 actor_state_(A, Which, _{state: Ps}) :-
     state_pairs(db(A, Which), Pairs),
     findall([SVT, VT], ( member(SV-V, Pairs), term_text(SV, SVT), term_text(V, VT) ), Ps).
+
+%! rae_actor_mark(+A, -Out) is det.
+%! rae_actor_unchanged(+A, -Out) is det.
+rae_actor_mark(A, Out) :- reply(actor_mark_(A), Out).
+actor_mark_(A, _{ok: true}) :- actor_mark(A).
+rae_actor_unchanged(A, Out) :- reply(actor_unchanged_(A), Out).
+actor_unchanged_(A, _{unchanged: U}) :- ( actor_unchanged(A) -> U = true ; U = false ).
 
 %! rae_actor_fork(+A, +JSON, -Out) is det.
 %  JSON: {"ids": [...], "draws": [...]}; a rollout session (actor_fork/4).

@@ -122,7 +122,7 @@ arg_object(D, X, T) :- D:'$isa'(X, T).
 sv_values(D, SV, S0, Vs) :-
     functor(SV, N, A),
     D:'$sv'(N, A, _, Range, Default),
-    (   finite_values(D, Range, Vs0)
+    (   range_values(D, Range, Vs0)        % refine.pl
     ->  true
     ;   Vs0 = []                              % unbounded: what is reached
     ),
@@ -130,15 +130,6 @@ sv_values(D, SV, S0, Vs) :-
     (   Init == [], Default \= default(_) -> Undef = ['$undef'] ; Undef = [] ),
     append([Init, Vs0, Undef], Vs1),
     list_to_set(Vs1, Vs).
-
-finite_values(_, boolean, [t, f]) :- !.
-finite_values(_, between(L, H), Vs) :- !, integer(L), integer(H), numlist(L, H, Vs).
-finite_values(D, T, Vs) :- atom(T), D:'$type'(T), !, findall(O, D:'$isa'(O, T), Vs).
-finite_values(_, [], []) :- !.
-finite_values(D, [X|Xs], Vs) :- !,
-    (   atom(X), D:'$type'(X) -> findall(O, D:'$isa'(O, X), V1) ; atomic(X) -> V1 = [X] ),
-    finite_values(D, Xs, V2),
-    append(V1, V2, Vs).
 
 domain_of(SV, Vs) :-
     (   g_dom(SV, Vs0) -> Vs = Vs0
@@ -274,9 +265,7 @@ compile(action, A, D) :-
     forall(member(leaf(Cd, [R1|_]), Leaves),
            (   R1 = ok(Pairs, Cost)
            ->  cond_id(Cd, C), fact(aleaf(AI, C)),
-               ( integer(Cost) -> true ; Cost1 is round(Cost), Cost1 >= 0 -> true
-               ; throw(bad_input("the ASP engine needs integer action costs")) ),
-               ( integer(Cost) -> CostI = Cost ; CostI is round(Cost) ),
+               asp_cost(Cost, CostI),
                fact(acost(AI, C, CostI)),
                forall(member(SV-V, Pairs),
                       ( assigned(SV, V), sv_id(SV, I), value_id(V, J), fact(aeff(AI, C, I, J)) ))
@@ -291,6 +280,11 @@ classical_actions(D) :-
         ground_actions(D, As),
         forall(member(A, As), ( id(action, A, AI), fact(cl_action(AI)) ))
     ).
+
+%  clingo sums integers: a fractional cost is rounded.
+asp_cost(Cost, Cost) :- integer(Cost), !.
+asp_cost(Cost, C) :- number(Cost), C is round(Cost), C >= 0, !.
+asp_cost(_, _) :- throw(bad_input("the ASP engine needs integer action costs")).
 
 ground_instance(H) :-
     (   ground(H) -> true

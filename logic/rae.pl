@@ -19,7 +19,9 @@
             actor_simulate/3,     % +A, +Plan, -Result
             world_choices/2,      % +A, -Choices
             world_choose/3,       % +A, +K, +U
-            actor_fork/4          % +A, +Ids, +Us, -B
+            actor_fork/4,         % +A, +Ids, +Us, -B
+            actor_mark/1,         % +A
+            actor_unchanged/1     % +A
           ]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
@@ -72,7 +74,8 @@ session_module(D, A) :-
     with_mutex(rae_actor, ( retract(actor_counter(N0)), N is N0 + 1, assertz(actor_counter(N)) )),
     format(atom(A), 'rae_actor_~d', [N]),
     set_module(A:class(temporary)),
-    forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$cand'/3, '$held'/2, '$task_of'/2]),
+    forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$cand'/3, '$held'/2, '$task_of'/2,
+                      '$mark'/1]),
            dynamic(A:P)),
     assertz(A:'$domain'(D)).
 
@@ -129,7 +132,7 @@ ruled_out(D, A, SV, V) :-
 actor_free(A) :-
     cand_key(A, K), ( nb_current(K, _) -> nb_delete(K) ; true ),
     forall(member(P, ['$sv_value'/4, '$code'/2, '$branch'/3, '$cand'/3, '$held'/2, '$task_of'/2,
-                       '$domain'/1]),
+                       '$mark'/1, '$domain'/1]),
            ( P = N/Ar, functor(H, N, Ar), retractall(A:H) )).
 
 domain_of(A, D) :- A:'$domain'(D), !.
@@ -317,6 +320,20 @@ sim_exogenous(A, Time, Obs) :-
 actor_snapshot(A, S) :-
     state_pairs(db(A, xi), Pairs),
     state_from_pairs(Pairs, S).
+
+%! actor_mark(+A) is det.
+%! actor_unchanged(+A) is semidet.
+%  ξ is the same state as when actor_mark/1 was last called (same_state/3:
+%  a boolean at its default counts as no entry).
+actor_mark(A) :-
+    actor_snapshot(A, S),
+    retractall(A:'$mark'(_)),
+    assertz(A:'$mark'(S)).
+actor_unchanged(A) :-
+    domain_of(A, D),
+    A:'$mark'(S0),
+    actor_snapshot(A, S),
+    same_state(D, S0, S).
 
 %! actor_simulate(+A, +Plan, -Result) is det.
 %  Simulate(Σ, s, τ, π) of the notes with the action models: Result is ok

@@ -5,6 +5,7 @@
             goal_of/2,             % +Task, -Goal
             method_name/2,         % +Instance, -Head
             ground_actions/2,      % +D, -Actions
+            range_values/3,        % +D, +Range, -Values
             classical_plan/6       % +D, +Goal, +S0, +MaxLength, -Plan, -S
           ]).
 :- use_module(library(lists)).
@@ -191,6 +192,9 @@ compared_range(D, V, Where, Vals) :-
     functor(SV, N, A), D:'$sv'(N, A, _, Range, _),
     range_values(D, Range, Vals), !.
 
+%! range_values(+D, +Range, -Values) is semidet.
+%  The values of a finite range (boolean, between(L, H), a type, a list of
+%  constants and types); fails for an unbounded one (integer, number, any).
 range_values(_, boolean, [t, f]) :- !.
 range_values(_, between(L, H), Vs) :- !, integer(L), integer(H), numlist(L, H, Vs).
 range_values(D, T, Vs) :- atom(T), D:'$type'(T), !, findall(O, D:'$isa'(O, T), Vs).
