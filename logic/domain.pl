@@ -9,6 +9,7 @@
 :- use_module(state).
 :- use_module(syntax).
 :- use_module(compile).
+:- use_module(prune).
 
 /** <module> Reading, checking and loading domain and problem files
 
@@ -687,6 +688,7 @@ compile_domain(D) :-
     findall(m(K, T, H, P, B, Ty, Bi), D:'$method'(K, T, H, P, B, Ty, Bi), Ms),
     findall(a(H, P, E, C), D:'$action'(H, P, E, C), As),
     findall(H-B, D:'$derived'(H, B), Ds),
+    assert_lookahead(D, Ms, As),
     forall(member(H-B, Ds),
            ( compile:ct(B, D, S, G), assertz(D:('$derived_c'(S, H) :- G)) )),
     retractall(D:'$method'(_, _, _, _, _, _, _)),
@@ -724,7 +726,7 @@ ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
                       '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$ground_actions'/1,
-                      '$test'/3, '$derived_c'/2]),
+                      '$test'/3, '$derived_c'/2, '$lookahead'/3, '$writes'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

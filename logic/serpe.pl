@@ -5,6 +5,7 @@
 :- use_module(library(option)).
 :- use_module(state).
 :- use_module(refine).
+:- use_module(prune).
 :- use_module(library(assoc)).
 
 /** <module> SeRPE, the Sequential Refinement Planning Engine
@@ -54,6 +55,10 @@ A goal `achieve(G)` that already holds succeeds at once with an empty
 plan, even when no method refines it (Progress-to-finish would return ⟨⟩
 on its first iteration; we do not require a candidate first).
 
+Before a candidate is tried, the look-ahead checks of prune.pl drop
+instances whose later steps are bound to fail (option prune(false) turns
+this off, to measure it).
+
 Options: strategy(dfs|id), depth_limit(N), node_limit(N), time_limit(Sec),
 horizon(H) (SeRPE-Lookahead: stop at the first H actions of a plan and
 return them, status horizon; a plan shorter than H comes back solved).
@@ -76,6 +81,10 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     get_time(T0),
     (   TL == inf -> Deadline = inf ; Deadline is T0 + TL ),
     option(horizon(HZ), Options, inf),
+    (   option(prune(false), Options)
+    ->  b_setval(serpe_prune, false)
+    ;   b_setval(serpe_prune, true)
+    ),
     (   option(outcomes(true), Options), current_predicate(D:outcome/3)
     ->  b_setval(serpe_outcomes, true)
     ;   b_setval(serpe_outcomes, false)
@@ -185,6 +194,10 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
 %  order changes, the set of candidates does not). Candidates stay lazy:
 %  the others are tried as they are found, the deferred ones at the end.
 ordered_candidate(D, Task, S0, Inst) :-
+    ordered_candidate_(D, Task, S0, Inst),
+    (   b_getval(serpe_prune, true) -> lookahead_ok(D, S0, Inst) ; true ).
+
+ordered_candidate_(D, Task, S0, Inst) :-
     (   D:'$goal_atom'(_)
     ->  Deferred = deferred([]),             % grows with nb_setarg/3: kept on backtracking
         (   candidate(D, Task, S0, I),
@@ -240,7 +253,8 @@ ptf_step(done, _, Task, _, S0, _, _, S, P0, P, []) :-
     \+ goal_of(Task, _),           % an unreached goal fails at the end
     S = S0, P0 = P.
 ptf_step(assign(X, V), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
-    state_assign(S0, X, V, S1),
+    Ctx = ctx(D, _, _, _, _),
+    state_set(D, S0, X, V, S1),
     progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P0, P, Kids).
 ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|Kids]) :-
     Ctx = ctx(D, _, _, _, _),
@@ -293,9 +307,9 @@ gamma_binding(D, S0, A, S) :-
     holds(D, S0, Pre),
     ground(A),
     state:effects(Eff, D, S0, Assigns),
-    foldl(assign_pair, Assigns, S0, S).
+    foldl(assign_pair(D), Assigns, S0, S).
 
-assign_pair(X-V, S0, S) :- state_assign(S0, X, V, S).
+assign_pair(D, X-V, S0, S) :- state_set(D, S0, X, V, S).
 
 count_node(ctx(_, _, NL, Deadline, Counters)) :-
     arg(1, Counters, N0), N is N0 + 1, nb_setarg(1, Counters, N),

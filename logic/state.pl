@@ -4,6 +4,7 @@
             state_pairs/2,             % +S, -Pairs
             state_var_value/4,         % +D, +S, ?SV, ?V
             state_assign/4,            % +S0, +SV, +V, -S
+            state_set/5,               % +D, +S0, +SV, +V, -S
             state_var_term/2,          % +D, @Term
             same_state/3,              % +D, +S1, +S2
             eval/4,                    % +D, +S, +Expr, -Value
@@ -84,6 +85,22 @@ state_assign(state(T0, H0), SV, V, state(T, H)) :-
     entry_hash(SV, V, HN),
     H is H0 xor HO xor HN,
     put_assoc(SV, T0, V, T).
+
+%! state_set(+D, +S0, +SV, +V, -S) is det.
+%  state_assign/4 knowing the domain: setting a state variable whose
+%  default is f to f removes its entry, so that the entries of a
+%  state variable that many actions make false (at/2, on/2 in HDDL
+%  domains) do not pile up in the tree, and a partly bound pattern visits
+%  only the true ones. Lookups give the same values either way.
+state_set(D, S0, SV, V, S) :-
+    (   V == f, S0 = state(T0, H0),
+        functor(SV, N, A), D:'$sv'(N, A, _, _, default(f))
+    ->  (   del_assoc(SV, T0, Old, T)
+        ->  entry_hash(SV, Old, HO), H is H0 xor HO, S = state(T, H)
+        ;   S = S0
+        )
+    ;   state_assign(S0, SV, V, S)
+    ).
 
 entry_hash(_, f, 0) :- !.
 entry_hash(SV, V, H) :- term_hash(SV-V, H).
@@ -378,7 +395,7 @@ gamma(D, S0, A, S, Cost) :-
     action_model(D, A, Pre, Eff, Cost0),
     holds_once(D, S0, Pre), !,
     effects(Eff, D, S0, Assigns),
-    foldl(assign_pair, Assigns, S0, S),
+    foldl(assign_pair(D), Assigns, S0, S),
     once(eval(D, S0, Cost0, Cost)).
 
 %! gamma_assignments(+D, +S0, +A, -Pairs) is semidet.
@@ -396,7 +413,7 @@ outcome_state(D, A, S1, S) :-
     ->  (   D:outcome(A, Test, Effs),
             holds(D, S1, Test),
             effects(Effs, D, S1, Assigns),
-            foldl(assign_pair, Assigns, S1, S)
+            foldl(assign_pair(D), Assigns, S1, S)
         ;   S = S1
         )
     ;   S = S1
@@ -415,4 +432,4 @@ effect(if(C, Effs), D, S, As0, As) :- !,
     (   holds_once(D, S, C) -> effects(Effs, D, S, New) ; New = [] ),
     append(New, As, As0).
 
-assign_pair(X-V, S0, S) :- state_assign(S0, X, V, S).
+assign_pair(D, X-V, S0, S) :- state_set(D, S0, X, V, S).
