@@ -92,6 +92,11 @@ def bench_ipc(root: Path, time_limit: float, out: Optional[Path], jobs: int, mem
         if r["status"] == "solved" and r.get("valid") is False:
             row["status"] = "invalid"
             row["message"] = "; ".join(r.get("errors", []))
+        elif r["status"] == "solved" and not solved:
+            # the search finished within its limit, but reading, translating
+            # and planning together took longer than the problem's time
+            row["status"] = "time_limit"
+            row["message"] = f"solved in {r['seconds']:.1f} s, over the {time_limit:g} s limit"
         return row
 
     with ThreadPoolExecutor(max_workers=jobs) as pool:

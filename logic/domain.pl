@@ -703,7 +703,9 @@ compile_domain(D) :-
 
 assert_all(Cs, D) :- forall(member(C, Cs), assertz(D:C)).
 
-%  '$recursive'(N, A): task N/A can appear in its own refinement.
+%  '$recursive'(N, A): task N/A can appear in its own refinement;
+%  '$left_recursive'(N, A): as the first step of it, through first steps
+%  only (so possibly in the same state).
 assert_recursive_tasks(D) :-
     findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
                        sub_term(S, Body), callable(S), functor(S, M, B),
@@ -711,7 +713,20 @@ assert_recursive_tasks(D) :-
     sort(Edges0, Edges),
     findall(N/A, ( member(N/A-_, Edges), reaches(Edges, N/A, N/A) ), Rec0),
     sort(Rec0, Rec),
-    forall(member(N/A, Rec), assertz(D:'$recursive'(N, A))).
+    forall(member(N/A, Rec), assertz(D:'$recursive'(N, A))),
+    findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
+                       first_statement(Body, S), callable(S), functor(S, M, B),
+                       D:'$method'(task, T2, _, _, _, _, _), functor(T2, M, B) ), LEdges0),
+    sort(LEdges0, LEdges),
+    findall(N/A, ( member(N/A-_, LEdges), reaches(LEdges, N/A, N/A) ), LRec0),
+    sort(LRec0, LRec),
+    forall(member(N/A, LRec), assertz(D:'$left_recursive'(N, A))).
+
+%  The statement a body runs first (a task there is refined in the state
+%  the method starts in).
+first_statement(B, _) :- var(B), !, fail.
+first_statement([S|_], F) :- !, first_statement(S, F).
+first_statement(S, S).
 
 reaches(Edges, From, To) :- reaches(Edges, [From], [], To).
 reaches(Edges, [X|Xs], Seen, To) :-
@@ -725,8 +740,8 @@ reaches(Edges, [X|Xs], Seen, To) :-
 ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
-                      '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$ground_actions'/1,
-                      '$test'/3, '$derived_c'/2, '$lookahead'/3, '$writes'/2]),
+                      '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$left_recursive'/2, '$ground_actions'/1,
+                      '$test'/3, '$derived_c'/2, '$lookahead'/3, '$writes'/2, '$answer'/7]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

@@ -90,12 +90,14 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ;   b_setval(serpe_outcomes, false)
     ),
     Counters = counters(0, 0, false, 0, 0, HZ, []),
+    retractall(D:'$answer'(_, _, _, _, _, _, _)),
     catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
           Limit,
           (   Limit = serpe_horizon(Plan)
           ->  Status = horizon, Trees = [], S = S0
           ;   limit_status(Limit, Which), Status = limit(Which), Plan = [], Trees = [], S = S0
           )),
+    retractall(D:'$answer'(_, _, _, _, _, _, _)),
     get_time(T1), Secs is T1 - T0,
     Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
     Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
@@ -171,21 +173,85 @@ serpe(Ctx, S0, achieve(G), _, _, S, P0, P, node(achieve(G), Inst, Kids)) :-
     classical_plan(D, G, S0, 8, Acts, S),
     findall(action(A), member(A, Acts), Kids),
     append(Acts, P, P0).
+serpe(Ctx, S0, Task, _, Anc, S, P0, P, Tree) :-
+    Ctx = ctx(D, _, _, _, _),
+    consumer(Anc, D, Task, S0, Seen), !,
+    consume(D, Seen, 0, answer(Task, S, Plan, Tree)),
+    count_node(Ctx),
+    forall(member(A, Plan), horizon_step(Ctx, A)),
+    append(Plan, P, P0).
 serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     Ctx = ctx(D, Bound, _, _, Counters),
     (   Depth >= Bound
     ->  nb_setarg(3, Counters, true), fail
     ;   true
     ),
-    revisit_check(D, Task, S0, Anc0, Anc),
+    answers(D, Task, Seen),
+    revisit_check(D, Task, S0, Seen, Anc0, Anc),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
     ordered_candidate(D, Task, S0, Inst),
     count_node(Ctx),
     (   Inst = inst(_, _, Body, _),
-        progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids)
+        progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
+        new_answer(Seen, D, Task, S, P0, P, node(Task, Inst, Kids))
     ;   count_backtrack(Counters), fail
     ).
+
+%  Answers of a recursive task with unbound arguments. Backtracking into
+%  such a task asks it for another refinement; one that binds the
+%  arguments the same way and ends in the same state as an earlier one of
+%  the same call is of no use, since what follows depends on nothing else
+%  and has already failed with the earlier one (Transport: the many routes
+%  of a truck to the same place). Each call gets an id and a count
+%  (seen(Id, N), N updated with nb_setarg/3, which backtracking does not
+%  undo); its answers are facts '$answer'(Id, K, Hash, Task, S, Plan, Tree)
+%  of the domain module, removed when the search ends, which a recursive
+%  call may consume (see consume/4). Only left-recursive tasks (which can
+%  meet themselves before any command) are recorded; a ground task's
+%  cycles are revisits (revisit_check/6).
+answers(D, Task, Seen) :-
+    (   compound(Task), \+ ground(Task), functor(Task, N, A), D:'$left_recursive'(N, A)
+    ->  flag(serpe_call, Id, Id + 1),
+        Seen = seen(Id, 0)
+    ;   Seen = none
+    ).
+
+new_answer(none, _, _, _, _, _, _) :- !.
+new_answer(Seen, D, Task, S, P0, P, Tree) :-
+    Seen = seen(Id, K),
+    S = state(_, H),
+    \+ ( D:'$answer'(Id, _, H, T1, S1, _, _), T1 =@= Task, same_state(D, S, S1) ),
+    segment(P0, P, Plan),
+    assertz(D:'$answer'(Id, K, H, Task, S, Plan, Tree)),
+    K1 is K + 1,
+    nb_setarg(2, Seen, K1).
+
+segment(P0, P, []) :- P0 == P, !.
+segment([A|P0], P, [A|As]) :- segment(P0, P, As).
+
+%  A recursive task with unbound arguments met again, in the same state,
+%  inside its own refinement (left recursion: get_to(V, L) refined by
+%  get_to(V, L2) then drive(V, L2, L)) would be refined again forever.
+%  Instead it takes the answers its ancestor has found so far, and those
+%  the ancestor finds later, one by one (the ancestor's count grows as it
+%  goes): a semi-naive fixpoint, as tabling computes it. Every answer is
+%  a refinement of the task from this very state, so the plan stays
+%  valid; an answer the ancestor can only find through this call comes
+%  back here through the list.
+consume(D, Seen, K, Ans) :-
+    Seen = seen(Id, N),
+    K < N,
+    (   D:'$answer'(Id, K, _, Task, S, Plan, Tree), Ans = answer(Task, S, Plan, Tree)
+    ;   K1 is K + 1, consume(D, Seen, K1, Ans)
+    ).
+
+consumer(Anc, D, Task, S0, Seen) :-
+    compound(Task), \+ ground(Task),
+    S0 = state(_, H),
+    get_assoc(H, Anc, Entries),
+    member(cons(Pat, SA, Seen), Entries), Pat =@= Task,
+    same_state(D, S0, SA), !.
 
 %  The choice of a candidate. In method order (the book's default), except
 %  in a problem with a goal/1 whose atoms are state variables: there a
@@ -227,15 +293,20 @@ protection_key(D, S0, inst(_, _, Body, _), K) :-
     ;   K = 0
     ).
 
-revisit_check(D, Task, S0, Anc0, Anc) :-
+revisit_check(D, Task, S0, Seen, Anc0, Anc) :-
     (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
-    (   D:'$recursive'(N, A), ground(Task)   % an unbound argument may bind
-    ->  S0 = state(_, H),                    % differently: not a revisit
-        (   get_assoc(H, Anc0, Seen)
-        ->  \+ ( member(T-S1, Seen), T =@= Task, same_state(D, S0, S1) ),
-            put_assoc(H, Anc0, [Task-S0|Seen], Anc)
+    (   D:'$recursive'(N, A), ground(Task)
+    ->  S0 = state(_, H),
+        (   get_assoc(H, Anc0, Entries)
+        ->  \+ ( member(T-S1, Entries), T =@= Task, same_state(D, S0, S1) ),
+            put_assoc(H, Anc0, [Task-S0|Entries], Anc)
         ;   put_assoc(H, Anc0, [Task-S0], Anc)
         )
+    ;   Seen \== none                        % unbound arguments may bind
+    ->  S0 = state(_, H),                    % differently: not a revisit,
+        copy_term(Task, Pat),                % but its answers can be shared
+        (   get_assoc(H, Anc0, Entries) -> true ; Entries = [] ),
+        put_assoc(H, Anc0, [cons(Pat, S0, Seen)|Entries], Anc)
     ;   Anc = Anc0
     ).
 

@@ -1,0 +1,65 @@
+"""SeRPE on recursive tasks with unbound arguments: duplicate answers are
+not tried again, and a left-recursive call in the same state takes its
+ancestor's answers instead of recursing forever (logic/serpe.pl)."""
+from actor import Status, load_domain
+from test_hddl import BENCH, needs_bench
+
+# get_to(T, L) as in the competition's Transport domain: one road, or a
+# route to somewhere else followed by one road (left recursion: the route
+# is a get_to(T, L2) with L2 unbound, in the same state), or stay.
+ROADS = """
+parameters(lifted).
+type(place, [a, b, c, d, e, x]). type(truck, [t1, t2]). type(pkg, [p, q]).
+state_var(loc(truck), place).
+state_var(ploc(pkg), [a, b, c, d, e, x, t1, t2]).
+road(a, b). road(b, a). road(b, c). road(c, b). road(c, d). road(d, c). road(d, e). road(e, d).
+action(drive(T, L1, L2), [loc(T) = L1, road(L1, L2)], [loc(T) := L2]).
+action(noop(T, L), [loc(T) = L], []).
+action(pick(T, P, L), [loc(T) = L, ploc(P) = L], [ploc(P) := T]).
+action(drop(T, P, L), [loc(T) = L, ploc(P) = T], [ploc(P) := L]).
+method(m_deliver(P, L2, T:truck, L1:place), deliver(P, L2), [],
+       [get_to(T, L1), pick(T, P, L1), get_to(T, L2), drop(T, P, L2)]).
+method(m_drive(T, L1:place, L2), get_to(T, L2), [], [drive(T, L1, L2)]).
+method(m_via(T, L2:place, L3), get_to(T, L3), [], [get_to(T, L2), drive(T, L2, L3)]).
+method(m_here(T, L), get_to(T, L), [], [noop(T, L)]).
+init(loc(t1), a). init(loc(t2), x). init(ploc(p), x). init(ploc(q), a).
+"""
+
+
+def roads(tmp_path):
+    f = tmp_path / "roads.pl"
+    f.write_text(ROADS)
+    return load_domain(f)
+
+
+def test_a_truck_that_cannot_reach_the_package_is_given_up(tmp_path):
+    # t1 comes first and cannot reach x: without sharing answers its
+    # routes grow forever; with it they run out and t2 (at x) is used
+    r = roads(tmp_path).plan("deliver(p,x)", time_limit=20)
+    assert r.status is Status.SOLVED and r.valid
+    assert r.plan == ["noop(t2,x)", "pick(t2,p,x)", "noop(t2,x)", "drop(t2,p,x)"]
+
+
+def test_long_routes_come_from_the_ancestors_answers(tmp_path):
+    # depth first in method order, t1 first reaches a again by a round
+    # trip (an answer of get_to(t1, L) that the direct drive cannot give),
+    # then needs a route of four roads to e
+    r = roads(tmp_path).plan("deliver(q,e)", time_limit=20)
+    assert r.status is Status.SOLVED and r.valid
+    assert r.plan == ["drive(t1,a,b)", "drive(t1,b,a)", "pick(t1,q,a)", "drive(t1,a,b)",
+                      "drive(t1,b,c)", "drive(t1,c,d)", "drive(t1,d,e)", "drop(t1,q,e)"]
+
+
+def test_no_plan_is_proved_not_searched_forever(tmp_path):
+    # p is at x, where t2 is; nothing leaves x
+    r = roads(tmp_path).plan("deliver(p,c)", time_limit=20)
+    assert r.status is Status.NO_PLAN
+
+
+@needs_bench
+def test_transport_p24():
+    # packages at city_loc_3, which has no road: only truck_1, already
+    # there, can take them (a time_limit at 30 s before answers were shared)
+    d = BENCH / "Transport"
+    r = load_domain(d / "domain.hddl", d / "pfile24.hddl").plan(time_limit=60)
+    assert r.status is Status.SOLVED and r.valid
