@@ -97,6 +97,7 @@ class PrologBridge:
             f"use_module({prolog_string(str(api))})",
         ):
             list(prolog.query(goal))
+        _register_asp_solver()
         return prolog
 
     def _cleanup(self) -> None:
@@ -168,6 +169,48 @@ class PrologBridge:
             f.release_strings(mark)
 
 
+def _register_asp_solver() -> None:
+    """Give the logic engine `user:rae_asp_solve(+Facts, +OptionsJSON, -AnswerJSON)`:
+    clingo's multi-shot loop (asp.solve_facts) over a control graph the
+    logic engine computed. SeRPE calls it for the classical fallback, from
+    inside a search, on this same thread; a Python error comes back as an
+    answer with status "error", never as an exception through C."""
+    from pyswip import core
+
+    f = _ffi()
+    lib = core._lib
+
+    def text(t: int) -> str:
+        out = _ctypes.c_char_p()
+        size = _ctypes.c_size_t()
+        if not f.get_nchars(t, _ctypes.byref(size), _ctypes.byref(out),
+                            _CVT_STRING | _REP_UTF8 | _BUF_STACK):
+            raise ValueError("not a text")
+        return _ctypes.string_at(out, size.value).decode("utf-8")
+
+    def solve(t_facts: int, t_opts: int, t_out: int) -> int:
+        try:
+            from .asp import solve_facts
+
+            answer = solve_facts(text(t_facts), json.loads(text(t_opts)))
+        except Exception as e:  # noqa: BLE001 - reported to the caller, in Prolog
+            answer = {"status": "error", "error": f"{type(e).__name__}: {e}"}
+        b = json.dumps(answer).encode()
+        return lib.PL_unify_chars(t_out, _PL_STRING | _REP_UTF8, len(b), b)
+
+    cb = _FOREIGN3(solve)
+    _KEEP.append(cb)                         # the C side holds only a pointer
+    reg = lib.PL_register_foreign_in_module
+    reg.argtypes = [_ctypes.c_char_p, _ctypes.c_char_p, _ctypes.c_int, _FOREIGN3, _ctypes.c_int]
+    reg.restype = _ctypes.c_int
+    lib.PL_unify_chars.argtypes = [_ctypes.c_size_t, _ctypes.c_int, _ctypes.c_size_t, _ctypes.c_char_p]
+    lib.PL_unify_chars.restype = _ctypes.c_int
+    reg(b"user", b"rae_asp_solve", 3, cb, 0)
+
+
+_FOREIGN3 = _ctypes.CFUNCTYPE(_ctypes.c_int, _ctypes.c_size_t, _ctypes.c_size_t, _ctypes.c_size_t)
+_KEEP: list = []
+_PL_STRING = 6                     # SWI-Prolog.h, 9.x
 _CVT_STRING = 0x0002
 _REP_UTF8 = 0x00100000
 _BUF_STACK = 0x00010000

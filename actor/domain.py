@@ -46,13 +46,16 @@ class Domain:
     def plan(self, task: Optional[str] = None, *, strategy: str = "dfs",
              time_limit: Optional[float] = None, node_limit: Optional[int] = None,
              depth_limit: Optional[int] = None, validate: bool = True,
-             prune: bool = True) -> PlanResult:
+             prune: bool = True, classical: str = "asp") -> PlanResult:
         """SeRPE on `task` from the initial state (or, with no task, on the
         problem's tasks in order). Strategy "dfs" (depth first in method
         order) or "id" (iterative deepening on the refinement depth).
         `prune=False` turns off the look-ahead pruning (logic/prune.pl),
-        to measure what it saves; the plans are the same."""
-        opts = plan_options(strategy, time_limit, node_limit, depth_limit, prune=prune)
+        to measure what it saves; the plans are the same. `classical`: who
+        plans a goal no method applies to, "asp" (clingo, the default) or
+        "prolog" (iterative deepening up to 8 actions)."""
+        opts = plan_options(strategy, time_limit, node_limit, depth_limit, prune=prune,
+                            classical=classical)
         out = self._bridge.call("rae_plan", self._atom(), task or "", opts)
         result = plan_result(out)
         if validate and result.solved:
@@ -73,16 +76,19 @@ class Domain:
 
 def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=None, *,
                  outcomes: bool = False, stack: Optional[list[int]] = None,
-                 prune: bool = True) -> str:
+                 prune: bool = True, classical: str = "asp") -> str:
     """The options of a planning call, as the logic engine reads them.
     `outcomes`: the planner may assume the outcomes the domain declares
     (outcome/3), as an actor that replans does; `stack`: element ids whose
     rest the plan must also finish (REAP)."""
     if strategy not in ("dfs", "id"):
         raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
+    if classical not in ("asp", "prolog"):
+        raise RaeError(f"unknown classical planner {classical!r}: use asp or prolog")
     return json.dumps({"strategy": strategy, "time_limit": time_limit,
                        "node_limit": node_limit, "depth_limit": depth_limit, "horizon": horizon,
-                       "outcomes": outcomes, "stack": stack, "prune": prune})
+                       "outcomes": outcomes, "stack": stack, "prune": prune,
+                       "classical": classical})
 
 
 def plan_result(out: dict) -> PlanResult:

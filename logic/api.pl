@@ -215,7 +215,7 @@ plan_dict(D, S0, Tasks, Opts, Dict) :-
              stats: _{nodes: N, backtracks: B, seconds: Secs, depth: MaxD}}.
 
 options(O, Opts) :-
-    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes, prune]),
+    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes, prune, classical]),
                    get_dict(K, O, V), V \== null,
                    ( atom(V) -> V1 = V ; string(V) -> atom_string(V1, V) ; V1 = V ),
                    Opt =.. [K, V1] ), Opts).

@@ -7,6 +7,10 @@
 :- use_module(refine).
 :- use_module(prune).
 :- use_module(library(assoc)).
+:- use_module(library(pairs)).
+:- use_module(library(apply)).
+:- use_module(library(http/json)).
+:- use_module(ground).
 
 /** <module> SeRPE, the Sequential Refinement Planning Engine
 
@@ -81,6 +85,10 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     get_time(T0),
     (   TL == inf -> Deadline = inf ; Deadline is T0 + TL ),
     option(horizon(HZ), Options, inf),
+    (   option(classical(prolog), Options)
+    ->  b_setval(serpe_classical, prolog)
+    ;   b_setval(serpe_classical, asp)
+    ),
     (   option(prune(false), Options)
     ->  b_setval(serpe_prune, false)
     ;   b_setval(serpe_prune, true)
@@ -167,10 +175,10 @@ serpe(Ctx, S0, achieve(G), _, _, S, P0, P, node(achieve(G), Inst, Kids)) :-
     Ctx = ctx(D, _, _, _, _),
     \+ candidate(D, achieve(G), S0, _), !,
     % no method applies to the goal: classical planning with the action
-    % models (refine.pl), as the notes suggest
+    % models, as the notes suggest
     Inst = inst(classical, achieve(G), [], []),
     count_node(Ctx),
-    classical_plan(D, G, S0, 8, Acts, S),
+    classical(Ctx, G, S0, Acts, S),
     findall(action(A), member(A, Acts), Kids),
     append(Acts, P, P0).
 serpe(Ctx, S0, Task, _, Anc, S, P0, P, Tree) :-
@@ -197,6 +205,47 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
         new_answer(Seen, D, Task, S, P0, P, node(Task, Inst, Kids))
     ;   count_backtrack(Counters), fail
     ).
+
+%  classical(+Ctx, +G, +S0, -Acts, -S): a shortest sequence of actions
+%  after which G holds. By clingo when the engine runs under Python (the
+%  bridge gives user:rae_asp_solve/3): the logic engine grounds the goal
+%  from S0 (ground.pl; the encoding plans it in a classical frame, since
+%  no method applies) and clingo grows the horizon by multi-shot solving,
+%  as for `--backend asp`; the actions are replayed with γ here. Otherwise
+%  (plain SWI-Prolog, a lifted domain, a domain the grounder refuses, or
+%  the option classical(prolog)), iterative deepening over the ground
+%  actions in Prolog, up to 8 actions (refine.pl).
+classical(Ctx, G, S0, Acts, S) :-
+    Ctx = ctx(D, _, _, Deadline, _),
+    (   b_getval(serpe_classical, asp),
+        current_predicate(user:rae_asp_solve/3),
+        \+ D:'$lifted',
+        catch(ground_program(D, S0, [achieve(G)], [], program(Text, symbols(As, _, _, _, _), _)),
+              _, fail)
+    ->  (   Deadline == inf -> TL = null
+        ;   get_time(Now), TL is max(0.0, Deadline - Now)
+        ),
+        format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0}', [TL]),
+        user:rae_asp_solve(Text, Opts, Out),
+        atom_json_dict(Out, Answer, [value_string_as(atom)]),
+        classical_answer(Answer, D, As, S0, Acts, S)
+    ;   classical_plan(D, G, S0, 8, Acts, S)
+    ).
+
+classical_answer(Answer, D, As, S0, Acts, S) :-
+    get_dict(status, Answer, Status),
+    (   Status == solved
+    ->  findall(T-A, ( member([act, [_, I, T]], Answer.symbols), memberchk(I-A, As) ), TAs),
+        keysort(TAs, Sorted), pairs_values(Sorted, Acts),
+        foldl(replay(D), Acts, S0, S)
+    ;   Status == time_limit
+    ->  throw(serpe_limit(time))
+    ;   Status == error
+    ->  throw(error(classical_planning(Answer.error), _))
+    ;   fail                                   % no plan within the horizon
+    ).
+
+replay(D, A, S0, S) :- gamma(D, S0, A, S, _).
 
 %  Answers of a recursive task with unbound arguments. Backtracking into
 %  such a task asks it for another refinement; one that binds the

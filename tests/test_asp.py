@@ -198,3 +198,28 @@ def test_dead_end_heavy_choices_are_easy_for_asp_and_hard_for_dfs():
     r = plan_asp(dom)
     assert r.solved and r.valid
     assert r.plan == [f"set_on(b{i})" for i in range(1, 17)]
+
+
+def test_serpe_plans_its_classical_fallback_with_clingo():
+    """SeRPE hands a goal that no method refines to clingo (through the
+    bridge, from inside its search): a 9-action plan, beyond the 8 actions
+    of the Prolog fallback; the Prolog fallback remains with classical="prolog"."""
+    dom = load_domain(DOMAINS / "containers.pl")
+    task = "achieve([top(p1)=c2, top(p2)=c1])"
+    by_clingo = dom.plan(task, time_limit=60)
+    assert by_clingo.solved and by_clingo.valid, by_clingo.validation_errors
+    assert len(by_clingo.plan) == 9
+    assert by_clingo.tree.method == "classical"
+    assert dom.plan(task, classical="prolog", time_limit=60).status is Status.NO_PLAN
+    # the same shortest plans where both find one
+    for goal in ("achieve(top(p3)=c1)", "achieve([top(p1)=c3, top(p3)=c2])"):
+        a, p = dom.plan(goal), dom.plan(goal, classical="prolog")
+        assert a.valid and p.valid and len(a.plan) == len(p.plan)
+
+
+def test_classical_fallback_gives_up_within_its_horizon():
+    # c1 on c2 and c2 the top of p1 cannot both hold
+    dom = load_domain(DOMAINS / "containers.pl")
+    r = dom.plan("achieve([top(p1)=c2, top(p3)=c3, pos(c1)=c2])", time_limit=60)
+    assert r.status is Status.NO_PLAN
+    assert r.stats.seconds < 20
