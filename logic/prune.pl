@@ -55,7 +55,7 @@ assert_lookahead(D, Ms, As) :-
 implied(Own, c(_, _, T)) :- memberchk_eq(T, Own).
 
 compiled_check(D, c(Kind, _, T), c(Kind1, SV, CT), Clause) :-
-    sv_of(T, SV),
+    sv_of(D, T, SV),
     (   Kind == sv, \+ ( functor(SV, N, A), functor(G, N, A), D:'$writes'(G, _) )
     ->  Kind1 = rigid                       % nothing writes this state variable
     ;   Kind1 = Kind
@@ -87,15 +87,17 @@ may_write(D, SV) :-
     D:'$writes'(SV, Conds),
     forall(member(isa(V, Ty), Conds), D:'$isa'(V, Ty)), !.
 
-sv_of(\+ T, T) :- !.
-sv_of(T = _, T) :- !.
-sv_of(T, T).
+%  sv_of(+D, +Test, -SV): the state variable a test reads (itself for a
+%  test of no state, whose SV is not used).
+sv_of(D, \+ T, SV) :- !, sv_of(D, T, SV).
+sv_of(D, X = Y, SV) :- !, ( plain_sv(D, X) -> SV = X ; SV = Y ).
+sv_of(_, T, T).
 
 %  -------------------------------------------------------------- writers
 
 assert_writes(D, Ms, As) :-
     forall(( member(a(_, Pre, Eff, _), As), effect_lhs(Eff, X) ),
-           (   X =.. [_|Args], maplist(plain, Args)
+           (   X =.. [_|Args], maplist(plain(D), Args)
            ->  type_conds(X, Pre, Conds), assert_new(D:'$writes'(X, Conds))
            ;   generic_write(D, X)                % arguments computed from the state
            )),
@@ -157,17 +159,19 @@ add_check(D, T, [c(Kind, none, T)|Cs], Cs) :- kind(D, T, Kind), !.
 add_check(_, _, Cs, Cs).
 
 %  kind(+D, +T, -Kind): rigid (no state), sv (a state-variable test), or
-%  fails (not checked early).
+%  fails (not checked early). A constant is an atom that is not the name
+%  of a 0-ary state variable (`holding = nil` tests the state).
 kind(_, isa(_, T), rigid) :- atom(T), !.
 kind(D, X = Y, Kind) :- !,
-    (   plain(X), plain(Y) -> Kind = rigid
-    ;   plain_sv(D, X), plain(Y) -> Kind = sv
+    (   plain(D, X), plain(D, Y) -> Kind = rigid
+    ;   plain_sv(D, X), plain(D, Y) -> Kind = sv
+    ;   plain(D, X), plain_sv(D, Y) -> Kind = sv
     ).
-kind(_, X \= Y, rigid) :- !, plain(X), plain(Y).
+kind(D, X \= Y, rigid) :- !, plain(D, X), plain(D, Y).
 kind(D, \+ T, sv) :- !, plain_sv(D, T).
 kind(D, T, sv) :- plain_sv(D, T), !.
 kind(D, T, rigid) :-
-    callable(T), T =.. [_|Args], maplist(plain, Args),
+    callable(T), T =.. [_|Args], maplist(plain(D), Args),
     functor(T, N, A),
     \+ state_var_term(D, T), \+ control(N/A),
     \+ ( functor(H, N, A), D:'$derived'(H, _) ),
@@ -176,10 +180,13 @@ kind(D, T, rigid) :-
 control(N/_) :- memberchk(N, [',', ';', '->', '\\+', not, some, forall, free, true, false]).
 control(N/2) :- memberchk(N, [<, >, =<, >=, =:=, =\=]).
 
-plain(X) :- var(X), !.
-plain(X) :- atomic(X).
+plain(_, X) :- var(X), !.
+plain(D, X) :- atom(X), !, \+ D:'$sv'(X, 0, _, _, _).
+plain(_, X) :- atomic(X).
 
-plain_sv(D, T) :- state_var_term(D, T), ( atom(T) -> true ; T =.. [_|As], maplist(plain, As) ).
+plain_sv(D, T) :-
+    state_var_term(D, T),
+    ( atom(T) -> true ; T =.. [_|As], maplist(plain(D), As) ).
 
 %  The steps a body surely runs first, up to the first other statement.
 plain_prefix(Body, D, Steps) :- flat_body(Body, L), take_plain(L, D, Steps).
@@ -191,7 +198,7 @@ flat_body(B, [B]).
 
 take_plain([S|Ss], D, [S|Ps]) :-
     nonvar(S), callable(S), S \= (_ := _), S \= achieve(_), \+ control_stmt(S),
-    S =.. [_|Args], maplist(plain, Args),
+    S =.. [_|Args], maplist(plain(D), Args),
     ( is_command(D, S) ; is_task(S) ), !,
     take_plain(Ss, D, Ps).
 take_plain(_, _, []).

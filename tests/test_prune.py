@@ -86,3 +86,18 @@ def test_depots_p26_solved_by_pruning():
     assert on.status is Status.SOLVED and on.valid
     off = dom.plan(time_limit=3, prune=False, validate=False)
     assert off.status is Status.TIME_LIMIT
+
+
+def test_a_zero_ary_state_variable_is_not_a_constant(tmp_path):
+    # finish needs holding = nil, false now; drop_it, an earlier step, makes it true
+    p = tmp_path / "h.pl"
+    p.write_text("""
+state_var(holding, [nil, a]).
+action(drop_it, [holding = a], [holding := nil]).
+action(finish, [nil = holding], []).
+action(pick, [], []).
+method(m1, job, [], [pick, drop_it, finish]).
+init(holding, a).
+""")
+    r = load_domain(p).plan("job")
+    assert r.solved and r.valid and r.plan == ["pick", "drop_it", "finish"]
