@@ -699,7 +699,27 @@ compile_domain(D) :-
     retractall(D:'$action'(_, _, _, _)),
     forall(member(a(H, P, E, C), As),
            ( compile_test(D, P, PC, C1), assert_all([C1], D),
-             assertz(D:'$action'(H, PC, E, C)) )).
+             compile_effects(D, E, EC),
+             assertz(D:'$action'(H, PC, EC, C)) )).
+
+%  Effects that only assign constants or parameters to state variables
+%  with constant or parameter arguments (all of HDDL's) need no
+%  evaluation: '$plain_eff'(Pairs, Effects) holds the SV-Value pairs
+%  themselves (state:effects/4 returns them as they are; the original
+%  effects stay inside for whoever reads their shape).
+compile_effects(D, E, '$plain_eff'(Pairs, E)) :-
+    is_list(E), maplist(plain_effect(D), E, Pairs), !.
+compile_effects(_, E, E).
+
+plain_effect(D, X := V, X-V) :-
+    plain_value(D, V),
+    (   atom(X) -> true
+    ;   compound(X), X =.. [_|Args], maplist(plain_value(D), Args)
+    ).
+
+plain_value(_, V) :- var(V), !.
+plain_value(D, V) :- atom(V), !, \+ D:'$sv'(V, 0, _, _, _).
+plain_value(_, V) :- number(V).
 
 assert_all(Cs, D) :- forall(member(C, Cs), assertz(D:C)).
 

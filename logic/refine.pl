@@ -137,10 +137,22 @@ stmt_step(Call, Rest, D, S, _, Step, Code) :-
 eval_ground_args(D, S, T, T1) :-
     (   compound(T)
     ->  compound_name_arguments(T, N, Args),
-        maplist(eval_once(D, S), Args, Vs),
+        eval_args(Args, D, S, Vs),
         compound_name_arguments(T1, N, Vs)
     ;   T1 = T
     ).
+
+%  The arguments of a step, as eval/4 gives them; a variable, a number or
+%  an atom that names no 0-ary state variable is its own value.
+eval_args([], _, _, []).
+eval_args([X|Xs], D, S, [V|Vs]) :-
+    (   var(X) -> V = X
+    ;   number(X) -> V = X
+    ;   atom(X), \+ D:'$sv'(X, 0, _, _, _) -> V = X
+    ;   eval_once(D, S, X, V)
+    ),
+    eval_args(Xs, D, S, Vs).
+
 eval_once(D, S, X, V) :- once(eval(D, S, X, V)).
 
 

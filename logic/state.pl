@@ -419,6 +419,7 @@ outcome_state(D, A, S1, S) :-
     ;   S = S1
     ).
 
+effects('$plain_eff'(Pairs, _), _, _, As) :- !, As = Pairs.   % domain.pl
 effects([], _, _, []).
 effects([E|Es], D, S, As) :- effect(E, D, S, As, As1), effects(Es, D, S, As1).
 
