@@ -177,6 +177,7 @@ class Problem:
     init: list[tuple[str, list[str]]] = field(default_factory=list)
     htn: list[tuple[str, list[str]]] = field(default_factory=list)
     htn_params: list[tuple[str, str]] = field(default_factory=list)
+    htn_constraints: Optional[Node] = None
     goal: Optional[Node] = None
 
 
@@ -387,10 +388,39 @@ class Reader:
         if ":task" not in kv:
             raise self.err(s, f"method {name} has no :task")
         task = self.atom(kv[":task"], "task")
-        if ":constraints" in kv:
-            raise self.err(kv[":constraints"], "unsupported feature: method constraints")
         subtasks = self.task_network(kv, name, f"the subtasks of {name}")
-        return Method(name, self.params(kv, s), task, kv.get(":precondition"), subtasks, s)
+        pre = self.with_constraints(kv.get(":precondition"), kv.get(":constraints"), name)
+        return Method(name, self.params(kv, s), task, pre, subtasks, s)
+
+    def with_constraints(self, pre: Optional[Node], cons: Optional[Node], owner: str) -> Optional[Node]:
+        """A task network's :constraints ((in)equalities of its variables)
+        join its precondition: they read no state, so they hold when the
+        method starts or never."""
+        if cons is None:
+            return pre
+        cl = self.lst(cons, "constraints")
+        if not cl.items:
+            return pre
+        parts = cl.items[1:] if isinstance(cl.items[0], Sym) and cl.items[0].low == "and" else [cl]
+        for c in parts:
+            self.check_constraint(c, owner)
+        if pre is None or (isinstance(pre, SList) and not pre.items):
+            return cl
+        return SList([Sym("and", cl.line, cl.col), pre, cl], cl.line, cl.col)
+
+    def check_constraint(self, c: Node, owner: str) -> None:
+        cl = self.lst(c, "a constraint")
+        if not cl.items:
+            return
+        head = self.sym(cl.items[0], "a constraint")
+        if head == "not" and len(cl.items) == 2:
+            inner = self.lst(cl.items[1], "a constraint")
+            if inner.items and isinstance(inner.items[0], Sym) and inner.items[0].low == "=":
+                return self.check_constraint(inner, owner)
+        if head == "=" and len(cl.items) == 3 and all(isinstance(x, Sym) for x in cl.items[1:]):
+            return
+        raise self.err(cl, f"unsupported feature: constraint {head} in {owner} "
+                           "(only (= a b) and (not (= a b)))")
 
     def problem(self, text: str) -> Problem:
         d = self.define(read_sexprs(text, self.file), "problem")
@@ -421,6 +451,8 @@ class Reader:
                                                    "parameters")
                 p.htn = self.task_network(kv, "the initial task network",
                                           "the initial task network")
+                p.htn_constraints = self.with_constraints(None, kv.get(":constraints"),
+                                                          "the initial task network")
             elif key == ":goal":
                 p.goal = s.items[1] if len(s.items) > 1 else None
             elif key == ":constraints":
@@ -788,8 +820,16 @@ class Translator:
                     for name, args in p.htn]
             root = n.atom(ROOT_TASK)
             head = f"{n.atom(ROOT_TASK + '_method')}({', '.join(f'{v}:{t}' for v, t in typed)})"
-            out.append(f"method({head}, {root}, [], [{', '.join(body)}]).")
+            pos, neg = [], []
+            self.formula(p.htn_constraints, vars_, self.rp, "the initial task network", pos, neg)
+            neg_vars = set(re.findall(r"\bV_\w+", " ".join(neg)))
+            checks = [f"isa({v}, {t})" for v, t in typed if v in neg_vars]
+            out.append(f"method({head}, {root}, [{', '.join(pos + checks + neg)}], "
+                       f"[{', '.join(body)}]).")
             out.append(f"task({root}).")
+        if p.htn_constraints is not None and not p.htn_params:
+            raise self.rp.err(p.htn_constraints, "unsupported feature: :constraints on an "
+                              "initial task network without :parameters")
         for name, args in ([] if p.htn_params else p.htn):
             out.append(f"task({self.call(name, args, {}, SList([], 1, 1), self.rp, 'the initial task network')}).")
         if p.goal is not None:

@@ -2,7 +2,7 @@
 plan format, and malformed or unsupported HDDL."""
 import pytest
 
-from actor import DomainError, load_domain
+from actor import DomainError, Status, load_domain
 from actor.hddl import translate_files
 from actor.ipc import ipc_plan, read_ipc
 from conftest import ROOT
@@ -207,3 +207,36 @@ def test_the_first_actions_precondition_is_hoisted_into_the_method():
     pre = m_step.split("[")[1]
     # m_step's own test, then move's: link(?from, ?to) in the method's variables
     assert "at(V_from)" in pre and "link(V_from, V_to)" in pre
+
+
+def test_method_constraints_restrict_the_bindings(tmp_path):
+    # a three-place line a - b - c; m_step may not start from b, so
+    # go(c) from b must fail, and from a (via the link a-c) is fine
+    dom_text = GOOD_DOMAIN.replace(
+        ":precondition (and (at ?from) (not (at ?to)))",
+        ":precondition (and (at ?from) (not (at ?to)))\n     :constraints (and (not (= ?from b)))")
+    prob = GOOD_PROBLEM.replace("(:objects a b - place)", "(:objects a b c - place)")
+    prob = prob.replace("(go b)", "(go c)").replace("(:goal (at b))", "(:goal (at c))")
+    d, p = write(tmp_path, dom_text, prob.replace("(at a) (link a b)", "(at b) (link b c)"))
+    assert load_domain(d, p).plan().status is Status.NO_PLAN
+    d, p = write(tmp_path, dom_text, prob.replace("(at a) (link a b)", "(at a) (link a c)"))
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["move(a,c)"]
+    # empty constraints are no constraints; others are reported by name
+    d, p = write(tmp_path, GOOD_DOMAIN.replace(":ordered-subtasks ())", ":constraints () :ordered-subtasks ())"))
+    assert load_domain(d, p).plan().solved
+    bad = GOOD_DOMAIN.replace(":ordered-subtasks ())", ":constraints (at ?to) :ordered-subtasks ())")
+    d, p = write(tmp_path, bad)
+    with pytest.raises(DomainError, match="unsupported feature: constraint at"):
+        load_domain(d, p)
+
+
+def test_constraints_of_the_initial_task_network(tmp_path):
+    prob = GOOD_PROBLEM.replace("(:objects a b - place)", "(:objects a b c - place)")
+    prob = prob.replace("(:htn :parameters () :ordered-subtasks (and (t1 (go b))))",
+                        "(:htn :parameters (?x - place) :ordered-subtasks (and (t1 (go ?x)))"
+                        " :constraints (and (not (= ?x a)) (not (= ?x b))))")
+    prob = prob.replace("(:goal (at b))", "").replace("(link a b)", "(link a b) (link a c)")
+    d, p = write(tmp_path, problem=prob)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["move(a,c)"]
