@@ -343,12 +343,19 @@ class Reader:
         edges: list[tuple[str, str]] = []
         for p in pairs:
             pl = self.lst(p, "(< task1 task2)")
-            if len(pl.items) != 3 or self.sym(pl.items[0], "<") not in ("<", ">"):
+            # prefix (< t1 t2) as the HDDL paper writes it, or infix (t1 < t2)
+            # as some competition domains do
+            it = pl.items
+            if len(it) == 3 and isinstance(it[0], Sym) and it[0].text in ("<", ">"):
+                op, x1, x2 = it
+            elif len(it) == 3 and isinstance(it[1], Sym) and it[1].text in ("<", ">"):
+                x1, op, x2 = it
+            else:
                 raise self.err(pl, "expected (< task1 task2) in the ordering")
-            a, b = self.sym(pl.items[1], "a subtask id"), self.sym(pl.items[2], "a subtask id")
-            if pl.items[0].text == ">":
+            a, b = self.sym(x1, "a subtask id"), self.sym(x2, "a subtask id")
+            if op.text == ">":
                 a, b = b, a
-            for x, node in ((a, pl.items[1]), (b, pl.items[2])):
+            for x, node in ((a, x1), (b, x2)):
                 if x not in ids:
                     raise self.err(node, f"unknown subtask id {x} in the ordering of {owner}")
             edges.append((a, b))

@@ -240,3 +240,18 @@ def test_constraints_of_the_initial_task_network(tmp_path):
     d, p = write(tmp_path, problem=prob)
     r = load_domain(d, p).plan()
     assert r.solved and r.valid and r.plan == ["move(a,c)"]
+
+
+def test_infix_ordering_constraints(tmp_path):
+    # Entertainment writes (t1 < t2) where the HDDL paper writes (< t1 t2)
+    two = "(:htn :parameters () :subtasks (and (t1 (go b)) (t2 (go a))) :ordering (and (t1 < t2)))"
+    prob = GOOD_PROBLEM.replace("(:htn :parameters () :ordered-subtasks (and (t1 (go b))))", two)
+    prob = prob.replace("(link a b)", "(link a b) (link b a)").replace("(:goal (at b))", "")
+    d, p = write(tmp_path, problem=prob)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["move(a,b)", "move(b,a)"]
+    d, p = write(tmp_path, problem=prob.replace("(t1 < t2)", "(t1 > t2)"))
+    assert load_domain(d, p).plan().plan == ["move(a,b)"]   # go(a) first: already there
+    d, p = write(tmp_path, problem=prob.replace("(t1 < t2)", "(t1 t2)"))
+    with pytest.raises(DomainError, match="expected"):
+        load_domain(d, p)
