@@ -99,6 +99,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ),
     Counters = counters(0, 0, false, 0, 0, HZ, []),
     retractall(D:'$answer'(_, _, _, _, _, _, _)),
+    retractall(D:'$closed'(_, _, _, _)),
     catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
           Limit,
           (   Limit = serpe_horizon(Plan)
@@ -106,6 +107,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
           ;   limit_status(Limit, Which), Status = limit(Which), Plan = [], Trees = [], S = S0
           )),
     retractall(D:'$answer'(_, _, _, _, _, _, _)),
+    retractall(D:'$closed'(_, _, _, _)),
     get_time(T1), Secs is T1 - T0,
     Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
     Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
@@ -117,7 +119,7 @@ limit_status(E, _) :- throw(E).
 search(dfs, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
     Ctx = ctx(D, DL, NL, Deadline, Counters),
     (   serpe_tasks(Tasks, Ctx, S0, S, Plan, [], Trees)
-    ->  Status = solved
+    ->  Status = solved, ground_unused(D, Trees)
     ;   arg(3, Counters, true)
     ->  Status = limit(depth), Plan = [], Trees = [], S = S0
     ;   Status = no_plan, Plan = [], Trees = [], S = S0
@@ -125,12 +127,40 @@ search(dfs, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
 search(id, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
     id_search(1, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S).
 
+%  ground_unused(+D, +Trees): a method parameter that nothing in the
+%  refinement bound (HDDL allows parameters that occur in neither the
+%  task, the precondition nor the subtasks) takes the first object of its
+%  type, so that the tree is ground; any object of that type would do.
+ground_unused(D, Trees) :- maplist(ground_unused_(D), Trees).
+
+ground_unused_(D, node(_, inst(H, T, _, _), Kids)) :- !,
+    (   ground(H) -> true ; bind_unused(D, H, T) ),
+    maplist(ground_unused_(D), Kids).
+ground_unused_(D, concurrent(Bs)) :- !, maplist(maplist(ground_unused_(D)), Bs).
+ground_unused_(D, rest(Kids)) :- !, maplist(ground_unused_(D), Kids).
+ground_unused_(_, _).
+
+bind_unused(D, H, T) :-
+    (   task_key(T, Kind, Target),
+        copy_term(H-Target, H1-T1),
+        D:'$method'(Kind, T1, H1, _, _, Types, _),
+        H1 =@= H, H1 = H
+    ->  maplist(bind_type(D), Types)
+    ;   true
+    ).
+
+bind_type(D, V-Ty) :- ( var(V), D:'$isa'(O, Ty) -> V = O ; true ).
+
+task_key(achieve(G), goal, G) :- !.
+task_key(event(E), event, E) :- !.
+task_key(T, task, T).
+
 %  Iterative deepening on the refinement depth: bound 1, 2, ... DL.
 id_search(Bound, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
     nb_setarg(3, Counters, false),
     Ctx = ctx(D, Bound, NL, Deadline, Counters),
     (   serpe_tasks(Tasks, Ctx, S0, S1, Plan1, [], Trees1)
-    ->  Status = solved, Plan = Plan1, Trees = Trees1, S = S1
+    ->  Status = solved, Plan = Plan1, Trees = Trees1, S = S1, ground_unused(D, Trees)
     ;   arg(3, Counters, false)
     ->  Status = no_plan, Plan = [], Trees = [], S = S0
     ;   Bound >= DL
@@ -195,7 +225,8 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     ;   true
     ),
     answers(D, Task, Seen),
-    revisit_check(D, Task, S0, Seen, Anc0, Anc),
+    chain_check(D, Bound, Counters, Task, S0, Anc0, Anc1),
+    revisit_check(D, Task, S0, Seen, Anc1, Anc),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
     ordered_candidate(D, Task, S0, Inst),
@@ -342,6 +373,41 @@ protection_key(D, S0, inst(_, _, Body, _), K) :-
     ;   K = 0
     ).
 
+%  chain_check(+D, +Bound, +Counters, +Task, +S0, +Anc0, -Anc): tail calls. A subtask
+%  that is the last step of its method, in a task that is not a goal,
+%  continues exactly as its parent would: a chain of such tail calls
+%  (Logistics' achieve-at0 by load then achieve-at0, Assembly's
+%  connect-devices by connect then connect-devices) shares one
+%  continuation. A ground recursive task of a chain met again in a state it
+%  already had in the same chain, on this path or an earlier one, has
+%  nothing new to offer: whatever it can do from there, with that very
+%  continuation, has been tried (depth-first search exhausts a subtree
+%  before it leaves it) or is being tried. The chain's visits are facts
+%  '$closed'(Chain, Hash, Task, State), removed when the search ends; a
+%  chain starts at a call that is not a tail call. Not with a depth bound
+%  (a state cut off deeper may succeed shallower), and only once the search
+%  has backtracked more than 100 times: before that no branch has been left
+%  to come back to, and a search that never backtracks (Towers) pays
+%  nothing (states visited before are not recorded; fewer prunings, never
+%  a wrong one).
+closed_sets(ctx(_, Bound, _, _, Counters)) :-
+    Bound >= 1000000,
+    arg(2, Counters, Backtracks), Backtracks > 100.
+
+chain_check(D, Bound, Counters, Task, S0, Anc0, Anc) :-
+    (   closed_sets(ctx(D, Bound, _, _, Counters)),
+        compound(Task), ground(Task), functor(Task, N, A), D:'$recursive'(N, A)
+    ->  (   get_assoc(chain, Anc0, Id0), Id0 \== new
+        ->  Id = Id0, Anc = Anc0
+        ;   flag(serpe_chain, Id, Id + 1),
+            put_assoc(chain, Anc0, Id, Anc)
+        ),
+        S0 = state(_, H),
+        \+ ( D:'$closed'(Id, H, T1, S1), T1 == Task, same_state(D, S0, S1) ),
+        assertz(D:'$closed'(Id, H, Task, S0))
+    ;   Anc = Anc0
+    ).
+
 revisit_check(D, Task, S0, Seen, Anc0, Anc) :-
     (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
     (   D:'$recursive'(N, A), ground(Task)
@@ -387,7 +453,13 @@ ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|K
     horizon_step(Ctx, A),
     progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
 ptf_step(task(T), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [Tree|Kids]) :-
-    serpe(Ctx, S0, T, Depth, Anc, S1, P0, P1, Tree),
+    (   Code == [], \+ goal_of(Task, _)     % T's continuation is Task's
+    ->  AncT = Anc
+    ;   closed_sets(Ctx)
+    ->  put_assoc(chain, Anc, new, AncT)
+    ;   AncT = Anc
+    ),
+    serpe(Ctx, S0, T, Depth, AncT, S1, P0, P1, Tree),
     progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
 ptf_step(achieve(G), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [Tree|Kids]) :-
     serpe(Ctx, S0, achieve(G), Depth, Anc, S1, P0, P1, Tree),
@@ -403,7 +475,11 @@ ptf_step(release(_), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
 
 branches([], _, S, _, _, S, P, P, []).
 branches([B|Bs], Ctx, S0, Depth, Anc, S, P0, P, [K|Ks]) :-
-    progress_to_finish([B], branch, Ctx, S0, Depth, Anc, S1, P0, P1, K),
+    (   closed_sets(Ctx)                     % the branches after it follow
+    ->  put_assoc(chain, Anc, new, AncB)
+    ;   AncB = Anc
+    ),
+    progress_to_finish([B], branch, Ctx, S0, Depth, AncB, S1, P0, P1, K),
     branches(Bs, Ctx, S1, Depth, Anc, S, P1, P, Ks).
 
 %! assumed_outcome(+D, +A, +S1, -S) is nondet.

@@ -63,3 +63,40 @@ def test_transport_p24():
     d = BENCH / "Transport"
     r = load_domain(d / "domain.hddl", d / "pfile24.hddl").plan(time_limit=60)
     assert r.status is Status.SOLVED and r.valid
+
+
+def grid(tmp_path, n, walled):
+    """An n x n grid walk by a tail-recursive method; with `walled`, the
+    goal corner is cut off."""
+    cells = [f"c{i}_{j}" for i in range(n) for j in range(n)]
+    adj = []
+    for i in range(n):
+        for j in range(n):
+            for di, dj in ((0, 1), (1, 0), (0, -1), (-1, 0)):
+                a, b = i + di, j + dj
+                if 0 <= a < n and 0 <= b < n:
+                    if walled and {(a, b), (i, j)} & {(n - 1, n - 1)}:
+                        continue
+                    adj.append(f"adj(c{i}_{j}, c{a}_{b}).")
+    text = f"""
+type(cell, [{', '.join(cells)}]).
+state_var(at, cell).
+{chr(10).join(adj)}
+action(move(P, Q), [at = P, adj(P, Q)], [at := Q]).
+method(m_done(G), reach(G), [at = G], []).
+method(m_step(G, P:cell, Q:cell), reach(G), [at = P, adj(P, Q)], [move(P, Q), reach(G)]).
+init(at, c0_0).
+"""
+    f = tmp_path / "grid.pl"
+    f.write_text(text)
+    return load_domain(f)
+
+
+def test_a_tail_recursive_walk_does_not_revisit_a_state_of_its_chain(tmp_path):
+    # 6 x 6, goal cut off: without the chain's closed set depth-first search
+    # would try every self-avoiding walk (millions); with it, each cell once
+    r = grid(tmp_path, 6, walled=True).plan("reach(c5_5)", time_limit=60)
+    assert r.status is Status.NO_PLAN
+    assert r.stats.nodes < 20000
+    r = grid(tmp_path, 6, walled=False).plan("reach(c5_5)", time_limit=60)
+    assert r.status is Status.SOLVED and r.valid and r.plan[-1].endswith(",c5_5)")
