@@ -727,26 +727,27 @@ assert_all(Cs, D) :- forall(member(C, Cs), assertz(D:C)).
 %  '$left_recursive'(N, A): as the first step of it, through first steps
 %  only (so possibly in the same state).
 assert_recursive_tasks(D) :-
+    cyclic_tasks(D, sub_term, Rec),
+    forall(member(N/A, Rec), assertz(D:'$recursive'(N, A))),
+    cyclic_tasks(D, first_statement, LRec),
+    forall(member(N/A, LRec), assertz(D:'$left_recursive'(N, A))).
+
+%  cyclic_tasks(+D, +Step, -Tasks): the tasks N/A that reach themselves in
+%  the graph whose edges go from a task to the tasks its method bodies
+%  name, as call(Step, Sub, Body) finds them.
+cyclic_tasks(D, Step, Rec) :-
     findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
-                       sub_term(S, Body), callable(S), functor(S, M, B),
+                       call(Step, S, Body), callable(S), functor(S, M, B),
                        D:'$method'(task, T2, _, _, _, _, _), functor(T2, M, B) ), Edges0),
     sort(Edges0, Edges),
     findall(N/A, ( member(N/A-_, Edges), reaches(Edges, N/A, N/A) ), Rec0),
-    sort(Rec0, Rec),
-    forall(member(N/A, Rec), assertz(D:'$recursive'(N, A))),
-    findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
-                       first_statement(Body, S), callable(S), functor(S, M, B),
-                       D:'$method'(task, T2, _, _, _, _, _), functor(T2, M, B) ), LEdges0),
-    sort(LEdges0, LEdges),
-    findall(N/A, ( member(N/A-_, LEdges), reaches(LEdges, N/A, N/A) ), LRec0),
-    sort(LRec0, LRec),
-    forall(member(N/A, LRec), assertz(D:'$left_recursive'(N, A))).
+    sort(Rec0, Rec).
 
 %  The statement a body runs first (a task there is refined in the state
 %  the method starts in).
-first_statement(B, _) :- var(B), !, fail.
-first_statement([S|_], F) :- !, first_statement(S, F).
-first_statement(S, S).
+first_statement(F, B) :- nonvar(B), first_statement_(B, F).
+first_statement_([S|_], F) :- !, nonvar(S), first_statement_(S, F).
+first_statement_(S, S).
 
 reaches(Edges, From, To) :- reaches(Edges, [From], [], To).
 reaches(Edges, [X|Xs], Seen, To) :-

@@ -1,6 +1,7 @@
 :- module(refine,
           [ instances/4,           % +D, +Task, +S, -Candidates
             candidate/4,           % +D, +Task, +S, -Instance
+            task_key/3,            % +Task, -Kind, -Target
             body_step/5,           % +D, +S, +Code0, -Step, -Code
             goal_of/2,             % +Task, -Goal
             method_name/2,         % +Instance, -Head
@@ -59,6 +60,8 @@ candidate_(D, Task, S, inst(Head, Task, Body, Bindings)) :-
     holds(D, S, Pre),
     (   D:'$lifted' -> true ; bind_params(Types, D, Head) ).
 
+%! task_key(+Task, -Kind, -Target) is det.
+%  How '$method'/7 files the methods for Task: goal, event or task.
 task_key(achieve(G), goal, G) :- !.
 task_key(event(E), event, E) :- !.
 task_key(T, task, T).

@@ -151,10 +151,6 @@ bind_unused(D, H, T) :-
 
 bind_type(D, V-Ty) :- ( var(V), D:'$isa'(O, Ty) -> V = O ; true ).
 
-task_key(achieve(G), goal, G) :- !.
-task_key(event(E), event, E) :- !.
-task_key(T, task, T).
-
 %  Iterative deepening on the refinement depth: bound 1, 2, ... DL.
 id_search(Bound, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
     nb_setarg(3, Counters, false),
