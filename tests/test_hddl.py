@@ -255,3 +255,49 @@ def test_infix_ordering_constraints(tmp_path):
     d, p = write(tmp_path, problem=prob.replace("(t1 < t2)", "(t1 t2)"))
     with pytest.raises(DomainError, match="expected"):
         load_domain(d, p)
+
+
+MONROE_LIKE = """(define (domain someDomain)
+  (:requirements :typing :hierarchy :negative-preconditions :equality)
+  (:types
+    powerco - callable
+    callable - object
+    police_unit - adult
+    adult - person
+    person - object
+    point - object)
+  (:constants fema - callable)
+  (:predicates (atloc ?a - object ?b - point) (called ?c - callable) (l1))
+  (:task tlt :parameters ())
+  (:task get_to :parameters (?o - object ?p - point))
+  (:method m_tlt :parameters (?p1 - police_unit ?p2 - police_unit ?loc - point) :task (tlt)
+     :subtasks (and (task0 (call fema)) (task1 (get_to ?p1 ?loc)) (task2 (get_to ?p2 ?loc)))
+     :ordering (and (< task0 task1) (< task1 task2))
+     :constraints (and (not (= ?p1 ?p2))))
+  (:method m_there :parameters (?o - object ?p - point) :task (get_to ?o ?p)
+     :precondition (atloc ?o ?p) :subtasks ())
+  (:method m_go :parameters (?o - object ?p - point ?q - point) :task (get_to ?o ?p)
+     :precondition (and (atloc ?o ?q) (not (= ?p ?q))) :subtasks (and (walk ?o ?q ?p)))
+  (:action call :parameters (?c - callable) :precondition (not (called ?c)) :effect (and (called ?c) (l1)))
+  (:action walk :parameters (?o - object ?a - point ?b - point) :precondition (and (atloc ?o ?a) (l1))
+     :effect (and (not (atloc ?o ?a)) (atloc ?o ?b)))
+)
+"""
+MONROE_PROBLEM = """(define (problem p) (:domain someDomain)
+  (:objects pu1 pu2 - police_unit x y - point)
+  (:htn :parameters () :subtasks (and (task0 (tlt))))
+  (:init (atloc pu1 x) (atloc pu2 x)))
+"""
+
+
+def test_builtin_names_as_hddl_names_and_method_constraints(tmp_path):
+    # Monroe names an action `call` and a type `callable` (Prolog builtins)
+    # and keeps two police units apart with :constraints
+    d, p = write(tmp_path, MONROE_LIKE, MONROE_PROBLEM)
+    dom = load_domain(d, p)
+    r = dom.plan()
+    assert r.solved and r.valid
+    assert len(r.plan) == 1          # renamed inside (a Prolog builtin), restored in the output
+    text = ipc_plan(r, dom.symbols())
+    assert "0 call fema" in text and "-> m_tlt 0 2 3" in text
+    assert "get_to pu1 x" in text and "get_to pu2 x" in text
