@@ -26,7 +26,7 @@ printed in the competition's format. Universal and conditional effects
 become `forall/2` and `if/2` effects; `(increase (total-cost) N)` becomes the
 action's cost. Malformed input is reported as `file:line:col: error:
 message`; unsupported features (partial order, numeric fluents other than
-total-cost, `either` types) by name.
+total-cost) by name.
 """
 from __future__ import annotations
 
@@ -168,6 +168,7 @@ class Model:
     tasks: dict[str, list[str]] = field(default_factory=dict)
     actions: dict[str, Action] = field(default_factory=dict)
     methods: list[Method] = field(default_factory=list)
+    either: dict[str, list[str]] = field(default_factory=dict)    # (either a b) -> [a, b]
 
 
 @dataclass
@@ -185,6 +186,7 @@ class Reader:
     def __init__(self, file: str):
         self.file = file
         self.spelling: dict[str, str] = {}   # lower case -> as first written
+        self.either: dict[str, list[str]] = {}   # union types met, by their made-up name
 
     def err(self, node: Node, msg: str) -> HddlError:
         return HddlError(self.file, node.line, node.col, msg)
@@ -213,11 +215,16 @@ class Reader:
                 t = items[i + 1]
                 if isinstance(t, SList):
                     head = t.items[0].low if t.items and isinstance(t.items[0], Sym) else ""
-                    if head == "either":
-                        raise self.err(t, "unsupported feature: either types")
-                    raise self.err(t, f"expected a type in the {what}")
+                    if head != "either" or len(t.items) < 2:
+                        raise self.err(t, f"expected a type in the {what}")
+                    # (either a b): a type of its own, with a and b below it
+                    members = [self.sym(x, "a type") for x in t.items[1:]]
+                    tname = "either_" + "_".join(members)
+                    self.either[tname] = members
+                else:
+                    tname = t.low
                 for p in pending:
-                    out.append((p, t.low))
+                    out.append((p, tname))
                 pending = []
                 i += 2
                 continue
@@ -757,6 +764,13 @@ class Translator:
                 if parent not in m.types:
                     raise self.rd.err(SList([], 1, 1), f"unknown type {parent}")
                 out.append(f"subtype({n.atom(t)}, {n.atom(parent)}).")
+        for u, members in m.either.items():            # (either a b): a and b below it
+            for t in members:
+                if t == "object":
+                    continue                   # everything is an object already
+                if t not in m.types:
+                    raise self.rd.err(SList([], 1, 1), f"unknown type {t} in (either ...)")
+                out.append(f"subtype({n.atom(t)}, {n.atom(u)}).")
         plain = [n.atom(o) for o, ot in self.objects.items() if ot == "object"]
         if plain:
             out.append(f"type(hddl_object, [{', '.join(plain)}]).")
@@ -874,6 +888,9 @@ def translate_files(domain: Union[str, Path], problem: Union[str, Path]) -> str:
         dtext, ptext = read_text(domain), read_text(problem)
         model = dr.domain(dtext)
         prob = pr.problem(ptext)
+        for name, members in {**dr.either, **pr.either}.items():
+            model.either[name] = members
+            model.types.setdefault(name, "object")
         return Translator(model, prob, dr, pr).translate()
     except HddlError as e:
         raise DomainError([e.diag]) from None

@@ -172,8 +172,8 @@ def test_goal_must_hold_at_the_end(tmp_path):
     (lambda d, p: (d.replace(":ordered-subtasks (and (t1 (move ?from ?to)))",
                              ":subtasks (and (t1 (move ?from ?to)) (t2 (move ?from ?to)))"), p),
      "domain", "unsupported feature: partial order"),
-    (lambda d, p: (d.replace("(:types place - object)", "(:types place - (either object))"), p),
-     "domain", "unsupported feature: either types"),
+    (lambda d, p: (d.replace("(:types place - object)", "(:types place - (either))"), p),
+     "domain", "expected a type in the types"),
     (lambda d, p: (d.replace("(:types place - object)", "(:types place - object)\n (:functions (cost))"), p),
      "domain", "unsupported feature: numeric fluents"),
     (lambda d, p: (d, p.replace("(define (problem p)", "(define (domain p)")), "problem",
@@ -301,3 +301,35 @@ def test_builtin_names_as_hddl_names_and_method_constraints(tmp_path):
     text = ipc_plan(r, dom.symbols())
     assert "0 call fema" in text and "-> m_tlt 0 2 3" in text
     assert "get_to pu1 x" in text and "get_to pu2 x" in text
+
+
+EITHER_DOMAIN = """(define (domain tiny)
+  (:requirements :typing :hierarchy :negative-preconditions)
+  (:types place cave - object)
+  (:predicates (at ?p - (either place cave)) (link ?a - (either place cave) ?b - (either place cave)))
+  (:task go :parameters (?to - (either place cave)))
+  (:method m_here :parameters (?to - (either place cave)) :task (go ?to)
+     :precondition (at ?to) :ordered-subtasks ())
+  (:method m_step :parameters (?from ?to - (either place cave)) :task (go ?to)
+     :precondition (and (at ?from) (not (at ?to)))
+     :ordered-subtasks (and (t1 (move ?from ?to))))
+  (:action move :parameters (?a ?b - (either place cave))
+     :precondition (and (at ?a) (link ?a ?b))
+     :effect (and (not (at ?a)) (at ?b))))
+"""
+EITHER_PROBLEM = """(define (problem p) (:domain tiny)
+  (:objects a - place b - cave)
+  (:htn :parameters () :ordered-subtasks (and (t1 (go b))))
+  (:init (at a) (link a b))
+  (:goal (at b)))
+"""
+
+
+def test_either_types(tmp_path):
+    d, p = write(tmp_path, EITHER_DOMAIN, EITHER_PROBLEM)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["move(a,b)"]
+    d, p = write(tmp_path, EITHER_DOMAIN.replace("(either place cave))", "(either place hole))", 1),
+                 EITHER_PROBLEM)
+    with pytest.raises(DomainError, match="unknown type hole"):
+        load_domain(d, p)
