@@ -787,7 +787,7 @@ class Translator:
             vars_, typed = self.params(a.params, a.node, self.rd)
             pos, neg = [], []
             self.formula(a.pre, vars_, self.rd, f"action {a.name}", pos, neg)
-            pre = pos + [f"isa({v}, {t})" for v, t in typed if t != "object"] + neg
+            pre = order_tests(pos, [f"isa({v}, {t})" for v, t in typed if t != "object"], neg)
             eff, cost = self.effects(a.eff, vars_, a)
             head = f"{n.atom(a.name)}({', '.join(vars_.values())})" if vars_ else n.atom(a.name)
             cost_arg = f",\n       {cost}" if cost is not None else ""
@@ -814,7 +814,7 @@ class Translator:
             pos_vars = set(re.findall(r"\bV_\w+", " ".join(pos)))
             checks = [f"isa({v}, {t})" for v, t in typed
                       if (v in neg_vars or (v in pos_vars and t != "object"))]
-            pre = pos + checks + neg
+            pre = order_tests(pos, checks, neg)
             body = [self.call(s, a, vars_, me.node, self.rd, f"method {me.name}") for s, a in me.subtasks]
             hparams = [f"{v}:{t}" for v, t in typed]
             head = f"{n.atom(me.name)}({', '.join(hparams)})" if hparams else n.atom(me.name)
@@ -845,7 +845,7 @@ class Translator:
             self.formula(p.htn_constraints, vars_, self.rp, "the initial task network", pos, neg)
             neg_vars = set(re.findall(r"\bV_\w+", " ".join(neg)))
             checks = [f"isa({v}, {t})" for v, t in typed if v in neg_vars]
-            out.append(f"method({head}, {root}, [{', '.join(pos + checks + neg)}], "
+            out.append(f"method({head}, {root}, [{', '.join(order_tests(pos, checks, neg))}], "
                        f"[{', '.join(body)}]).")
             out.append(f"task({root}).")
         if p.htn_constraints is not None and not p.htn_params:
@@ -878,6 +878,41 @@ def read_text(path: Union[str, Path]) -> str:
         line = before.count(b"\n") + 1
         col = e.start - (before.rfind(b"\n") + 1) + 1
         raise HddlError(str(path), line, col, "not UTF-8 text (is this an HDDL file?)")
+
+
+_VAR = re.compile(r"\bV_\w+")
+
+
+def order_tests(pos: list[str], checks: list[str], neg: list[str]) -> list[str]:
+    """A precondition's tests in the order they run. The positive literals
+    bind parameters, in the order written, except that a literal whose
+    variables are all bound already is a plain test and runs as soon as they
+    are; each negative literal or (in)equality too (it needs them bound).
+    A test run early rejects a binding before the next literals multiply it
+    (Childsnack: `not no_gluten_bread(B)` and `at_kitchen_bread(B)` right
+    after B is bound, not after every content portion too). A test binds
+    nothing, so the solutions and their order stay the same. Type checks
+    follow the literals; what is still not ground goes last, as before."""
+    out: list[str] = []
+    bound: set[str] = set()
+    tests = [(t, set(_VAR.findall(t))) for t in pos + checks]
+    waiting = [(t, set(_VAR.findall(t))) for t in neg]
+
+    def release() -> None:
+        for pool in (tests, waiting):
+            for item in list(pool):
+                if item[1] <= bound:
+                    out.append(item[0])
+                    pool.remove(item)
+
+    release()
+    while tests:
+        t, vs = tests.pop(0)
+        out.append(t)
+        bound.update(vs)
+        release()
+    out += [t for t, _ in waiting]
+    return out
 
 
 def translate_files(domain: Union[str, Path], problem: Union[str, Path]) -> str:

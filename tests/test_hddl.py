@@ -333,3 +333,13 @@ def test_either_types(tmp_path):
                  EITHER_PROBLEM)
     with pytest.raises(DomainError, match="unknown type hole"):
         load_domain(d, p)
+
+
+def test_tests_run_as_soon_as_their_variables_are_bound():
+    from actor.hddl import order_tests
+    pos = ["notexist(V_s)", "at_kitchen_bread(V_b)", "no_gluten_content(V_c)", "at_kitchen_content(V_c)"]
+    neg = ["\\+ no_gluten_bread(V_b)", "V_s \\= V_x"]
+    assert order_tests(pos, ["isa(V_b, bread)", "isa(V_x, thing)"], neg) == [
+        "notexist(V_s)", "at_kitchen_bread(V_b)", "isa(V_b, bread)", "\\+ no_gluten_bread(V_b)",
+        "no_gluten_content(V_c)", "at_kitchen_content(V_c)", "isa(V_x, thing)", "V_s \\= V_x"]
+
