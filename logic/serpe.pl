@@ -100,6 +100,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     Counters = counters(0, 0, false, 0, 0, HZ, []),
     retractall(D:'$answer'(_, _, _, _, _, _, _)),
     retractall(D:'$closed'(_, _, _, _)),
+    nb_setval(serpe_closed_cells, 0),
     catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
           Limit,
           (   Limit = serpe_horizon(Plan)
@@ -298,10 +299,14 @@ new_answer(Seen, D, Task, S, P0, P, Tree) :-
     Seen = seen(Id, K),
     S = state(_, H),
     \+ ( D:'$answer'(Id, _, H, T1, S1, _, _), T1 =@= Task, same_state(D, S, S1) ),
-    segment(P0, P, Plan),
-    assertz(D:'$answer'(Id, K, H, Task, S, Plan, Tree)),
-    K1 is K + 1,
-    nb_setarg(2, Seen, K1).
+    (   nb_getval(serpe_closed_cells, C0), C0 < 50000000
+    ->  segment(P0, P, Plan),
+        term_size(S-Plan-Tree, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
+        assertz(D:'$answer'(Id, K, H, Task, S, Plan, Tree)),
+        K1 is K + 1,
+        nb_setarg(2, Seen, K1)
+    ;   true                                   % out of room: not recorded
+    ).
 
 segment(P0, P, []) :- P0 == P, !.
 segment([A|P0], P, [A|As]) :- segment(P0, P, As).
@@ -400,8 +405,20 @@ chain_check(D, Bound, Counters, Task, S0, Anc0, Anc) :-
         ),
         S0 = state(_, H),
         \+ ( D:'$closed'(Id, H, T1, S1), T1 == Task, same_state(D, S0, S1) ),
-        assertz(D:'$closed'(Id, H, Task, S0))
+        record_closed(D, Id, H, Task, S0)
     ;   Anc = Anc0
+    ).
+
+%  The closed sets and the answers of left-recursive calls keep copies of
+%  states: at most 50 million cells (some 400 MB) in all; past that no more
+%  are recorded (those recorded still prune, and are still consumed).
+record_closed(D, Id, H, Task, S0) :-
+    nb_getval(serpe_closed_cells, C0),
+    (   C0 < 50000000
+    ->  term_size(S0, N),
+        C is C0 + N, nb_setval(serpe_closed_cells, C),
+        assertz(D:'$closed'(Id, H, Task, S0))
+    ;   true
     ).
 
 revisit_check(D, Task, S0, Seen, Anc0, Anc) :-
