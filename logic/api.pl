@@ -66,19 +66,27 @@ write_json(T) :- format(string(S), "~q", [T]), write_json_string(S).
 
 write_pairs([]).
 write_pairs([K-V|Ps]) :-
-    atom_string(K, KS), write_json_string(KS), put_char(':'), write_json(V),
+    write_key(K), write_json(V),
     ( Ps == [] -> true ; put_char(','), write_pairs(Ps) ).
+
+%  Keys are the bridge's own names (plain letters and underscores) or, in
+%  bindings, parameter names: written as they are when nothing needs escaping.
+write_key(K) :-
+    (   atom(K), \+ sub_atom(K, _, _, _, '"'), \+ sub_atom(K, _, _, _, '\\')
+    ->  format('"~a":', [K])
+    ;   atom_string(K, KS), write_json_string(KS), put_char(':')
+    ).
 
 write_items([]).
 write_items([X|Xs]) :- write_json(X), ( Xs == [] -> true ; put_char(','), write_items(Xs) ).
 
 write_json_string(S) :-
-    put_char('"'),
     (   split_string(S, "\"\\\n\t\r", "", [_])     % nothing to escape
-    ->  write(S)
-    ;   string_codes(S, Cs), maplist(write_json_code, Cs)
-    ),
-    put_char('"').
+    ->  format('"~s"', [S])
+    ;   put_char('"'),
+        string_codes(S, Cs), maplist(write_json_code, Cs),
+        put_char('"')
+    ).
 
 write_json_code(0'") :- !, write('\\"').
 write_json_code(0'\\) :- !, write('\\\\').
