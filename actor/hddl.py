@@ -834,13 +834,17 @@ class Translator:
                 args = ", ".join("_" for _ in range(arity))
                 out.append(f"{n.atom(pred)}({args}) :- fail." if arity else f"{n.atom(pred)} :- fail.")
         out.append("")
-        if p.htn_params:
-            # variables of the initial task network: one root method binds them
+        if p.htn_params or not p.htn:
+            # variables of the initial task network: one root method binds
+            # them (an empty network: the root method has no subtasks, and
+            # the plan is empty if the goal holds)
             vars_, typed = self.params(p.htn_params, SList([], 1, 1), self.rp)
             body = [self.call(name, args, vars_, SList([], 1, 1), self.rp, "the initial task network")
                     for name, args in p.htn]
             root = n.atom(ROOT_TASK)
-            head = f"{n.atom(ROOT_TASK + '_method')}({', '.join(f'{v}:{t}' for v, t in typed)})"
+            head = n.atom(ROOT_TASK + '_method')
+            if typed:
+                head += f"({', '.join(f'{v}:{t}' for v, t in typed)})"
             pos, neg = [], []
             self.formula(p.htn_constraints, vars_, self.rp, "the initial task network", pos, neg)
             neg_vars = set(re.findall(r"\bV_\w+", " ".join(neg)))

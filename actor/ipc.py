@@ -64,7 +64,7 @@ def ipc_plan(result: PlanResult, symbols: dict[str, str]) -> str:
                 ids[id(n)] = next_id
                 next_id += 1
                 order.append(n)
-    lines.append("root " + " ".join(str(ids[id(t)]) for t in trees))
+    lines.append(" ".join(["root"] + [str(ids[id(t)]) for t in trees]))
     for n in order:
         if n.kind == "reached":
             continue

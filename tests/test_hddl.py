@@ -343,3 +343,15 @@ def test_tests_run_as_soon_as_their_variables_are_bound():
         "notexist(V_s)", "at_kitchen_bread(V_b)", "isa(V_b, bread)", "\\+ no_gluten_bread(V_b)",
         "no_gluten_content(V_c)", "at_kitchen_content(V_c)", "isa(V_x, thing)", "V_s \\= V_x"]
 
+
+
+def test_an_empty_initial_task_network(tmp_path):
+    empty = GOOD_PROBLEM.replace("(:htn :parameters () :ordered-subtasks (and (t1 (go b))))",
+                                 "(:htn :parameters () :subtasks ())")
+    d, p = write(tmp_path, problem=empty.replace("(:goal (at b))", "(:goal (at a))"))
+    dom = load_domain(d, p)
+    r = dom.plan()
+    assert r.solved and r.valid and r.plan == []
+    assert ipc_plan(r, dom.symbols()).splitlines() == ["==>", "root", "<=="]
+    d, p = write(tmp_path, problem=empty)              # the goal (at b) does not hold
+    assert load_domain(d, p).plan().status is Status.NO_PLAN
