@@ -810,8 +810,8 @@ class Translator:
             # parameters in negative literals and (in)equalities must be bound
             # before those are tested: a type check binds (or checks) them;
             # the task's own arguments may be unbound too (lifted)
-            neg_vars = set(re.findall(r"\bV_\w+", " ".join(neg)))
-            pos_vars = set(re.findall(r"\bV_\w+", " ".join(pos)))
+            neg_vars = set(_VAR.findall(" ".join(neg)))
+            pos_vars = set(_VAR.findall(" ".join(pos)))
             checks = [f"isa({v}, {t})" for v, t in typed
                       if (v in neg_vars or (v in pos_vars and t != "object"))]
             pre = order_tests(pos, checks, neg)
@@ -847,7 +847,7 @@ class Translator:
                 head += f"({', '.join(f'{v}:{t}' for v, t in typed)})"
             pos, neg = [], []
             self.formula(p.htn_constraints, vars_, self.rp, "the initial task network", pos, neg)
-            neg_vars = set(re.findall(r"\bV_\w+", " ".join(neg)))
+            neg_vars = set(_VAR.findall(" ".join(neg)))
             checks = [f"isa({v}, {t})" for v, t in typed if v in neg_vars]
             out.append(f"method({head}, {root}, [{', '.join(order_tests(pos, checks, neg))}], "
                        f"[{', '.join(body)}]).")

@@ -712,14 +712,10 @@ compile_effects(D, E, '$plain_eff'(Pairs, E)) :-
 compile_effects(_, E, E).
 
 plain_effect(D, X := V, X-V) :-
-    plain_value(D, V),
+    own_value(D, V),
     (   atom(X) -> true
-    ;   compound(X), X =.. [_|Args], maplist(plain_value(D), Args)
+    ;   compound(X), X =.. [_|Args], maplist(own_value(D), Args)
     ).
-
-plain_value(_, V) :- var(V), !.
-plain_value(D, V) :- atom(V), !, \+ D:'$sv'(V, 0, _, _, _).
-plain_value(_, V) :- number(V).
 
 assert_all(Cs, D) :- forall(member(C, Cs), assertz(D:C)).
 

@@ -97,7 +97,7 @@ sv_of(_, T, T).
 
 assert_writes(D, Ms, As) :-
     forall(( member(a(_, Pre, Eff, _), As), effect_lhs(Eff, X) ),
-           (   X =.. [_|Args], maplist(plain(D), Args)
+           (   X =.. [_|Args], maplist(own_value(D), Args)
            ->  type_conds(X, Pre, Conds), assert_new(D:'$writes'(X, Conds))
            ;   generic_write(D, X)                % arguments computed from the state
            )),
@@ -163,15 +163,15 @@ add_check(_, _, Cs, Cs).
 %  of a 0-ary state variable (`holding = nil` tests the state).
 kind(_, isa(_, T), rigid) :- atom(T), !.
 kind(D, X = Y, Kind) :- !,
-    (   plain(D, X), plain(D, Y) -> Kind = rigid
-    ;   plain_sv(D, X), plain(D, Y) -> Kind = sv
-    ;   plain(D, X), plain_sv(D, Y) -> Kind = sv
+    (   own_value(D, X), own_value(D, Y) -> Kind = rigid
+    ;   plain_sv(D, X), own_value(D, Y) -> Kind = sv
+    ;   own_value(D, X), plain_sv(D, Y) -> Kind = sv
     ).
-kind(D, X \= Y, rigid) :- !, plain(D, X), plain(D, Y).
+kind(D, X \= Y, rigid) :- !, own_value(D, X), own_value(D, Y).
 kind(D, \+ T, sv) :- !, plain_sv(D, T).
 kind(D, T, sv) :- plain_sv(D, T), !.
 kind(D, T, rigid) :-
-    callable(T), T =.. [_|Args], maplist(plain(D), Args),
+    callable(T), T =.. [_|Args], maplist(own_value(D), Args),
     functor(T, N, A),
     \+ state_var_term(D, T), \+ control(N/A),
     \+ ( functor(H, N, A), D:'$derived'(H, _) ),
@@ -180,13 +180,9 @@ kind(D, T, rigid) :-
 control(N/_) :- memberchk(N, [',', ';', '->', '\\+', not, some, forall, free, true, false]).
 control(N/2) :- memberchk(N, [<, >, =<, >=, =:=, =\=]).
 
-plain(_, X) :- var(X), !.
-plain(D, X) :- atom(X), !, \+ D:'$sv'(X, 0, _, _, _).
-plain(_, X) :- atomic(X).
-
 plain_sv(D, T) :-
     state_var_term(D, T),
-    ( atom(T) -> true ; T =.. [_|As], maplist(plain(D), As) ).
+    ( atom(T) -> true ; T =.. [_|As], maplist(own_value(D), As) ).
 
 %  The steps a body surely runs first, up to the first other statement.
 plain_prefix(Body, D, Steps) :- flat_body(Body, L), take_plain(L, D, Steps).
@@ -198,7 +194,7 @@ flat_body(B, [B]).
 
 take_plain([S|Ss], D, [S|Ps]) :-
     nonvar(S), callable(S), S \= (_ := _), S \= achieve(_), \+ control_stmt(S),
-    S =.. [_|Args], maplist(plain(D), Args),
+    S =.. [_|Args], maplist(own_value(D), Args),
     ( is_command(D, S) ; is_task(S) ), !,
     take_plain(Ss, D, Ps).
 take_plain(_, _, []).

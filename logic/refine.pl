@@ -145,15 +145,11 @@ eval_ground_args(D, S, T, T1) :-
     ;   T1 = T
     ).
 
-%  The arguments of a step, as eval/4 gives them; a variable, a number or
-%  an atom that names no 0-ary state variable is its own value.
+%  The arguments of a step, as eval/4 gives them (without calling it for
+%  those that are their own value).
 eval_args([], _, _, []).
 eval_args([X|Xs], D, S, [V|Vs]) :-
-    (   var(X) -> V = X
-    ;   number(X) -> V = X
-    ;   atom(X), \+ D:'$sv'(X, 0, _, _, _) -> V = X
-    ;   eval_once(D, S, X, V)
-    ),
+    (   own_value(D, X) -> V = X ; eval_once(D, S, X, V) ),
     eval_args(Xs, D, S, Vs).
 
 eval_once(D, S, X, V) :- once(eval(D, S, X, V)).

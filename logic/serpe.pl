@@ -515,10 +515,7 @@ gamma_binding(D, S0, A, S) :-
     action_model(D, A, Pre, Eff, _),
     holds(D, S0, Pre),
     ground(A),
-    state:effects(Eff, D, S0, Assigns),
-    foldl(assign_pair(D), Assigns, S0, S).
-
-assign_pair(D, X-V, S0, S) :- state_set(D, S0, X, V, S).
+    apply_effects(D, Eff, S0, _, S).
 
 count_node(ctx(_, _, NL, Deadline, Counters)) :-
     arg(1, Counters, N0), N is N0 + 1, nb_setarg(1, Counters, N),

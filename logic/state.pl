@@ -5,6 +5,8 @@
             state_var_value/4,         % +D, +S, ?SV, ?V
             state_assign/4,            % +S0, +SV, +V, -S
             state_set/5,               % +D, +S0, +SV, +V, -S
+            own_value/2,               % +D, @X
+            apply_effects/5,           % +D, +Effects, +S0, -Assigns, -S
             state_var_term/2,          % +D, @Term
             same_state/3,              % +D, +S1, +S2
             eval/4,                    % +D, +S, +Expr, -Value
@@ -245,6 +247,14 @@ compare_prefix([X|Xs], [K|Ks], O) :-
 %! isa(+D, ?Object, ?Type) is nondet.
 isa(D, O, T) :- D:'$isa'(O, T).
 
+%! own_value(+D, @X) is semidet.
+%  X evaluates to itself in every state: a variable, a number, a string,
+%  or an atom that names no 0-ary state variable (`holding` is read from
+%  the state, `nil` is not).
+own_value(_, X) :- var(X), !.
+own_value(D, X) :- atom(X), !, \+ D:'$sv'(X, 0, _, _, _).
+own_value(_, X) :- atomic(X).
+
 %! eval(+D, +S, +Expr, -Value) is nondet.
 %  Value is the value of Expr in S: state-variable terms are replaced by
 %  their values (innermost first), arithmetic over numbers is computed,
@@ -394,8 +404,7 @@ action_applicable(D, S, A) :-
 gamma(D, S0, A, S, Cost) :-
     action_model(D, A, Pre, Eff, Cost0),
     holds_once(D, S0, Pre), !,
-    effects(Eff, D, S0, Assigns),
-    foldl(assign_pair(D), Assigns, S0, S),
+    apply_effects(D, Eff, S0, _, S),
     once(eval(D, S0, Cost0, Cost)).
 
 %! gamma_assignments(+D, +S0, +A, -Pairs) is semidet.
@@ -412,8 +421,7 @@ outcome_state(D, A, S1, S) :-
     (   current_predicate(D:outcome/3)
     ->  (   D:outcome(A, Test, Effs),
             holds(D, S1, Test),
-            effects(Effs, D, S1, Assigns),
-            foldl(assign_pair(D), Assigns, S1, S)
+            apply_effects(D, Effs, S1, _, S)
         ;   S = S1
         )
     ;   S = S1
@@ -432,5 +440,12 @@ effect(forall(C, Effs), D, S, As0, As) :- !,
 effect(if(C, Effs), D, S, As0, As) :- !,
     (   holds_once(D, S, C) -> effects(Effs, D, S, New) ; New = [] ),
     append(New, As, As0).
+
+%! apply_effects(+D, +Effects, +S0, -Assigns, -S) is det.
+%  S is S0 after the assignments Effects give in S0 (all right-hand sides
+%  evaluated in S0 first).
+apply_effects(D, Effs, S0, Assigns, S) :-
+    effects(Effs, D, S0, Assigns),
+    foldl(assign_pair(D), Assigns, S0, S).
 
 assign_pair(D, X-V, S0, S) :- state_set(D, S0, X, V, S).
