@@ -44,54 +44,65 @@ Terms cross the bridge as text in Prolog syntax, written with ~q
 reply(G, Out) :-
     catch(( call(G, Dict) -> true ; Dict = _{error: "internal failure"} ),
           E, error_dict(E, Dict)),
-    with_output_to(string(Out), write_json(Dict)).
+    phrase(json(Dict), Pieces),
+    atomics_to_string(Pieces, Out).
 
 %  A small JSON writer: the library's json_write_dict/3 is general and
-%  costs several times more on the small answers of the bridge.
-write_json(D) :- is_dict(D), !,
-    dict_pairs(D, _, Pairs),
-    put_char('{'), write_pairs(Pairs), put_char('}').
-write_json(L) :- is_list(L), !,
-    put_char('['), write_items(L), put_char(']').
-write_json(S) :- string(S), !, write_json_string(S).
-write_json(N) :- number(N), !,
-    (   float(N), \+ N =:= N -> write(null)        % NaN
-    ;   write(N)
+%  costs several times more on the answers of the bridge. The text is
+%  made as a list of pieces (atoms and strings) joined once at the end,
+%  not written to a stream piece by piece.
+json(D) --> { is_dict(D) }, !,
+    { dict_pairs(D, _, Pairs) },
+    ['{'], json_pairs(Pairs), ['}'].
+json(L) --> { is_list(L) }, !, ['['], json_items(L), [']'].
+json(S) --> { string(S) }, !, json_string(S).
+json(N) --> { number(N) }, !,
+    (   { float(N), \+ N =:= N } -> [null]        % NaN
+    ;   [N]
     ).
-write_json(true) :- !, write(true).
-write_json(false) :- !, write(false).
-write_json(null) :- !, write(null).
-write_json(A) :- atom(A), !, atom_string(A, S), write_json_string(S).
-write_json(T) :- format(string(S), "~q", [T]), write_json_string(S).
+json(true) --> !, [true].
+json(false) --> !, [false].
+json(null) --> !, [null].
+json(A) --> { atom(A) }, !, { atom_string(A, S) }, json_string(S).
+json(T) --> { format(string(S), "~q", [T]) }, json_string(S).
 
-write_pairs([]).
-write_pairs([K-V|Ps]) :-
-    write_key(K), write_json(V),
-    ( Ps == [] -> true ; put_char(','), write_pairs(Ps) ).
+json_pairs([]) --> [].
+json_pairs([K-V|Ps]) -->
+    json_key(K), json(V),
+    ( { Ps == [] } -> [] ; [','], json_pairs(Ps) ).
 
 %  Keys are the bridge's own names (plain letters and underscores) or, in
 %  bindings, parameter names: written as they are when nothing needs escaping.
-write_key(K) :-
-    (   atom(K), \+ sub_atom(K, _, _, _, '"'), \+ sub_atom(K, _, _, _, '\\')
-    ->  format('"~a":', [K])
-    ;   atom_string(K, KS), write_json_string(KS), put_char(':')
+json_key(K) -->
+    (   { plain_key(K) }
+    ->  ['"', K, '":']
+    ;   { atom_string(K, KS) }, json_string(KS), [':']
     ).
 
-write_items([]).
-write_items([X|Xs]) :- write_json(X), ( Xs == [] -> true ; put_char(','), write_items(Xs) ).
+%  plain_key(+K): atom K needs no escaping; known once checked.
+:- dynamic plain_key_/1.
+plain_key(K) :- plain_key_(K), !.
+plain_key(K) :-
+    atom(K), \+ sub_atom(K, _, _, _, '"'), \+ sub_atom(K, _, _, _, '\\'),
+    assertz(plain_key_(K)).
 
-write_json_string(S) :-
-    (   split_string(S, "\"\\\n\t\r", "", [_])     % nothing to escape
-    ->  format('"~s"', [S])
-    ;   put_char('"'),
-        string_codes(S, Cs), maplist(write_json_code, Cs),
-        put_char('"')
+json_items([]) --> [].
+json_items([X|Xs]) --> json(X), ( { Xs == [] } -> [] ; [','], json_items(Xs) ).
+
+json_string(S) -->
+    (   { split_string(S, "\"\\\n\t\r", "", [_]) }     % nothing to escape
+    ->  ['"', S, '"']
+    ;   { string_codes(S, Cs), phrase(json_codes(Cs), Esc), string_codes(E, Esc) },
+        ['"', E, '"']
     ).
 
-write_json_code(0'") :- !, write('\\"').
-write_json_code(0'\\) :- !, write('\\\\').
-write_json_code(C) :- C < 0x20, !, format("\\u~|~`0t~16r~4+", [C]).
-write_json_code(C) :- put_code(C).
+json_codes([]) --> [].
+json_codes([C|Cs]) --> json_code(C), json_codes(Cs).
+
+json_code(0'") --> !, "\\\"".
+json_code(0'\\) --> !, "\\\\".
+json_code(C) --> { C < 0x20 }, !, { format(codes(U), "\\u~|~`0t~16r~4+", [C]) }, U.
+json_code(C) --> [C].
 
 error_dict(bad_input(Msg), _{error: Msg, kind: bad_input}) :- !.
 error_dict(error(limit(loop, W), _), _{error: Msg, kind: limit}) :- !,
@@ -215,12 +226,15 @@ plan_dict(D, S0, Tasks, Opts, Dict) :-
     serpe_plan(D, S0, Tasks, Opts, result(Status, Plan, Trees, _, stats(N, B, Secs, MaxD))),
     status_text(Status, St),
     maplist(term_text, Plan, PlanT),
-    exclude([T]>>(T = rest(_)), Trees, OwnTrees),     % REAP's rest of the stack
+    exclude(rest_tree, Trees, OwnTrees),              % REAP's rest of the stack
     maplist(tree_flat, OwnTrees, TreesJ),
-    exclude([T]>>(T = rest(_, _)), Tasks, OwnTasks),
+    exclude(rest_task, Tasks, OwnTasks),
     maplist(term_text, OwnTasks, TasksT),
     Dict = _{status: St, tasks: TasksT, plan: PlanT, trees: TreesJ,
              stats: _{nodes: N, backtracks: B, seconds: Secs, depth: MaxD}}.
+
+rest_tree(rest(_)).
+rest_task(rest(_, _)).
 
 options(O, Opts) :-
     findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes, prune, classical]),

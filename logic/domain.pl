@@ -6,6 +6,8 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(pairs)).
+:- use_module(library(occurs)).
+:- use_module(library(readutil)).
 :- use_module(state).
 :- use_module(syntax).
 :- use_module(compile).

@@ -54,6 +54,11 @@ candidate(D, Task, S, Inst) :-
     Inst = inst(Head, _, _, _),
     distinct(Head, candidate_(D, Task, S, Inst)).
 
+%  distinct/2 links the library predicates it needs on its first call
+%  (autoloading, several milliseconds); done when this module loads, so
+%  that the first plan does not pay for it.
+:- initialization(forall(distinct(X, member(X, [a, a])), true)).
+
 candidate_(D, Task, S, inst(Head, Task, Body, Bindings)) :-
     task_key(Task, Kind, T),
     D:'$method'(Kind, T, Head, Pre, Body, Types, Bindings),

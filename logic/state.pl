@@ -22,6 +22,7 @@
           ]).
 :- use_module(library(assoc)).
 :- use_module(library(lists)).
+:- use_module(library(apply)).
 
 /** <module> States ξ, expressions, tests and the action models γ
 
