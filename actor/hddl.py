@@ -159,11 +159,20 @@ class Method:
     node: Node
 
 
+def add_typed(objects: dict[str, list[str]], pairs: list[tuple[str, str]]) -> None:
+    """Record each object's declared types; an object may be declared more
+    than once (`P0 - passenger` and `P0 - object`)."""
+    for o, t in pairs:
+        ts = objects.setdefault(o, [])
+        if t not in ts:
+            ts.append(t)
+
+
 @dataclass
 class Model:
     file: str
     types: dict[str, str] = field(default_factory=dict)           # type -> parent
-    constants: dict[str, str] = field(default_factory=dict)       # object -> type
+    constants: dict[str, list[str]] = field(default_factory=dict)  # object -> its declared types
     predicates: dict[str, list[str]] = field(default_factory=dict)
     tasks: dict[str, list[str]] = field(default_factory=dict)
     actions: dict[str, Action] = field(default_factory=dict)
@@ -174,7 +183,7 @@ class Model:
 @dataclass
 class Problem:
     file: str
-    objects: dict[str, str] = field(default_factory=dict)
+    objects: dict[str, list[str]] = field(default_factory=dict)   # object -> its declared types
     init: list[tuple[str, list[str]]] = field(default_factory=list)
     htn: list[tuple[str, list[str]]] = field(default_factory=list)
     htn_params: list[tuple[str, str]] = field(default_factory=list)
@@ -286,7 +295,7 @@ class Reader:
                     if parent != "object" and parent not in m.types:
                         m.types[parent] = "object"      # named only as a parent
             elif key == ":constants":
-                m.constants.update(dict(self.typed_list(s.items[1:], "constants")))
+                add_typed(m.constants, self.typed_list(s.items[1:], "constants"))
             elif key == ":predicates":
                 for p in s.items[1:]:
                     pl = self.lst(p, "a predicate (name ?arg - type ...)")
@@ -447,7 +456,7 @@ class Reader:
             if key in (":domain", ":requirements"):
                 continue
             if key == ":objects":
-                p.objects.update(dict(self.typed_list(s.items[1:], "objects")))
+                add_typed(p.objects, self.typed_list(s.items[1:], "objects"))
             elif key == ":init":
                 for a in s.items[1:]:
                     al = self.lst(a, "an initial fact")
@@ -532,7 +541,24 @@ class Translator:
             for lit in self.effect_literals(a.eff, a):
                 changed.add(lit.pred)
         self.fluents = changed
-        self.objects: dict[str, str] = {**model.constants, **problem.objects}
+        declared: dict[str, list[str]] = {}
+        for table in (model.constants, problem.objects):
+            add_typed(declared, [(o, t) for o, ts in table.items() for t in ts])
+        # object -> the most specific of its declared types (a declaration
+        # with a supertype adds nothing); several if they are unrelated
+        self.objects: dict[str, list[str]] = {
+            o: [t for t in ts if not any(u != t and self.below(u, t) for u in ts)]
+            for o, ts in declared.items()}
+
+    def below(self, t: str, u: str) -> bool:
+        """Type t is u or below it."""
+        seen: set[str] = set()
+        while t not in seen:
+            if t == u:
+                return True
+            seen.add(t)
+            t = self.m.types.get(t, "object")
+        return u == "object"
 
     # terms
     def arg(self, x: str, vars_: dict, node: Node, reader: Reader) -> str:
@@ -752,13 +778,13 @@ class Translator:
                "% HDDL semantics: method parameters are bound by the task, the precondition",
                "% or a later step.", "parameters(lifted).", ""]
         # types
-        for t in list(m.types) + [t for t in set(self.objects.values()) if t not in m.types]:
+        for t in list(m.types) + [t for ts in self.objects.values() for t in ts if t not in m.types]:
             if t != "object" and t not in m.types:
                 raise self.rp.err(SList([], 1, 1), f"unknown type {t}")
         for t, parent in m.types.items():
             if t == "object":
                 continue
-            objs = [n.atom(o) for o, ot in self.objects.items() if ot == t]
+            objs = [n.atom(o) for o, ots in self.objects.items() if t in ots]
             out.append(f"type({n.atom(t)}, [{', '.join(objs)}]).")
             if parent != "object":
                 if parent not in m.types:
@@ -771,7 +797,7 @@ class Translator:
                 if t not in m.types:
                     raise self.rd.err(SList([], 1, 1), f"unknown type {t} in (either ...)")
                 out.append(f"subtype({n.atom(t)}, {n.atom(u)}).")
-        plain = [n.atom(o) for o, ot in self.objects.items() if ot == "object"]
+        plain = [n.atom(o) for o, ots in self.objects.items() if ots == ["object"]]
         if plain:
             out.append(f"type(hddl_object, [{', '.join(plain)}]).")
         out.append("")

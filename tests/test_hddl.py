@@ -355,3 +355,20 @@ def test_an_empty_initial_task_network(tmp_path):
     assert ipc_plan(r, dom.symbols()).splitlines() == ["==>", "root", "<=="]
     d, p = write(tmp_path, problem=empty)              # the goal (at b) does not hold
     assert load_domain(d, p).plan().status is Status.NO_PLAN
+
+
+def test_an_object_declared_twice_keeps_its_most_specific_type(tmp_path):
+    # the competition's Elevator problems list every object once with its
+    # type and once more as OBJECT; the second must not hide the first
+    twice = GOOD_PROBLEM.replace("(:objects a b - place)",
+                                 "(:objects a - place b - place a - object b - OBJECT)")
+    d, p = write(tmp_path, problem=twice)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["move(a,b)"]
+    # and with two unrelated types the object has both
+    both = (GOOD_DOMAIN.replace("(:types place - object)", "(:types place cave - object)")
+            .replace("(at ?p - place)", "(at ?p - cave)"))
+    d, p = write(tmp_path, both, GOOD_PROBLEM.replace("(:objects a b - place)",
+                                                     "(:objects a b - place a b - cave)"))
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["move(a,b)"]
