@@ -348,30 +348,45 @@ ordered_candidate_(D, Task, S0, Inst) :-
     (   D:'$goal_atom'(_)
     ->  Deferred = deferred([]),             % grows with nb_setarg/3: kept on backtracking
         (   candidate(D, Task, S0, I),
-            (   protection_key(D, S0, I, 1)
+            protection_key(D, S0, I, K),
+            (   K > 0
             ->  arg(1, Deferred, L0),
-                nb_setarg(1, Deferred, [Task-I|L0]),
+                nb_setarg(1, Deferred, [K-(Task-I)|L0]),
                 fail
             ;   Inst = I
             )
         ;   arg(1, Deferred, L),
             reverse(L, InOrder),
-            member(Task-Inst, InOrder)        % a copy: its Task unifies back
+            keysort(InOrder, ByKey),          % fewest goal atoms broken first, stable
+            member(_-(Task-Inst), ByKey)      % a copy: its Task unifies back
         )
     ;   candidate(D, Task, S0, Inst)
     ).
 
-protection_key(D, S0, inst(_, _, Body, _), K) :-
-    (   body_step(D, S0, [Body], command(A), _),
-        copy_term(A, A1),
+%  protection_key(+D, +S0, +Inst, -K): how many goal atoms that hold in
+%  S0 the first command of Inst makes false (that first command being the
+%  body's first step, or, through up to two levels of first subtasks, the
+%  first command of every instance of that subtask: Multiarm-Blocksworld's
+%  unstack-block begins with acquire_abstract, whose one applicable method
+%  unstacks). Unstacking a block from where the goal wants it breaks two
+%  atoms (on and clear), unstacking any other clear block one (clear).
+protection_key(D, S0, Inst, K) :-
+    (   broken_goals(D, S0, Inst, 3, K0) -> K = K0 ; K = 0 ).
+
+broken_goals(D, S0, inst(_, _, Body, _), Depth, K) :-
+    body_step(D, S0, [Body], Step, _),
+    (   Step = command(A)
+    ->  copy_term(A, A1),
         action_model(D, A1, Pre, Eff, _),
         once(holds(D, S0, Pre)),
         effects(Eff, D, S0, Assigns),
-        member(SV-f, Assigns),
-        D:'$goal_atom'(SV),
-        holds_once(D, S0, SV)
-    ->  K = 1
-    ;   K = 0
+        aggregate_all(count, ( member(SV-f, Assigns), D:'$goal_atom'(SV),
+                               holds_once(D, S0, SV) ), K)
+    ;   Step = task(T), Depth > 1, ground(T)
+    ->  Depth1 is Depth - 1,
+        findall(KI, ( candidate(D, T, S0, I), broken_goals(D, S0, I, Depth1, KI) ), Ks),
+        Ks \== [],
+        min_list(Ks, K)
     ).
 
 %  chain_check(+D, +Bound, +Counters, +Task, +S0, +Anc0, -Anc): tail calls. A subtask

@@ -372,3 +372,36 @@ def test_an_object_declared_twice_keeps_its_most_specific_type(tmp_path):
                                                      "(:objects a b - place a b - cave)"))
     r = load_domain(d, p).plan()
     assert r.solved and r.valid and r.plan == ["move(a,b)"]
+
+
+PROTECT_DOMAIN = """(define (domain protect)
+  (:requirements :hierarchy)
+  (:predicates (p) (q) (r) (busy))
+  (:task t :parameters ())
+  (:task sub :parameters ())
+  (:method m_two :parameters () :task (t) :ordered-subtasks (and (sub) (fix2)))
+  (:method m_one :parameters () :task (t) :ordered-subtasks (and (break1) (fix1)))
+  (:method m_sub :parameters () :task (sub) :ordered-subtasks (and (break2)))
+  (:action break2 :parameters () :effect (and (not (p)) (not (q)) (busy)))
+  (:action fix2 :parameters () :precondition (busy) :effect (and (p) (q) (not (busy))))
+  (:action break1 :parameters () :effect (and (not (r)) (busy)))
+  (:action fix1 :parameters () :precondition (busy) :effect (and (r) (not (busy)))))
+"""
+PROTECT_PROBLEM = """(define (problem p) (:domain protect)
+  (:htn :parameters () :ordered-subtasks (and (t1 (t))))
+  (:init (p) (q) (r))
+  (:goal (and (p) (q) (r))))
+"""
+
+
+def test_goal_protection_tries_first_what_breaks_fewest_goal_atoms(tmp_path):
+    """Both methods of t undo goal atoms and restore them; the one whose
+    first command makes fewer true goal atoms false is tried first (m_two's
+    first command, under a subtask, breaks two, m_one's one). Without a
+    goal, method order."""
+    d, p = write(tmp_path, PROTECT_DOMAIN, PROTECT_PROBLEM)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["break1", "fix1"]
+    d, p = write(tmp_path, PROTECT_DOMAIN, PROTECT_PROBLEM.replace("(:goal (and (p) (q) (r)))", ""))
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["break2", "fix2"]
