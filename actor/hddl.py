@@ -634,7 +634,10 @@ class Translator:
             self.formula(args[1], inner_vars, reader, owner, p2, n2)
             body = f"[{', '.join(p2 + n2)}]"
             cond = f"[{', '.join(binds)}]"
-            neg.append(f"forall({cond}, {body})" if head == "forall" else f"some(_, [{', '.join(binds + p2 + n2)}])")
+            if head == "forall":
+                neg.append(f"forall({cond}, {body})")
+            else:       # the literals bind the quantified variables, then the type checks
+                neg.append(f"some(_, [{', '.join(order_tests(p2, binds, n2))}])")
         elif head == "when":
             raise reader.err(lst, f"unsupported feature: conditional effects (when) in {owner}")
         elif head in self.m.predicates:

@@ -1,5 +1,7 @@
 """HDDL import, planning the competition's problems, the competition's
 plan format, and malformed or unsupported HDDL."""
+import re
+
 import pytest
 
 from actor import DomainError, Status, load_domain
@@ -405,3 +407,18 @@ def test_goal_protection_tries_first_what_breaks_fewest_goal_atoms(tmp_path):
     d, p = write(tmp_path, PROTECT_DOMAIN, PROTECT_PROBLEM.replace("(:goal (and (p) (q) (r)))", ""))
     r = load_domain(d, p).plan()
     assert r.solved and r.valid and r.plan == ["break2", "fix2"]
+
+
+def test_exists_and_forall_in_preconditions(tmp_path):
+    dom = GOOD_DOMAIN.replace(
+        ":precondition (and (at ?from) (not (at ?to)))",
+        ":precondition (and (at ?from) (not (at ?to)) (exists (?c - place) (link ?from ?c))"
+        " (forall (?x - place) (not (link ?x ?x))))")
+    d, p = write(tmp_path, dom)
+    text = translate_files(d, p)
+    # the literal binds the quantified variable, the type check follows
+    assert re.search(r"some\(_, \[link\(V_from, (V_c\w*)\), isa\(\1, place\)\]\)", text), text
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["move(a,b)"]
+    d, p = write(tmp_path, dom, GOOD_PROBLEM.replace("(link a b)", "(link a b) (link b b)"))
+    assert load_domain(d, p).plan().status is Status.NO_PLAN   # the forall fails
