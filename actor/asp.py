@@ -22,6 +22,7 @@ refinement trees, stats), with the ASP figures in `stats.asp`.
 from __future__ import annotations
 
 import contextlib
+import json
 import resource
 import time
 from dataclasses import dataclass
@@ -390,8 +391,21 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
 
 
 def instances_asp(domain, task: str) -> list:
-    """Instances(M, τ, s0) by clingo: the method instances whose condition
-    leaf holds in the initial state, in method order."""
+    """Instances(M, τ, s0) by clingo, in method order. The preconditions are
+    compiled into flat rules (instances_flat) when they are in that
+    encoding's fragment; otherwise the control graph answers (the method
+    instances whose condition leaf holds in the initial state)."""
+    try:
+        return instances_flat(domain, task)
+    except EngineError as e:
+        if e.kind != "unsupported":
+            raise
+    return instances_graph(domain, task)
+
+
+def instances_graph(domain, task: str) -> list:
+    """Instances(M, τ, s0) from the control graph (logic/ground.pl), in
+    method order and, within a method, in the Prolog engine's order."""
     import clingo
     from .results import Instance
 
@@ -409,3 +423,40 @@ def instances_asp(domain, task: str) -> list:
             break
     # method order: the position of each instance in the leaf that holds
     return [Instance(method=methods[i][0], bindings=dict(methods[i][2])) for _, i in sorted(found)]
+
+
+def instances_flat(domain, task: str) -> list:
+    """Instances(M, τ, s0) from flat rules (logic/flat.pl): one rule per
+    method over the state's entries, the objects' types and the rigid
+    relations' tuples, so clingo's grounder joins each precondition's
+    literals in the order it finds best. The same set of instances as the
+    Prolog engine; in method order, within a method in the standard order of
+    their bindings."""
+    import clingo
+
+    from .results import Instance
+
+    out = domain._bridge.call("rae_flat_instances", domain._atom(), task)
+    ctl = clingo.Control(["--warn=none"])
+    ctl.add("base", [], out["program"])
+    ctl.ground([("base", [])])
+    found: list = []
+    with ctl.solve(yield_=True) as h:
+        for m in h:
+            for s in m.symbols(atoms=True):
+                if s.name == "inst" and len(s.arguments) == 2:
+                    found.append([s.arguments[0].number,
+                                  [_flat_value(a) for a in s.arguments[1].arguments]])
+            break
+    res = domain._bridge.call("rae_flat_render", domain._atom(), task, json.dumps(found))
+    return [Instance(method=i["method"], bindings=dict(i["bindings"])) for i in res["instances"]]
+
+
+def _flat_value(sym):
+    import clingo
+
+    if sym.type == clingo.SymbolType.String:
+        return sym.string
+    if sym.type == clingo.SymbolType.Number:
+        return sym.number
+    raise EngineError(f"the flat encoding of Instances gave a value it cannot read: {sym}", "error")

@@ -62,7 +62,7 @@ def _load(domain: Path, problem: Optional[Path]):
 
 
 def _engine_error(e: RaeError) -> None:
-    code = EXIT_BAD_INPUT if getattr(e, "kind", "bad_input") in ("bad_input",) else EXIT_INTERNAL
+    code = EXIT_BAD_INPUT if getattr(e, "kind", "bad_input") in ("bad_input", "too_large") else EXIT_INTERNAL
     if isinstance(e, EngineError) and e.kind == "limit":
         code = EXIT_BY_STATUS[Status.NODE_LIMIT]
     _fail(f"error: {e}", code)
@@ -269,7 +269,7 @@ def bench_ipc(root: Annotated[Path, typer.Argument(help="A folder of domain fold
 
 
 @app.command()
-def generate(kind: Annotated[str, typer.Argument(help="blocks, containers or deliveries")],
+def generate(kind: Annotated[str, typer.Argument(help="blocks, containers, deliveries or dispatch")],
              size: Annotated[int, typer.Argument(help="Number of objects.")],
              seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
              out: Annotated[Optional[Path], typer.Option("-o", "--out", help="Output file.")] = None,

@@ -34,7 +34,9 @@ class DomainError(RaeError):
 class EngineError(RaeError):
     """The logic engine reported an error: bad input found at run time (a
     task that no method refines, a method parameter that nothing binds) or a
-    loop that makes no step. `kind` is "bad_input", "limit" or "error"."""
+    loop that makes no step. `kind` is "bad_input", "too_large" (a control
+    graph for the ASP engine beyond its limits), "unsupported" (a test the
+    flat encoding of Instances does not cover), "limit" or "error"."""
 
     def __init__(self, message: str, kind: str = "error"):
         self.kind = kind

@@ -108,5 +108,47 @@ def deliveries_problem(n: int, seed: int = 0, out_dir: Optional[Path] = None) ->
     return "\n".join(lines) + "\n"
 
 
+DISPATCH = Path(__file__).resolve().parent.parent / "domains" / "dispatch" / "model.pl"
+
+
+def dispatch_problem(n: int, seed: int = 0, out_dir: Optional[Path] = None) -> str:
+    """A dispatch problem (domains/dispatch/model.pl) with n places on a
+    ring with random chords (about 3 roads each), n // 4 trucks and n // 2
+    packages at random places; for the first three packages a deliver task
+    to a neighbouring place, with a truck one road away on the other side."""
+    rng = random.Random(seed)
+    model = os.path.relpath(DISPATCH, out_dir) if out_dir else str(DISPATCH)
+    places = [f"l{i}" for i in range(1, n + 1)]
+    trucks = [f"t{i}" for i in range(1, max(1, n // 4) + 1)]
+    pkgs = [f"k{i}" for i in range(1, max(1, n // 2) + 1)]
+    roads = set()
+    for i in range(n):
+        a, b = places[i], places[(i + 1) % n]
+        roads |= {(a, b), (b, a)}
+        c = rng.choice(places)
+        if c != a:
+            roads |= {(a, c), (c, a)}
+    lines = [f"% dispatch, {n} places, seed {seed} (rae generate dispatch {n} --seed {seed})",
+             f"type(truck, [{', '.join(trucks)}]).",
+             f"type(place, [{', '.join(places)}]).",
+             f"type(package, [{', '.join(pkgs)}]).",
+             f"include('{model}')."]
+    lines += [f"road({a}, {b})." for a, b in sorted(roads)]
+    near = {a: sorted(b for x, b in roads if x == a) for a in places}
+    at = {k: rng.choice(places) for k in pkgs}
+    truck_at = {t: rng.choice(places) for t in trucks}
+    tasks = []
+    for i, k in enumerate(pkgs[:3]):      # one road on, a truck one road back
+        dest = rng.choice(near[at[k]])
+        tasks.append(f"task(deliver({k}, {dest})).")
+        back = [b for b in near[at[k]] if b != dest]
+        if back and i < len(trucks):
+            truck_at[trucks[i]] = rng.choice(back)
+    lines += [f"init(truck_at({t}), {p})." for t, p in truck_at.items()]
+    lines += [f"init(pkg_at({k}), {at[k]})." for k in pkgs]
+    lines += tasks
+    return "\n".join(lines) + "\n"
+
+
 GENERATORS = {"blocks": blocks_problem, "containers": containers_problem,
-              "deliveries": deliveries_problem}
+              "deliveries": deliveries_problem, "dispatch": dispatch_problem}

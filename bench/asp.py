@@ -13,9 +13,12 @@ Three tables:
   dead ends n independent choices checked only at the end: depth-first
             search meets 2^n - 1 failing checks, clingo propagates the check
   instances Instances(M, τ, s0) for put_in_pile on generated problems of
-            10 to 200 containers, by the Prolog engine and by clingo
+            10 to 200 containers, by the Prolog engine and by clingo (flat
+            rules, and the control graph)
+  dispatch  Instances of deliver/2 on generated dispatch problems of 10 to
+            400 places, whose preconditions list their type generators first
 
-    python bench/asp.py [--max-tasks 4] [--sizes 10,50,100,150,200]
+    python bench/asp.py [--max-tasks 4] [--sizes 10,50,100,150,200] [--places 10,25,50,100,200,400]
 """
 from __future__ import annotations
 
@@ -29,9 +32,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from actor import load_domain  # noqa: E402
-from actor.asp import instances_asp, plan_asp  # noqa: E402
+from actor.asp import instances_flat, instances_graph, plan_asp  # noqa: E402
 from actor.errors import EngineError  # noqa: E402
-from actor.generate import containers_problem  # noqa: E402
+from actor.generate import containers_problem, dispatch_problem  # noqa: E402
 
 
 def horizon_table(dom, name: str, horizons) -> None:
@@ -97,9 +100,14 @@ def dead_ends_table(sizes, tmp: Path) -> None:
         print(f"{n:>3} {ts:>8.2f} {s.stats.nodes:>9} {s.status.value:>10} {ta:>7.2f} {a.status.value:>8}")
 
 
+def instances_sets(instances) -> list:
+    return sorted((i.method, sorted(i.bindings.items())) for i in instances)
+
+
 def instances_table(sizes, tmp: Path) -> None:
-    print("\nInstances(M, put_in_pile(c1, p1), s0) on containers with n containers")
-    print(f"{'n':>5} {'prolog s':>9} {'asp s':>8} {'same':>5}")
+    print("\nInstances(M, put_in_pile(c1, p1), s0) on containers with n containers:"
+          " Prolog, clingo (flat rules), clingo (control graph)")
+    print(f"{'n':>5} {'prolog s':>9} {'flat s':>8} {'graph s':>8} {'same':>5}")
     for n in sizes:
         f = tmp / f"i{n}.pl"
         f.write_text(containers_problem(n, 3))
@@ -109,20 +117,46 @@ def instances_table(sizes, tmp: Path) -> None:
         p = dom.instances(task)
         tp = time.perf_counter() - t0
         t0 = time.perf_counter()
-        try:
-            a = instances_asp(dom, task)
-        except EngineError as e:
-            print(f"{n:>5} {tp:>9.4f} {'-':>8} {'-':>5}   asp: {str(e)[:70]}...")
-            continue
+        a = instances_flat(dom, task)
         ta = time.perf_counter() - t0
-        same = [(i.method, i.bindings) for i in p] == [(i.method, i.bindings) for i in a]
-        print(f"{n:>5} {tp:>9.4f} {ta:>8.4f} {str(same):>5}")
+        t0 = time.perf_counter()
+        try:
+            instances_graph(dom, task)
+            tg = f"{time.perf_counter() - t0:>8.4f}"
+        except EngineError:
+            tg = f"{'refused':>8}"
+        same = instances_sets(p) == instances_sets(a)
+        print(f"{n:>5} {tp:>9.4f} {ta:>8.4f} {tg} {str(same):>5}")
+
+
+def dispatch_table(sizes, tmp: Path) -> None:
+    print("\nInstances of the 3 deliver tasks on dispatch problems with n places"
+          " (domains/dispatch: type generators first in the preconditions)")
+    print(f"{'n':>5} {'instances':>9} {'prolog s':>9} {'flat s':>8} {'speed-up':>9} {'same':>5}")
+    for n in sizes:
+        f = tmp / f"d{n}.pl"
+        f.write_text(dispatch_problem(n, 3, tmp))
+        dom = load_domain(f)
+        tasks = [line[5:-2] for line in f.read_text().splitlines() if line.startswith("task(")]
+        tp = ta = 0.0
+        same, count = True, 0
+        for task in tasks:
+            t0 = time.perf_counter()
+            p = dom.instances(task)
+            tp += time.perf_counter() - t0
+            t0 = time.perf_counter()
+            a = instances_flat(dom, task)
+            ta += time.perf_counter() - t0
+            same &= instances_sets(p) == instances_sets(a)
+            count += len(p)
+        print(f"{n:>5} {count:>9} {tp:>9.4f} {ta:>8.4f} {tp / ta:>8.1f}x {str(same):>5}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--max-tasks", type=int, default=4)
     ap.add_argument("--sizes", default="10,50,100,150,200")
+    ap.add_argument("--places", default="10,25,50,100,200,400")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
@@ -134,6 +168,7 @@ def main() -> None:
         engines_table(args.max_tasks, tmp)
         dead_ends_table([8, 12, 16, 18, 20], tmp)
         instances_table([int(x) for x in args.sizes.split(",")], tmp)
+        dispatch_table([int(x) for x in args.places.split(",")], tmp)
 
 
 if __name__ == "__main__":

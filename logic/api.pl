@@ -13,7 +13,7 @@
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
             rae_actor_classify/3, rae_sim_world_choices/2, rae_sim_world_choose/4,
             rae_actor_fork/3, rae_sim_fail/3, rae_ground/3, rae_ground_instances/3,
-            rae_actor_mark/2, rae_actor_unchanged/2
+            rae_actor_mark/2, rae_actor_unchanged/2, rae_flat_instances/3, rae_flat_render/4
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -25,6 +25,7 @@
 :- use_module(serpe).
 :- use_module(validate).
 :- use_module(ground).
+:- use_module(flat).
 :- use_module(rae).
 
 /** <module> The bridge to Python
@@ -105,6 +106,8 @@ json_code(C) --> { C < 0x20 }, !, { format(codes(U), "\\u~|~`0t~16r~4+", [C]) },
 json_code(C) --> [C].
 
 error_dict(bad_input(Msg), _{error: Msg, kind: bad_input}) :- !.
+error_dict(too_large(Msg), _{error: Msg, kind: too_large}) :- !.   % a control graph
+error_dict(flat_unsupported(Msg), _{error: Msg, kind: unsupported}) :- !.
 error_dict(error(limit(loop, W), _), _{error: Msg, kind: limit}) :- !,
     format(string(Msg), "~q made no step in 100000 iterations", [W]).
 error_dict(error(unbound_parameters(H), _), _{error: Msg, kind: bad_input}) :- !,
@@ -212,6 +215,31 @@ ground_(D, TaskText, IO, Dict) :-
     maplist(term_text, Tasks, TasksT),
     Dict = _{facts: Text, tasks: TasksT, actions: AJ, task_names: TJ, methods: MJ,
              state_vars: SJ, values: VJ, nodes: NN, conditions: NC, facts_count: NF}.
+
+%! rae_flat_instances(+D, +TaskText, -Out) is det.
+%  Instances of the task as flat ASP rules over the initial state
+%  (flat.pl), for when the control graph is too large.
+rae_flat_instances(D, TaskText, Out) :- reply(flat_instances_(D, TaskText), Out).
+flat_instances_(D, TaskText, _{program: Text, methods: N}) :-
+    parse_tasks(D, TaskText, [Task|_]),
+    domain_initial_state(D, S0),
+    catch(flat_instances(D, Task, S0, program(Text, N)), flat_unsupported(W),
+          ( format(string(M), "the flat encoding of Instances does not cover ~q", [W]),
+            throw(flat_unsupported(M)) )).
+
+%! rae_flat_render(+D, +TaskText, +FoundJSON, -Out) is det.
+%  FoundJSON: [[I, [V1, ...]], ...] from clingo's inst/2 atoms (atoms as
+%  strings, integers as numbers); Out: the instances, as rae_instances.
+rae_flat_render(D, TaskText, FoundJSON, Out) :- reply(flat_render_(D, TaskText, FoundJSON), Out).
+flat_render_(D, TaskText, FoundJSON, _{task: TT, instances: Is}) :-
+    parse_tasks(D, TaskText, [Task|_]),
+    json_text_term(FoundJSON, F0),
+    maplist(found_pair, F0, Found),
+    flat_render(D, Task, Found, Insts),
+    term_text(Task, TT),
+    maplist(inst_json, Insts, Is).
+found_pair([I, Vs0], I-Vs) :- maplist(found_value, Vs0, Vs).
+found_value(V0, V) :- ( string(V0) -> atom_string(V, V0) ; V = V0 ).
 
 %! rae_plan(+D, +TaskText, +OptionsJSON, -Out) is det.
 rae_plan(D, TaskText, OptsJSON, Out) :- reply((plan_(D, TaskText, OptsJSON)), Out).

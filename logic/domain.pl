@@ -697,6 +697,7 @@ compile_domain(D) :-
     forall(member(m(K, T, H, P, B, Ty, Bi), Ms),
            ( compile_test(D, P, PC, C1), compile_body(D, B, BC, Cs),
              assert_all([C1|Cs], D),
+             assertz(D:'$method_src'(K, T, H, P, Ty)),
              assertz(D:'$method'(K, T, H, PC, BC, Ty, Bi)) )),
     retractall(D:'$action'(_, _, _, _)),
     forall(member(a(H, P, E, C), As),
@@ -760,7 +761,7 @@ ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
                       '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$left_recursive'/2, '$ground_actions'/1,
-                      '$test'/3, '$derived_c'/2, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/4]),
+                      '$test'/3, '$derived_c'/2, '$method_src'/5, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/4]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

@@ -174,7 +174,7 @@ leaf_limit(N, Goal) :-
     (   N > Max
     ->  question(Goal, Q),
         format(string(M), "the ASP engine cannot ground this problem: ~w depends on more than ~w combinations of state-variable values (the Prolog engine evaluates it in one state at a time)", [Q, Max]),
-        throw(bad_input(M))
+        throw(too_large(M))
     ;   true
     ).
 

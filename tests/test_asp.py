@@ -6,7 +6,8 @@ import random
 import pytest
 
 from actor import Status, load_domain
-from actor.asp import instances_asp, plan_asp
+from actor.asp import instances_asp, instances_flat, instances_graph, plan_asp
+from actor.errors import EngineError
 from conftest import DOMAINS
 from examples import EXAMPLES
 
@@ -79,6 +80,56 @@ def test_instances_are_the_same_in_both_engines(name, domain, problem, task):
     prolog = [(i.method, i.bindings) for i in dom.instances(task)]
     asp = [(i.method, i.bindings) for i in instances_asp(dom, task)]
     assert asp == prolog
+    # both clingo encodings: the flat rules and the control graph
+    assert [(i.method, i.bindings) for i in instances_flat(dom, task)] == prolog
+    assert [(i.method, i.bindings) for i in instances_graph(dom, task)] == prolog
+
+
+def as_sets(instances):
+    """Method order, and the set of instances of each method."""
+    order = [i.method.split("(")[0] for i in instances]
+    order = [m for k, m in enumerate(order) if k == 0 or order[k - 1] != m]
+    return order, sorted((i.method, sorted(i.bindings.items())) for i in instances)
+
+
+@pytest.mark.parametrize("n", [20, 60])
+def test_flat_instances_on_large_object_sets(tmp_path, n):
+    """Generated dispatch problems (type generators first in the
+    preconditions) and a containers problem the control graph refuses:
+    the flat rules give the Prolog engine's set of instances."""
+    from actor.generate import containers_problem, dispatch_problem
+    f = tmp_path / "d.pl"
+    f.write_text(dispatch_problem(n, 3, tmp_path))
+    dom = load_domain(f)
+    tasks = [line[5:-2] for line in f.read_text().splitlines() if line.startswith("task(")]
+    found = 0
+    for task in tasks:
+        prolog = dom.instances(task)
+        assert as_sets(instances_asp(dom, task)) == as_sets(prolog)
+        found += len(prolog)
+    assert found > 0
+    f = tmp_path / "c.pl"
+    f.write_text(containers_problem(50, 7))
+    dom = load_domain(f)
+    with pytest.raises(EngineError) as e:
+        instances_graph(dom, "put_in_pile(c1, p1)")
+    assert e.value.kind == "too_large"
+    assert as_sets(instances_asp(dom, "put_in_pile(c1, p1)")) == as_sets(dom.instances("put_in_pile(c1, p1)"))
+
+
+def test_instances_outside_the_flat_fragment_come_from_the_control_graph(tmp_path):
+    f = tmp_path / "d.pl"
+    f.write_text("type(thing, [a, b, c]).\nstate_var(level(thing), [low, high]).\n"
+                 "init(level(a), low). init(level(b), high). init(level(c), high).\n"
+                 "method(m_pick(X), pick, [isa(X, thing), (level(X) = high -> true ; false)], []).\n"
+                 "task(pick).\n")
+    dom = load_domain(f)
+    with pytest.raises(EngineError) as e:
+        instances_flat(dom, "pick")
+    assert e.value.kind == "unsupported" and "if-then-else" in str(e.value)
+    assert [(i.method, i.bindings) for i in instances_asp(dom, "pick")] == \
+        [(i.method, i.bindings) for i in dom.instances("pick")] == \
+        [("m_pick(b)", {"X": "b"}), ("m_pick(c)", {"X": "c"})]
 
 
 @pytest.mark.parametrize("seed", range(1, 7))
