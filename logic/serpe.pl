@@ -227,6 +227,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
     ordered_candidate(D, Task, S0, Inst),
+    \+ noop_cycle(D, Task, S0, Inst),
     count_node(Ctx),
     (   Inst = inst(_, _, Body, _),
         progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
@@ -333,6 +334,24 @@ consumer(Anc, D, Task, S0, Seen) :-
     get_assoc(H, Anc, Entries),
     member(cons(Pat, SA, Seen), Entries), Pat =@= Task,
     same_state(D, S0, SA), !.
+
+%  noop_cycle(+D, +Task, +S0, +Inst): Inst's body is a command that
+%  changes nothing in S0, then Task itself, and nothing more (a method
+%  that marks a block done that is done already, then recurses: the
+%  competition's blocks domains). Refining it would meet Task again in S0,
+%  which the revisit check prunes (Task is a ground recursive task, and
+%  revisit_check/6 filed it with S0): the candidate is dropped before it
+%  costs a node.
+noop_cycle(D, Task, S0, inst(_, _, Body, _)) :-
+    Body = [_, T1], callable(T1),                 % the shape first: cheap
+    callable(Task), functor(Task, N, A), functor(T1, N, A),
+    ground(Task), D:'$recursive'(N, A),
+    \+ task_key(Task, goal, _),
+    \+ b_getval(serpe_outcomes, true),
+    body_step(D, S0, [Body], command(C), Rest),
+    gamma(D, S0, C, S1, _), S1 == S0,
+    body_step(D, S1, Rest, task(T2), Rest2), T2 == Task,
+    body_step(D, S1, Rest2, done, _), !.
 
 %  The choice of a candidate. In method order (the book's default), except
 %  in a problem with a goal/1 whose atoms are state variables: there a

@@ -83,8 +83,17 @@ state_assign(db(M, K), SV, V, S) :- !,
     term_hash(SV, H),
     retractall(M:'$sv_value'(K, H, SV, _)),
     assertz(M:'$sv_value'(K, H, SV, V)).
-state_assign(state(T0, H0), SV, V, state(T, H)) :-
-    (   get_assoc(SV, T0, Old) -> entry_hash(SV, Old, HO) ; HO = 0 ),
+state_assign(state(T0, H0), SV, V, S) :-
+    (   get_assoc(SV, T0, Old)
+    ->  (   Old == V
+        ->  S = state(T0, H0)             % unchanged: the same state, so that
+        ;   entry_hash(SV, Old, HO),      % comparing it with its parent is
+            assign_new(T0, H0, HO, SV, V, S)   % one identity test
+        )
+    ;   assign_new(T0, H0, 0, SV, V, S)
+    ).
+
+assign_new(T0, H0, HO, SV, V, state(T, H)) :-
     entry_hash(SV, V, HN),
     H is H0 xor HO xor HN,
     put_assoc(SV, T0, V, T).
@@ -235,15 +244,16 @@ key_order(K, A, N, Prefix, Order) :-
     ->  compound_name_arity(K, NK, AK),
         (   AK =\= A -> compare(Order, A, AK)
         ;   NK \== N -> compare(Order, N, NK)
-        ;   K =.. [_|KArgs], compare_prefix(Prefix, KArgs, Order)
+        ;   compare_prefix(Prefix, 1, K, Order)
         )
     ;   Order = (>)                       % atoms come before compound terms
     ).
 
-compare_prefix([], _, =).
-compare_prefix([X|Xs], [K|Ks], O) :-
-    compare(O0, X, K),
-    (   O0 == (=) -> compare_prefix(Xs, Ks, O) ; O = O0 ).
+compare_prefix([], _, _, =).
+compare_prefix([X|Xs], I, K, O) :-
+    arg(I, K, KI),
+    compare(O0, X, KI),
+    (   O0 == (=) -> I1 is I + 1, compare_prefix(Xs, I1, K, O) ; O = O0 ).
 
 %! isa(+D, ?Object, ?Type) is nondet.
 isa(D, O, T) :- D:'$isa'(O, T).
