@@ -422,3 +422,32 @@ def test_exists_and_forall_in_preconditions(tmp_path):
     assert r.solved and r.valid and r.plan == ["move(a,b)"]
     d, p = write(tmp_path, dom, GOOD_PROBLEM.replace("(link a b)", "(link a b) (link b b)"))
     assert load_domain(d, p).plan().status is Status.NO_PLAN   # the forall fails
+
+
+NOOP_DOMAIN = """(define (domain marks)
+  (:requirements :hierarchy :universal-preconditions)
+  (:types thing)
+  (:predicates (ready ?x - thing) (done ?x - thing))
+  (:task finish :parameters ())
+  (:method m_mark :parameters (?x - thing) :task (finish)
+     :precondition (ready ?x) :ordered-subtasks (and (mark ?x) (finish)))
+  (:method m_end :parameters () :task (finish)
+     :precondition (forall (?x - thing) (done ?x)) :ordered-subtasks (and))
+  (:action mark :parameters (?x - thing) :effect (done ?x)))
+"""
+
+
+def test_a_method_that_changes_nothing_and_recurses_costs_no_node(tmp_path):
+    """m_mark applies to a thing marked already: marking it again changes
+    nothing and leads back to finish in the same state, which the revisit
+    check prunes; such candidates are dropped before they become nodes
+    (20 things: 41 nodes, not the 230 of trying each one)."""
+    things = [f"t{i}" for i in range(20)]
+    problem = (f"(define (problem p) (:domain marks) (:objects {' '.join(things)} - thing)"
+               " (:htn :parameters () :ordered-subtasks (and (t1 (finish))))"
+               f" (:init {' '.join(f'(ready {t})' for t in things)}))")
+    d, p = write(tmp_path, NOOP_DOMAIN, problem)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid
+    assert sorted(r.plan) == sorted(f"mark({t})" for t in things)
+    assert r.stats.nodes <= 2 * len(things) + 1 and r.stats.backtracks == 0
