@@ -16,6 +16,7 @@ import atexit
 import contextlib
 import ctypes as _ctypes
 import functools
+import gc
 import json
 import queue
 import threading
@@ -24,6 +25,7 @@ from pathlib import Path
 from typing import Any, Callable, Optional
 
 from .errors import EngineError
+from .results import gc_paused
 
 LOGIC_DIR = Path(__file__).resolve().parent.parent / "logic"
 
@@ -59,6 +61,11 @@ class PrologBridge:
         self._preds: dict = {}
         self._prolog = self._run(self._start)
         atexit.register(self._cleanup)
+        # what exists now (modules, classes, the engine's wrappers) lives as
+        # long as the process: out of the collector's way, so that the
+        # collections a large answer triggers do not walk it again (a
+        # 50-block plan's tree: 3 ms -> 1 ms)
+        gc.freeze()
 
     def _work(self) -> None:
         while True:
@@ -121,7 +128,9 @@ class PrologBridge:
         """Call `api:predicate(Args..., Out)` and return the decoded JSON
         answer. Arguments: Atom, int, float, or str (a Prolog string).
         Raises EngineError on `{"error": ...}`."""
-        answer = json.loads(self._run(lambda: self._ffi_call(predicate, args)))
+        text = self._run(lambda: self._ffi_call(predicate, args))
+        with gc_paused():
+            answer = json.loads(text)
         if isinstance(answer, dict) and "error" in answer:
             raise EngineError(answer["error"], answer.get("kind", "error"))
         return answer

@@ -7,7 +7,7 @@ from typing import Optional, Union
 
 from .bridge import Atom, PrologBridge
 from .errors import Diagnostic, DomainError, RaeError
-from .results import Instance, PlanResult, Stats, Status, TreeNode
+from .results import Instance, PlanResult, Stats, Status, TreeNode, gc_paused
 
 PathLike = Union[str, Path]
 
@@ -93,9 +93,10 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
 
 def plan_result(out: dict) -> PlanResult:
     """A PlanResult from the logic engine's answer to a planning call."""
+    with gc_paused():
+        trees = [TreeNode.from_flat(t) for t in out["trees"]]
     return PlanResult(status=Status(out["status"]), tasks=out["tasks"], plan=out["plan"],
-                      trees=[TreeNode.from_flat(t) for t in out["trees"]],
-                      stats=Stats(**out["stats"]))
+                      trees=trees, stats=Stats(**out["stats"]))
 
 
 def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:

@@ -3,11 +3,11 @@
 The method structure is GTPyhop's own blocks_htn example (m_moveblocks,
 m_take, m_put); ours is domains/blocks.pl, written after it. For each size
 both plan the same generated problem, each in a fresh process; the script
-prints their times, peak memory, the ratio, and whether the two plans are
-the same. Needs gtpyhop (`pip install gtpyhop`, or `make bench-gtpyhop`).
+prints their times (the fastest of --repeat fresh processes each), peak
+memory, the ratio, and whether the two plans are the same. Needs gtpyhop (`pip install gtpyhop`, or `make bench-gtpyhop`).
 Not a test.
 
-    python bench/vs_gtpyhop.py [--sizes 10,20,50,100,200,500,1000] [--seed 1]
+    python bench/vs_gtpyhop.py [--sizes 10,20,50,100,200,500,1000] [--seed 1] [--repeat 3]
 """
 from __future__ import annotations
 
@@ -44,10 +44,18 @@ def run(cmd: list[str]) -> dict:
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
+def best(cmd: list[str], repeat: int) -> dict:
+    """The fastest of `repeat` runs (this machine's speed varies from run to
+    run; the minimum is the least disturbed one)."""
+    return min((run(cmd) for _ in range(max(1, repeat))), key=lambda r: r["seconds"])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="10,20,50,100,200,500,1000")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="fresh processes per size and planner; the fastest counts")
     args = ap.parse_args()
     try:
         import contextlib
@@ -59,8 +67,10 @@ def main() -> None:
     print(f"{'blocks':>6} {'actions':>8} {'GTPyhop s':>10} {'SeRPE s':>9} {'speed-up':>9} "
           f"{'GTPyhop MB':>10} {'SeRPE MB':>9} {'same plan':>9}")
     for n in map(int, args.sizes.split(",")):
-        g = run([sys.executable, str(ROOT / "bench" / "gtpyhop_blocks.py"), str(n), str(args.seed)])
-        o = run([sys.executable, "-c", OURS, str(n), str(args.seed), str(ROOT / "domains" / "blocks.pl")])
+        g = best([sys.executable, str(ROOT / "bench" / "gtpyhop_blocks.py"), str(n), str(args.seed)],
+                 args.repeat)
+        o = best([sys.executable, "-c", OURS, str(n), str(args.seed), str(ROOT / "domains" / "blocks.pl")],
+                 args.repeat)
         print(f"{n:>6} {len(o['plan']):>8} {g['seconds']:>10.3f} {o['seconds']:>9.3f} "
               f"{g['seconds'] / o['seconds']:>8.2f}x {g['peak_kb'] / 1024:>10.1f} "
               f"{o['peak_kb'] / 1024:>9.1f} {str(o['plan'] == g['plan']):>9}")
