@@ -37,6 +37,13 @@ from actor.errors import EngineError  # noqa: E402
 from actor.generate import containers_problem, dispatch_problem  # noqa: E402
 
 
+def timed(fn, *args):
+    """fn(*args) and the seconds it took."""
+    t0 = time.perf_counter()
+    out = fn(*args)
+    return out, time.perf_counter() - t0
+
+
 def horizon_table(dom, name: str, horizons) -> None:
     print(f"\n{name}: solved at exactly H steps")
     print(f"{'H':>4} {'status':>12} {'actions':>8} {'atoms':>8} {'rules':>8} {'ground s':>9} {'solve s':>8}")
@@ -56,15 +63,9 @@ def engines_table(max_tasks: int, tmp: Path) -> None:
         f = tmp / f"c{k}.pl"
         f.write_text(containers_problem(k, 7))
         dom = load_domain(f)
-        t0 = time.perf_counter()
-        s = dom.plan(validate=False)
-        ts = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        a = plan_asp(dom, validate=False, time_limit=60)
-        ta = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        o = plan_asp(dom, validate=False, optimal=True, time_limit=60)
-        to = time.perf_counter() - t0
+        s, ts = timed(lambda: dom.plan(validate=False))
+        a, ta = timed(lambda: plan_asp(dom, validate=False, time_limit=60))
+        o, to = timed(lambda: plan_asp(dom, validate=False, optimal=True, time_limit=60))
         print(f"{k:>3} {ts:>8.3f} {len(s.plan):>4} {ta:>7.2f} {len(a.plan):>4} {ta / ts:>7.0f} "
               f"{to:>7.2f} {len(o.plan):>4} {str(o.stats.asp.get('optimal')):>6}")
 
@@ -91,12 +92,8 @@ def dead_ends_table(sizes, tmp: Path) -> None:
         f = tmp / f"dead{n}.pl"
         f.write_text(dead_ends_text(n))
         dom = load_domain(f)
-        t0 = time.perf_counter()
-        s = dom.plan(validate=False, time_limit=60)
-        ts = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        a = plan_asp(dom, validate=False, time_limit=60)
-        ta = time.perf_counter() - t0
+        s, ts = timed(lambda: dom.plan(validate=False, time_limit=60))
+        a, ta = timed(lambda: plan_asp(dom, validate=False, time_limit=60))
         print(f"{n:>3} {ts:>8.2f} {s.stats.nodes:>9} {s.status.value:>10} {ta:>7.2f} {a.status.value:>8}")
 
 
@@ -113,16 +110,10 @@ def instances_table(sizes, tmp: Path) -> None:
         f.write_text(containers_problem(n, 3))
         dom = load_domain(f)
         task = "put_in_pile(c1,p1)"
-        t0 = time.perf_counter()
-        p = dom.instances(task)
-        tp = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        a = instances_flat(dom, task)
-        ta = time.perf_counter() - t0
-        t0 = time.perf_counter()
+        p, tp = timed(dom.instances, task)
+        a, ta = timed(instances_flat, dom, task)
         try:
-            instances_graph(dom, task)
-            tg = f"{time.perf_counter() - t0:>8.4f}"
+            tg = f"{timed(instances_graph, dom, task)[1]:>8.4f}"
         except EngineError:
             tg = f"{'refused':>8}"
         same = instances_sets(p) == instances_sets(a)
@@ -141,12 +132,9 @@ def dispatch_table(sizes, tmp: Path) -> None:
         tp = ta = 0.0
         same, count = True, 0
         for task in tasks:
-            t0 = time.perf_counter()
-            p = dom.instances(task)
-            tp += time.perf_counter() - t0
-            t0 = time.perf_counter()
-            a = instances_flat(dom, task)
-            ta += time.perf_counter() - t0
+            p, t = timed(dom.instances, task)
+            a, u = timed(instances_flat, dom, task)
+            tp, ta = tp + t, ta + u
             same &= instances_sets(p) == instances_sets(a)
             count += len(p)
         print(f"{n:>5} {count:>9} {tp:>9.4f} {ta:>8.4f} {tp / ta:>8.1f}x {str(same):>5}")

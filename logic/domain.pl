@@ -36,7 +36,8 @@ with read_term/3 keeping positions, every clause is checked, and only a
 domain without errors is loaded, into a fresh module D that holds
 `'$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
 '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2` and the rigid
-relations as written. Diagnostics are `diag(Severity, File, Line, Col,
+relations as written; `'$method_src'/5` keeps each method's precondition as
+written, before it is compiled (flat.pl translates it for clingo). Diagnostics are `diag(Severity, File, Line, Col,
 Message)`.
 */
 

@@ -48,7 +48,7 @@ flat_instances(D, Task, S0, program(Text, NM)) :-
     task_key(Task, Kind, Target),
     findall(M, D:'$method_src'(Kind, _, M, _, _), Ms), length(Ms, NM),
     findall(R, method_rules(D, Kind, Target, R), RulesL), append(RulesL, Rules),
-    used_names(Rules, SVs, Rels, Ders),
+    used_names(SVs, Rels, Ders),
     derived_rules(D, Ders, DRules, Rels, Rels1, SVs, SVs1),
     state_facts(D, S0, SVs1, SFacts),
     rel_facts(D, Rels1, RFacts),
@@ -187,7 +187,7 @@ derived_rules(D, Ders0, Rules, Rels0, Rels, SVs0, SVs) :-
                  body(B1, D, LB, Aux), append(LH, LB, L),
                  rule_text(der(N, Args), L, R0), append(Aux, [R0], R) ), RL),
     append(RL, Rules),
-    used_names(Rules, SVs1, Rels1, _),
+    used_names(SVs1, Rels1, _),
     union(Rels0, Rels1, Rels), union(SVs0, SVs1, SVs).
 
 derived_closure(_, [], Seen, Seen).
@@ -202,9 +202,9 @@ derived_closure(D, [N/A|Ns], Seen, All) :-
         derived_closure(D, Ns1, [N/A|Seen], All)
     ).
 
-%  used_names(+Rules, -SVs, -Rels, -Ders): what the rule texts' terms
-%  refer to (collected while the rules are made, see rule_text/3).
-used_names(_, SVs, Rels, Ders) :-
+%  used_names(-SVs, -Rels, -Ders): what the rules made so far refer to
+%  (recorded while they are made, see rule_text/3).
+used_names(SVs, Rels, Ders) :-
     findall(X, recorded(flat_used, sv(X)), SVs0), sort(SVs0, SVs),
     findall(X, recorded(flat_used, rel(X)), R0), sort(R0, Rels),
     findall(X, recorded(flat_used, der(X)), D0), sort(D0, Ders).
@@ -213,7 +213,7 @@ used_names(_, SVs, Rels, Ders) :-
 %  defaults (dflt(SV, V) for every ground instance without an entry).
 state_facts(D, S0, SVNames, Facts) :-
     findall(F, ( member(N/A, SVNames), functor(SV, N, A),
-                 state_entry(D, S0, SV, V),
+                 state_entry(S0, SV, V),
                  sv_term(SV, D, [], T), value_const(V, VC), term_asp(T, T1),
                  format(string(F), "val(~w,~w).", [T1, VC]) ), F1),
     findall(F, ( member(N/A, SVNames), D:'$sv'(N, A, _, _, default(Def)),
@@ -227,10 +227,8 @@ state_facts(D, S0, SVNames, Facts) :-
     F4 = ["has_val(S) :- val(S,_).", "value(S,V) :- val(S,V).", "value(S,V) :- dflt(S,V)."],
     append([F1, F2, F3, F4], Facts).
 
-state_entry(D, S0, SV, V) :-
-    (   S0 = state(T, _) -> gen_assoc(SV, T, V) ; state_pairs(S0, Ps), member(SV-V, Ps) ),
-    \+ \+ functor(SV, _, _),
-    _ = D.
+state_entry(S0, SV, V) :-
+    (   S0 = state(T, _) -> gen_assoc(SV, T, V) ; state_pairs(S0, Ps), member(SV-V, Ps) ).
 
 value_const(V, C) :- ( integer(V) -> C = V ; atomic(V) -> asp_const(V, C)
                      ; throw(flat_unsupported(V)) ).

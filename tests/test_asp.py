@@ -181,7 +181,6 @@ def test_a_counter_without_bound_is_a_clear_error(tmp_path):
                  "method(m_up, up, [], [inc, up]).\n"
                  "init(n, 0).\ntask(up).\n")
     dom = load_domain(f)
-    from actor.errors import EngineError
     with pytest.raises(EngineError) as e:
         plan_asp(dom)
     assert "n takes more than 200" in str(e.value) and "between(L, H)" in str(e.value)
