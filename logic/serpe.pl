@@ -367,10 +367,11 @@ ordered_candidate_(D, Task, S0, Inst) :-
     (   D:'$goal_atom'(_)
     ->  Deferred = deferred([]),             % grows with nb_setarg/3: kept on backtracking
         (   candidate(D, Task, S0, I),
-            protection_key(D, S0, I, K),
-            (   K > 0
-            ->  arg(1, Deferred, L0),
-                nb_setarg(1, Deferred, [K-(Task-I)|L0]),
+            protection_key(D, S0, I, K1),
+            (   K1 > 0
+            ->  settled_breaks(D, S0, I, K2),
+                arg(1, Deferred, L0),
+                nb_setarg(1, Deferred, [(K1-K2)-(Task-I)|L0]),
                 fail
             ;   Inst = I
             )
@@ -407,6 +408,52 @@ broken_goals(D, S0, inst(_, _, Body, _), Depth, K) :-
         Ks \== [],
         min_list(Ks, K)
     ).
+
+%  settled_breaks(+D, +S0, +Inst, -K): among candidates that break the
+%  same number of goal atoms with their first command, those whose body,
+%  refined greedily (each subtask by its first applicable instance, up to
+%  4 commands, stopping where the task recurses or a step does not
+%  apply), leaves fewer of the goal atoms true in S0 false go first:
+%  picking up a block whose `clear` the goal wants is undone when it is put
+%  down again, unstacking one from where the goal wants it is not
+%  (Multiarm-Blocksworld, generated problems of 10-18 blocks: 16 of 18
+%  plan within 10 s, 10 without this; 4 commands, not 3 (11 of 18) or 8
+%  (as many, and Blocksworld-GTOHP p30 1.7 times slower)).
+settled_breaks(D, S0, inst(_, Task, Body, _), K) :-
+    (   callable(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
+    greedy([Body], D, N/A, S0, 4, _, [], SVs, S),
+    sort(SVs, Written),
+    aggregate_all(count, ( member(G, Written), D:'$goal_atom'(G),
+                           holds_once(D, S0, G), \+ holds_once(D, S, G) ), K).
+
+%  greedy(+Code, +D, +Stop, +S0, +Budget0, -Budget, +SVs0, -SVs, -S): S
+%  after running Code with the first applicable instance of each subtask;
+%  SVs the state variables its commands wrote (only they can have changed).
+greedy(Code, D, Stop, S0, B0, B, V0, V, S) :-
+    (   B0 =< 0
+    ->  B = B0, V = V0, S = S0
+    ;   catch(body_step(D, S0, Code, Step, Rest), _, fail)
+    ->  greedy_step(Step, Rest, D, Stop, S0, B0, B, V0, V, S)
+    ;   B = B0, V = V0, S = S0
+    ).
+
+greedy_step(command(A), Rest, D, Stop, S0, B0, B, V0, V, S) :- !,
+    (   action_model(D, A, Pre, Eff, _), holds_once(D, S0, Pre)
+    ->  apply_effects(D, Eff, S0, Assigns, S1),
+        written(Assigns, V0, V1),
+        B1 is B0 - 1,
+        greedy(Rest, D, Stop, S1, B1, B, V1, V, S)
+    ;   B = B0, V = V0, S = S0
+    ).
+greedy_step(task(T), Rest, D, Stop, S0, B0, B, V0, V, S) :-
+    callable(T), functor(T, N, A), N/A \== Stop,
+    candidate(D, T, S0, inst(_, _, Body, _)), !,
+    greedy([Body], D, Stop, S0, B0, B1, V0, V1, S1),
+    greedy(Rest, D, Stop, S1, B1, B, V1, V, S).
+greedy_step(_, _, _, _, S0, B, B, V, V, S0).
+
+written([], V, V).
+written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 
 %  chain_check(+D, +Bound, +Counters, +Task, +S0, +Anc0, -Anc): tail calls. A subtask
 %  that is the last step of its method, in a task that is not a goal,

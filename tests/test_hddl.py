@@ -451,3 +451,32 @@ def test_a_method_that_changes_nothing_and_recurses_costs_no_node(tmp_path):
     assert r.solved and r.valid
     assert sorted(r.plan) == sorted(f"mark({t})" for t in things)
     assert r.stats.nodes <= 2 * len(things) + 1 and r.stats.backtracks == 0
+
+
+SETTLE_DOMAIN = """(define (domain settle)
+  (:requirements :hierarchy)
+  (:predicates (p) (q) (held))
+  (:task t :parameters ())
+  (:task finish :parameters ())
+  (:method m_keep :parameters () :task (t) :ordered-subtasks (and (take_q) (finish)))
+  (:method m_restore :parameters () :task (t) :ordered-subtasks (and (take_p) (finish)))
+  (:method m_finish :parameters () :task (finish) :ordered-subtasks (and (put_back)))
+  (:action take_q :parameters () :effect (and (not (q)) (held)))
+  (:action take_p :parameters () :effect (and (not (p)) (held)))
+  (:action put_back :parameters () :precondition (and (held) (not (p))) :effect (and (p) (not (held)))))
+"""
+SETTLE_PROBLEM = """(define (problem p) (:domain settle)
+  (:htn :parameters () :ordered-subtasks (and (t1 (t))))
+  (:init (p) (q))
+  (:goal (and (p) (q))))
+"""
+
+
+def test_goal_protection_breaks_ties_by_what_the_method_restores(tmp_path):
+    """Both methods' first commands make one true goal atom false; refined
+    greedily, m_restore puts p back and m_keep leaves q false, so m_restore
+    is tried first and the search does not backtrack."""
+    d, p = write(tmp_path, SETTLE_DOMAIN, SETTLE_PROBLEM)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["take_p", "put_back"]
+    assert r.stats.backtracks == 0
