@@ -107,6 +107,10 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
          memory_limit: Annotated[int, typer.Option(help="asp: megabytes for clingo (it runs "
                                                    "in its own process; 0: no limit, in this "
                                                    "process).")] = 4096,
+         validate: Annotated[bool, typer.Option("--validate/--no-validate",
+                                                help="Check the plan and tree with the validator "
+                                                "(replay, decomposition, goal) before printing "
+                                                "them; exit 30 if it finds an error.")] = True,
          ) -> None:
     """Plan a task with SeRPE (or clingo); print the plan and refinement tree.
 
@@ -130,7 +134,7 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
         if backend == "asp":
             from .asp import plan_asp
             result = plan_asp(dom, task, optimal=optimal, horizon=horizon, time_limit=time_limit,
-                              memory_limit_mb=memory_limit or None)
+                              memory_limit_mb=memory_limit or None, validate=validate)
         elif backend == "portfolio":
             from .portfolio import plan_portfolio
             result = plan_portfolio(dom, task, optimal=optimal, horizon=horizon,
@@ -138,7 +142,7 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
                                     depth_limit=depth_limit)
         else:
             result = dom.plan(task, strategy=strategy, time_limit=time_limit,
-                              node_limit=node_limit, depth_limit=depth_limit)
+                              node_limit=node_limit, depth_limit=depth_limit, validate=validate)
     except RaeError as e:
         _engine_error(e)
     if dot and result.trees:

@@ -40,6 +40,16 @@ def test_plan_readable(rae):
     assert "├─ uncover(c1)  ⇐ m1_uncover(c1)" in out
 
 
+def test_plan_without_the_validator(rae):
+    code, out, _ = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)", "--json",
+                       "--no-validate")
+    assert code == 0
+    d = json.loads(out)
+    assert d["status"] == "solved" and d["valid"] is None
+    code, out, _ = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)")
+    assert "validator: plan and refinement tree valid" in out
+
+
 def test_no_plan_exit_code(rae):
     code, out, _ = rae("plan", DOMAINS / "fetch.pl", DOMAINS / "fetch_sensor_broken.pl", "--json")
     assert code == 10
