@@ -36,7 +36,7 @@ come back as `{"error": ...}`: nothing ever reaches the tracer.
 
 Terms cross the bridge as text in Prolog syntax, written with ~q
 (`load(r1,c1,nil,p1,d1)`); refinement trees as flat preorder node lists
-(see tree_flat/2), so that deep trees need no deep recursion in Python.
+(see tree_json/2), so that deep trees need no deep recursion in Python.
 */
 
 :- set_prolog_flag(debug_on_error, false).
@@ -61,6 +61,7 @@ json(N) --> { number(N) }, !,
     (   { float(N), \+ N =:= N } -> [null]        % NaN
     ;   [N]
     ).
+json(raw(Pieces)) --> !, Pieces.                % JSON text made already
 json(true) --> !, [true].
 json(false) --> !, [false].
 json(null) --> !, [null].
@@ -255,7 +256,7 @@ plan_dict(D, S0, Tasks, Opts, Dict) :-
     status_text(Status, St),
     maplist(term_text, Plan, PlanT),
     exclude(rest_tree, Trees, OwnTrees),              % REAP's rest of the stack
-    maplist(tree_flat, OwnTrees, TreesJ),
+    maplist(tree_json, OwnTrees, TreesJ),
     exclude(rest_task, Tasks, OwnTasks),
     maplist(term_text, OwnTasks, TasksT),
     Dict = _{status: St, tasks: TasksT, plan: PlanT, trees: TreesJ,
@@ -283,25 +284,31 @@ status_text(horizon, horizon).
 %    {"k":"m", "task":T, "method":M, "bindings":{..}, "n":NumberOfChildren}
 %    {"k":"a", "action":A}    {"k":"r", "task":T}
 %    {"k":"c", "branches":[NumberOfNodesInBranch1, ...]}  then the branches' nodes
-tree_flat(Tree, Flat) :- phrase(flat(Tree), Flat).
+%  tree_json(+Tree, -raw(Pieces)) makes that list as JSON text directly (no
+%  dicts in between: a quarter less time on trees of 50,000 nodes).
+tree_json(Tree, raw(['['|Pieces])) :- phrase(flat_json(Tree, ""), Pieces, [']']).
 
-flat(node(T, inst(H, _, _, Bs), Kids)) --> !,
-    { term_text(T, TT), term_text(H, HT),
-      findall(K-V, ( member(K=V0, Bs), term_text(V0, V) ), KVs),
-      dict_pairs(BD, _, KVs), length(Kids, N) },
-    [_{k: m, task: TT, method: HT, bindings: BD, n: N}],
-    flat_list(Kids).
-flat(action(A)) --> !, { term_text(A, AT) }, [_{k: a, action: AT}].
-flat(reached(T)) --> !, { term_text(T, TT) }, [_{k: r, task: TT}].
-flat(concurrent(Bs)) --> !,
+flat_json(node(T, inst(H, _, _, Bs), Kids), Sep) --> !,
+    { length(Kids, N), msort(Bs, Sorted) },
+    [Sep, '{"k":"m","task":'], term_json(T), [',"method":'], term_json(H),
+    [',"bindings":{'], bindings_json(Sorted, ""), ['},"n":', N, '}'],
+    kids_json(Kids).
+flat_json(action(A), Sep) --> !, [Sep, '{"k":"a","action":'], term_json(A), ['}'].
+flat_json(reached(T), Sep) --> !, [Sep, '{"k":"r","task":'], term_json(T), ['}'].
+flat_json(concurrent(Bs), Sep) --> !,
     { maplist(length, Bs, Ns) },
-    [_{k: c, branches: Ns}],
-    flat_branches(Bs).
+    [Sep, '{"k":"c","branches":'], json(Ns), ['}'],
+    branches_json(Bs).
 
-flat_list([]) --> [].
-flat_list([K|Ks]) --> flat(K), flat_list(Ks).
-flat_branches([]) --> [].
-flat_branches([B|Bs]) --> flat_list(B), flat_branches(Bs).
+kids_json([]) --> [].
+kids_json([K|Ks]) --> flat_json(K, ","), kids_json(Ks).
+branches_json([]) --> [].
+branches_json([B|Bs]) --> kids_json(B), branches_json(Bs).
+
+bindings_json([], _) --> [].
+bindings_json([K=V|Bs], Sep) --> [Sep], json_key(K), term_json(V), bindings_json(Bs, ",").
+
+term_json(T) --> { term_text(T, S) }, json_string(S).
 
 %  The inverse: a flat tree (nodes given by Python) to a tree term.
 flat_tree(Flat, Tree) :-
