@@ -369,16 +369,18 @@ ordered_candidate_(D, Task, S0, Inst) :-
         (   candidate(D, Task, S0, I),
             protection_key(D, S0, I, K1),
             (   K1 > 0
-            ->  settled_breaks(D, S0, I, K2),
-                arg(1, Deferred, L0),
-                nb_setarg(1, Deferred, [(K1-K2)-(Task-I)|L0]),
+            ->  arg(1, Deferred, L0),
+                nb_setarg(1, Deferred, [K1-(Task-I)|L0]),
                 fail
             ;   Inst = I
             )
         ;   arg(1, Deferred, L),
             reverse(L, InOrder),
             keysort(InOrder, ByKey),          % fewest goal atoms broken first, stable
-            member(_-(Task-Inst), ByKey)      % a copy: its Task unifies back
+            group_pairs_by_key(ByKey, Groups),
+            member(_-Group, Groups),
+            tie_broken(Group, D, S0, Ranked),
+            member(Task-Inst, Ranked)         % a copy: its Task unifies back
         )
     ;   candidate(D, Task, S0, Inst)
     ).
@@ -408,6 +410,15 @@ broken_goals(D, S0, inst(_, _, Body, _), Depth, K) :-
         Ks \== [],
         min_list(Ks, K)
     ).
+
+%  tie_broken(+Group, +D, +S0, -Ranked): candidates that break as many
+%  goal atoms, ordered by settled_breaks/4 (computed only when there is a
+%  tie to break: a lone deferred candidate costs no greedy refinement).
+tie_broken([C], _, _, [C]) :- !.
+tie_broken(Group, D, S0, Ranked) :-
+    findall(K-C, ( member(C, Group), C = _-I, settled_breaks(D, S0, I, K) ), Keyed),
+    keysort(Keyed, Sorted),
+    pairs_values(Sorted, Ranked).
 
 %  settled_breaks(+D, +S0, +Inst, -K): among candidates that break the
 %  same number of goal atoms with their first command, those whose body,
