@@ -308,7 +308,17 @@ branches_json([B|Bs]) --> kids_json(B), branches_json(Bs).
 bindings_json([], _) --> [].
 bindings_json([K=V|Bs], Sep) --> [Sep], json_key(K), term_json(V), bindings_json(Bs, ",").
 
+term_json(T) --> { atom(T) }, !, atom_json(T).
 term_json(T) --> { term_text(T, S) }, json_string(S).
+
+%  An atom's JSON text (quoted as ~q writes it), remembered: the same few
+%  objects fill every binding of a large tree.
+:- dynamic atom_json_/2.
+atom_json(A) --> { atom_json_(A, P) }, !, [P].
+atom_json(A) -->
+    { term_text(A, S), phrase(json_string(S), Ps), atomic_list_concat(Ps, P),
+      assertz(atom_json_(A, P)) },
+    [P].
 
 %  The inverse: a flat tree (nodes given by Python) to a tree term.
 flat_tree(Flat, Tree) :-
