@@ -286,7 +286,9 @@ status_text(horizon, horizon).
 %    {"k":"c", "branches":[NumberOfNodesInBranch1, ...]}  then the branches' nodes
 %  tree_json(+Tree, -raw(Pieces)) makes that list as JSON text directly (no
 %  dicts in between: a quarter less time on trees of 50,000 nodes).
-tree_json(Tree, raw(['['|Pieces])) :- phrase(flat_json(Tree, ""), Pieces, [']']).
+tree_json(Tree, raw(['['|Pieces])) :-
+    phrase(flat_json(Tree, ""), Pieces, [']']),
+    retractall(text_json_(_, _, _)).
 
 flat_json(node(T, inst(H, _, _, Bs), Kids), Sep) --> !,
     { length(Kids, N), msort(Bs, Sorted) },
@@ -309,7 +311,15 @@ bindings_json([], _) --> [].
 bindings_json([K=V|Bs], Sep) --> [Sep], json_key(K), term_json(V), bindings_json(Bs, ",").
 
 term_json(T) --> { atom(T) }, !, atom_json(T).
-term_json(T) --> { term_text(T, S) }, json_string(S).
+term_json(T) --> { ground(T), term_hash(T, H), text_json_(H, T1, P), T1 == T }, !, [P].
+term_json(T) -->
+    { term_text(T, S), phrase(json_string(S), Ps), atomic_list_concat(Ps, P),
+      ( ground(T) -> term_hash(T, H), assertz(text_json_(H, T, P)) ; true ) },
+    [P].
+
+%  The JSON texts of the compound terms of one answer (tasks and actions
+%  repeat through a large tree), forgotten when the answer is written.
+:- dynamic text_json_/3.
 
 %  An atom's JSON text (quoted as ~q writes it), remembered: the same few
 %  objects fill every binding of a large tree.
