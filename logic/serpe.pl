@@ -349,16 +349,18 @@ noop_cycle(D, Task, S0, inst(_, _, Body, _)) :-
     \+ task_key(Task, goal, _),
     \+ b_getval(serpe_outcomes, true),
     body_step(D, S0, [Body], command(C), Rest),
+    ground(C),                       % a lifted step may bind to a useful action
     gamma(D, S0, C, S1, _), S1 == S0,
     body_step(D, S1, Rest, task(T2), Rest2), T2 == Task,
     body_step(D, S1, Rest2, done, _), !.
 
 %  The choice of a candidate. In method order (the book's default), except
-%  in a problem with a goal/1 whose atoms are state variables: there a
-%  candidate whose first step is a command that would make a goal atom
-%  false that holds now is tried after the others (goal protection; the
-%  order changes, the set of candidates does not). Candidates stay lazy:
-%  the others are tried as they are found, the deferred ones at the end.
+%  in a problem with a goal/1 whose atoms are state variables: there the
+%  candidates whose first command would make goal atoms false that hold
+%  now are tried after the others, fewest broken first, ties broken by
+%  settled_breaks/4 (goal protection; the order changes, the set of
+%  candidates does not). Candidates stay lazy: the others are tried as
+%  they are found, the deferred ones at the end.
 ordered_candidate(D, Task, S0, Inst) :-
     ordered_candidate_(D, Task, S0, Inst),
     (   b_getval(serpe_prune, true) -> lookahead_ok(D, S0, Inst) ; true ).

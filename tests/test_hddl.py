@@ -480,3 +480,17 @@ def test_goal_protection_breaks_ties_by_what_the_method_restores(tmp_path):
     r = load_domain(d, p).plan()
     assert r.solved and r.valid and r.plan == ["take_p", "put_back"]
     assert r.stats.backtracks == 0
+
+
+def test_a_lifted_first_step_is_not_taken_for_a_no_op(tmp_path):
+    """m_mark's thing is bound by nothing but the action: the step is
+    lifted, and one binding (a thing marked already) would change nothing
+    while another makes progress; the candidate must stay."""
+    dom = NOOP_DOMAIN.replace(":precondition (ready ?x) :ordered-subtasks (and (mark ?x) (finish))",
+                              ":ordered-subtasks (and (mark ?x) (finish))")
+    problem = ("(define (problem p) (:domain marks) (:objects a b - thing)"
+               " (:htn :parameters () :ordered-subtasks (and (t1 (finish))))"
+               " (:init (done a)))")
+    d, p = write(tmp_path, dom, problem)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and "mark(b)" in r.plan
