@@ -37,6 +37,13 @@ from actor.errors import EngineError  # noqa: E402
 from actor.generate import containers_problem, dispatch_problem  # noqa: E402
 
 
+def problem(tmp: Path, name: str, text: str):
+    """A generated problem written to tmp/name, loaded."""
+    f = tmp / name
+    f.write_text(text)
+    return load_domain(f)
+
+
 def timed(fn, *args):
     """fn(*args) and the seconds it took."""
     t0 = time.perf_counter()
@@ -60,9 +67,7 @@ def engines_table(max_tasks: int, tmp: Path) -> None:
     print(f"{'k':>3} {'serpe s':>8} {'len':>4} {'asp s':>7} {'len':>4} {'ratio':>7} "
           f"{'opt s':>7} {'len':>4} {'proved':>6}")
     for k in range(1, max_tasks + 1):
-        f = tmp / f"c{k}.pl"
-        f.write_text(containers_problem(k, 7))
-        dom = load_domain(f)
+        dom = problem(tmp, f"c{k}.pl", containers_problem(k, 7))
         s, ts = timed(lambda: dom.plan(validate=False))
         a, ta = timed(lambda: plan_asp(dom, validate=False, time_limit=60))
         o, to = timed(lambda: plan_asp(dom, validate=False, optimal=True, time_limit=60))
@@ -89,9 +94,7 @@ def dead_ends_table(sizes, tmp: Path) -> None:
     print("\ndead ends (domains/dead_ends.pl with n choices): SeRPE against clingo, 60 s each")
     print(f"{'n':>3} {'serpe s':>8} {'nodes':>9} {'status':>10} {'asp s':>7} {'status':>8}")
     for n in sizes:
-        f = tmp / f"dead{n}.pl"
-        f.write_text(dead_ends_text(n))
-        dom = load_domain(f)
+        dom = problem(tmp, f"dead{n}.pl", dead_ends_text(n))
         s, ts = timed(lambda: dom.plan(validate=False, time_limit=60))
         a, ta = timed(lambda: plan_asp(dom, validate=False, time_limit=60))
         print(f"{n:>3} {ts:>8.2f} {s.stats.nodes:>9} {s.status.value:>10} {ta:>7.2f} {a.status.value:>8}")
@@ -106,9 +109,7 @@ def instances_table(sizes, tmp: Path) -> None:
           " Prolog, clingo (flat rules), clingo (control graph)")
     print(f"{'n':>5} {'prolog s':>9} {'flat s':>8} {'graph s':>8} {'same':>5}")
     for n in sizes:
-        f = tmp / f"i{n}.pl"
-        f.write_text(containers_problem(n, 3))
-        dom = load_domain(f)
+        dom = problem(tmp, f"i{n}.pl", containers_problem(n, 3))
         task = "put_in_pile(c1,p1)"
         p, tp = timed(dom.instances, task)
         a, ta = timed(instances_flat, dom, task)
@@ -125,10 +126,9 @@ def dispatch_table(sizes, tmp: Path) -> None:
           " (domains/dispatch: type generators first in the preconditions)")
     print(f"{'n':>5} {'instances':>9} {'prolog s':>9} {'flat s':>8} {'speed-up':>9} {'same':>5}")
     for n in sizes:
-        f = tmp / f"d{n}.pl"
-        f.write_text(dispatch_problem(n, 3, tmp))
-        dom = load_domain(f)
-        tasks = [line[5:-2] for line in f.read_text().splitlines() if line.startswith("task(")]
+        text = dispatch_problem(n, 3, tmp)
+        dom = problem(tmp, f"d{n}.pl", text)
+        tasks = [line[5:-2] for line in text.splitlines() if line.startswith("task(")]
         tp = ta = 0.0
         same, count = True, 0
         for task in tasks:
@@ -150,9 +150,8 @@ def main() -> None:
         tmp = Path(d)
         horizon_table(load_domain(ROOT / "domains" / "containers_interleave.pl"),
                       "interleaving example", [8, 12, 13, 14, 16, 20, 30])
-        f = tmp / "c2.pl"
-        f.write_text(containers_problem(2, 7))
-        horizon_table(load_domain(f), "containers, 2 tasks", [5, 10, 15, 20, 30, 40])
+        horizon_table(problem(tmp, "c2.pl", containers_problem(2, 7)), "containers, 2 tasks",
+                      [5, 10, 15, 20, 30, 40])
         engines_table(args.max_tasks, tmp)
         dead_ends_table([8, 12, 16, 18, 20], tmp)
         instances_table([int(x) for x in args.sizes.split(",")], tmp)

@@ -310,25 +310,24 @@ branches_json([B|Bs]) --> kids_json(B), branches_json(Bs).
 bindings_json([], _) --> [].
 bindings_json([K=V|Bs], Sep) --> [Sep], json_key(K), term_json(V), bindings_json(Bs, ",").
 
-term_json(T) --> { atom(T) }, !, atom_json(T).
-term_json(T) --> { ground(T), term_hash(T, H), text_json_(H, T1, P), T1 == T }, !, [P].
-term_json(T) -->
-    { term_text(T, S), phrase(json_string(S), Ps), atomic_list_concat(Ps, P),
-      ( ground(T) -> term_hash(T, H), assertz(text_json_(H, T, P)) ; true ) },
-    [P].
+%  term_json(T): T's text (as ~q writes it) as one JSON string piece. An
+%  atom's is remembered (the same few objects fill every binding of a large
+%  tree), a ground compound term's for one answer (tasks and actions repeat;
+%  forgotten by tree_json/2).
+term_json(T) --> { atom(T) }, !,
+    (   { atom_json_(T, P) } -> [P]
+    ;   { json_piece(T, P), assertz(atom_json_(T, P)) }, [P]
+    ).
+term_json(T) --> { ground(T) }, !, { term_hash(T, H) },
+    (   { text_json_(H, T1, P), T1 == T } -> [P]
+    ;   { json_piece(T, P), assertz(text_json_(H, T, P)) }, [P]
+    ).
+term_json(T) --> { json_piece(T, P) }, [P].
 
-%  The JSON texts of the compound terms of one answer (tasks and actions
-%  repeat through a large tree), forgotten when the answer is written.
-:- dynamic text_json_/3.
+json_piece(T, P) :-
+    term_text(T, S), phrase(json_string(S), Ps), atomic_list_concat(Ps, P).
 
-%  An atom's JSON text (quoted as ~q writes it), remembered: the same few
-%  objects fill every binding of a large tree.
-:- dynamic atom_json_/2.
-atom_json(A) --> { atom_json_(A, P) }, !, [P].
-atom_json(A) -->
-    { term_text(A, S), phrase(json_string(S), Ps), atomic_list_concat(Ps, P),
-      assertz(atom_json_(A, P)) },
-    [P].
+:- dynamic atom_json_/2, text_json_/3.
 
 %  The inverse: a flat tree (nodes given by Python) to a tree term.
 flat_tree(Flat, Tree) :-

@@ -46,7 +46,7 @@ flat_instances(D, Task, S0, program(Text, NM)) :-
     nb_setval(flat_aux, 0),
     forall(recorded(flat_used, _, Ref), erase(Ref)),
     task_key(Task, Kind, Target),
-    findall(M, D:'$method_src'(Kind, _, M, _, _), Ms), length(Ms, NM),
+    aggregate_all(count, D:'$method_src'(Kind, _, _, _, _), NM),
     findall(R, method_rules(D, Kind, Target, R), RulesL), append(RulesL, Rules),
     used_names(SVs, Rels, Ders),
     derived_rules(D, Ders, DRules, Rels, Rels1, SVs, SVs1),
@@ -70,8 +70,7 @@ method_rules(D, Kind, Target, Rules) :-
     bound_by(Lits, Bound),
     type_lits(Types1, Bound, TypeLits),
     append(Lits, TypeLits, AllLits),
-    head_tuple(Free, Tuple),
-    rule_text(inst(I, Tuple), AllLits, R),
+    rule_text(inst(I, tuple(Free)), AllLits, R),
     append(Aux, [R], Rules).
 
 %  type_lits(+VarTypes, +Bound, -Lits): isa/2 literals for the parameters
@@ -134,9 +133,8 @@ aux_rule(T, D, Aux, Rules) :-
     term_variables(T, Vs), aux_head(Vs, Aux),
     body(T, D, L, A), rule_text(Aux, L, R), append(A, [R], Rules).
 
-aux_head(Vs, aux(K, Tuple)) :-
-    nb_getval(flat_aux, K0), K is K0 + 1, nb_setval(flat_aux, K),
-    head_tuple(Vs, Tuple).
+aux_head(Vs, aux(K, tuple(Vs))) :-
+    nb_getval(flat_aux, K0), K is K0 + 1, nb_setval(flat_aux, K).
 
 %  expr(+E, +D, -Lits, -V): after Lits, V is the value of E.
 expr(X, _, [], X) :- var(X), !.
@@ -175,8 +173,6 @@ bound_by(Lits, Vars) :-
     term_variables(Pos, Vars).
 
 binding_lit(L) :- L \= not(_), L \= fail, ( L = cmp(Op, _, _) -> Op == (=) ; true ).
-
-head_tuple(Vs, tuple(Vs)).
 
 %  The derived predicates the rules use, with those their bodies use.
 derived_rules(D, Ders0, Rules, Rels0, Rels, SVs0, SVs) :-
