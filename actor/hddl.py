@@ -841,8 +841,13 @@ class Translator:
             # the task's own arguments may be unbound too (lifted)
             neg_vars = set(_VAR.findall(" ".join(neg)))
             pos_vars = set(_VAR.findall(" ".join(pos)))
+            # a parameter the task passes is checked where the method asks
+            # for a narrower type than the task declares
+            task_types = dict(zip(targs, m.tasks[tname]))
+            narrower = {vars_[v] for v, t in me.params
+                        if v in task_types and not self.below(task_types[v], t)}
             checks = [f"isa({v}, {t})" for v, t in typed
-                      if (v in neg_vars or (v in pos_vars and t != "object"))]
+                      if (v in neg_vars or v in narrower or (v in pos_vars and t != "object"))]
             pre = order_tests(pos, checks, neg)
             body = [self.call(s, a, vars_, me.node, self.rd, f"method {me.name}") for s, a in me.subtasks]
             hparams = [f"{v}:{t}" for v, t in typed]

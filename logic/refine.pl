@@ -49,7 +49,9 @@ method_name(inst(H, _, _, _), H).
 %  domain's method order, each distinct instance once. Parameters not
 %  fixed by Task are bound by the precondition or, if still unbound,
 %  enumerated over the objects of their types; in a domain with
-%  `parameters(lifted)` they stay unbound, for later steps to bind.
+%  `parameters(lifted)` they stay unbound, for later steps to bind, and
+%  their types are checked when they are bound (freeze/2): a later step
+%  may not bind a parameter to an object of another type.
 candidate(D, Task, S, Inst) :-
     Inst = inst(Head, _, _, _),
     distinct(Head, candidate_(D, Task, S, Inst)).
@@ -63,13 +65,20 @@ candidate_(D, Task, S, inst(Head, Task, Body, Bindings)) :-
     task_key(Task, Kind, T),
     D:'$method'(Kind, T, Head, Pre, Body, Types, Bindings),
     holds(D, S, Pre),
-    (   D:'$lifted' -> true ; bind_params(Types, D, Head) ).
+    (   D:'$lifted' -> typed_params(Types, D) ; bind_params(Types, D, Head) ).
 
 %! task_key(+Task, -Kind, -Target) is det.
 %  How '$method'/7 files the methods for Task: goal, event or task.
 task_key(achieve(G), goal, G) :- !.
 task_key(event(E), event, E) :- !.
 task_key(T, task, T).
+
+typed_params([], _).
+typed_params([V-T|VTs], D) :-
+    (   var(V) -> freeze(V, D:'$isa'(V, T))
+    ;   D:'$isa'(V, T) -> true
+    ),
+    typed_params(VTs, D).
 
 bind_params([], _, Head) :-
     (   ground(Head) -> true

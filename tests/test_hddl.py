@@ -1,5 +1,6 @@
 """HDDL import, planning the competition's problems, the competition's
 plan format, and malformed or unsupported HDDL."""
+import json
 import re
 
 import pytest
@@ -7,6 +8,7 @@ import pytest
 from actor import DomainError, Status, load_domain
 from actor.hddl import translate_files
 from actor.ipc import ipc_plan, read_ipc
+from actor.results import TreeNode
 from conftest import ROOT
 
 BENCH = ROOT.parent / "shared" / "benchmarks" / "ipc2020-total-order"
@@ -494,3 +496,56 @@ def test_a_lifted_first_step_is_not_taken_for_a_no_op(tmp_path):
     d, p = write(tmp_path, dom, problem)
     r = load_domain(d, p).plan()
     assert r.solved and r.valid and "mark(b)" in r.plan
+
+
+TYPED_DOMAIN = """(define (domain wires)
+  (:requirements :typing :hierarchy :equality)
+  (:types device - object tv - device)
+  (:predicates (linked ?a - device ?b - device) (free ?a - device) (tested ?a - device))
+  (:task top :parameters ())
+  (:task hook :parameters (?a - device ?b - device))
+  (:task connect :parameters (?a - device ?b - device))
+  (:task test :parameters (?a - device))
+  (:method m_top :parameters (?a - device ?t - tv) :task (top)
+     :ordered-subtasks (and (hook ?a ?t) (test ?a)))
+  (:method m_hook :parameters (?a - device ?b - device) :task (hook ?a ?b)
+     :ordered-subtasks (and (connect ?a ?b)))
+  (:method m_connect :parameters (?a - device ?b - device) :task (connect ?a ?b)
+     :ordered-subtasks (and (plug ?a ?b)))
+  (:method m_test_tv :parameters (?a - tv) :task (test ?a)
+     :ordered-subtasks (and (test_picture ?a)))
+  (:method m_test :parameters (?a - device) :task (test ?a)
+     :ordered-subtasks (and (test_signal ?a)))
+  (:action plug :parameters (?a - device ?b - device)
+     :precondition (and (free ?a) (free ?b) (not (= ?a ?b)))
+     :effect (and (linked ?a ?b) (not (free ?a)) (not (free ?b))))
+  (:action test_picture :parameters (?a - device) :effect (tested ?a))
+  (:action test_signal :parameters (?a - device) :effect (tested ?a)))
+"""
+TYPED_PROBLEM = """(define (problem p) (:domain wires)
+  (:objects box cable - device screen - tv)
+  (:htn :parameters () :ordered-subtasks (and (t1 (top))))
+  (:init (free box) (free cable) (free screen)))
+"""
+
+
+def test_method_parameters_keep_their_types_when_a_later_step_binds_them(tmp_path):
+    """m_top's ?t is a tv, bound by nothing but the action two levels
+    below, whose own parameters are devices: the first pair the action
+    offers (box, cable) does not make ?t a tv. m_test_tv asks for a tv
+    where the task passes any device (box). A plan that binds either
+    parameter to another device is invalid."""
+    d, p = write(tmp_path, TYPED_DOMAIN, TYPED_PROBLEM)
+    dom = load_domain(d, p)
+    r = dom.plan()
+    assert r.solved and r.valid
+    assert r.plan == ["plug(box,screen)", "test_signal(box)"], r.plan
+    # the validator rejects a tree whose method has a parameter of the wrong type
+    trees = [TreeNode.from_flat(json.loads(json.dumps(t.to_flat()).replace("screen", "cable")))
+             for t in r.trees]
+    assert dom.validate(["plug(box,cable)", "test_signal(box)"], trees)
+    trees = [TreeNode.from_flat(json.loads(json.dumps(t.to_flat())
+                                           .replace("test_signal", "test_picture")
+                                           .replace("m_test(", "m_test_tv(")))
+             for t in r.trees]
+    assert dom.validate(["plug(box,screen)", "test_picture(box)"], trees)
