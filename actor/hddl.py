@@ -90,10 +90,18 @@ class SList:
 Node = Union[Sym, SList]
 
 
+SECTIONS = {":requirements", ":types", ":constants", ":predicates", ":functions", ":task",
+            ":method", ":action", ":objects", ":htn", ":init", ":goal", ":domain", ":metric"}
+
+
 def read_sexprs(text: str, file: str) -> list[Node]:
-    """The S-expressions of an HDDL file, with positions."""
+    """The S-expressions of an HDDL file, with positions. A '(' that is
+    never closed is reported where the ')' is most likely missing: before
+    the first section keyword that opens inside another section."""
     stack: list[SList] = []
     top: list[Node] = []
+    misplaced: Optional[SList] = None
+    last_section: Optional[tuple[int, int]] = None
     line, col, i, n = 1, 1, 0, len(text)
     while i < n:
         c = text[i]
@@ -108,6 +116,12 @@ def read_sexprs(text: str, file: str) -> list[Node]:
                 i += 1
             continue
         if c == "(":
+            if len(stack) == 1:
+                last_section = (line, col)
+            if misplaced is None and len(stack) >= 2:
+                word = re.match(r"\(\s*(:[A-Za-z-]+)", text[i:i + 40])
+                if word and word.group(1).lower() in SECTIONS:
+                    misplaced = SList([], line, col)
             stack.append(SList([], line, col))
             i, col = i + 1, col + 1
             continue
@@ -126,7 +140,16 @@ def read_sexprs(text: str, file: str) -> list[Node]:
         col += j - i
         i = j
     if stack:
+        if misplaced is not None:
+            raise HddlError(file, misplaced.line, misplaced.col,
+                            "a ')' is missing before this section: it opens inside the one "
+                            "before it, and a '(' is never closed")
         s = stack[-1]
+        if len(stack) == 1 and last_section is not None:
+            raise HddlError(file, s.line, s.col,
+                            "this '(' is never closed: a ')' is missing at the end of the file, "
+                            f"or in the last section (line {last_section[0]}, column "
+                            f"{last_section[1]})")
         raise HddlError(file, s.line, s.col, "this '(' is never closed")
     return top
 
@@ -189,6 +212,8 @@ class Problem:
     htn_params: list[tuple[str, str]] = field(default_factory=list)
     htn_constraints: Optional[Node] = None
     goal: Optional[Node] = None
+    init_nodes: list[Node] = field(default_factory=list)         # where each initial fact is
+    htn_node: Node = field(default_factory=lambda: SList([], 1, 1))
 
 
 class Reader:
@@ -196,6 +221,11 @@ class Reader:
         self.file = file
         self.spelling: dict[str, str] = {}   # lower case -> as first written
         self.either: dict[str, list[str]] = {}   # union types met, by their made-up name
+        self.type_at: dict[str, Node] = {}       # where each type is first named
+
+    def where_type(self, t: str) -> Node:
+        """Where type t is first named in this file (for error messages)."""
+        return self.type_at.get(t, SList([], 1, 1))
 
     def err(self, node: Node, msg: str) -> HddlError:
         return HddlError(self.file, node.line, node.col, msg)
@@ -232,6 +262,7 @@ class Reader:
                     self.either[tname] = members
                 else:
                     tname = t.low
+                self.type_at.setdefault(tname, t)
                 for p in pending:
                     out.append((p, tname))
                 pending = []
@@ -467,7 +498,9 @@ class Reader:
                             continue      # (= (total-cost) 0)
                         raise self.err(al, "unsupported feature: numeric initial values")
                     p.init.append(self.atom(al, "initial fact"))
+                    p.init_nodes.append(al)
             elif key == ":htn":
+                p.htn_node = s
                 kv = self.keyed(s.items, 1, s)
                 if ":parameters" in kv:
                     p.htn_params = self.typed_list(self.lst(kv[":parameters"], "parameters").items,
@@ -783,7 +816,8 @@ class Translator:
         # types
         for t in list(m.types) + [t for ts in self.objects.values() for t in ts if t not in m.types]:
             if t != "object" and t not in m.types:
-                raise self.rp.err(SList([], 1, 1), f"unknown type {t}")
+                rd = self.rp if t in self.rp.type_at else self.rd
+                raise rd.err(rd.where_type(t), f"unknown type {t}")
         for t, parent in m.types.items():
             if t == "object":
                 continue
@@ -791,14 +825,14 @@ class Translator:
             out.append(f"type({n.atom(t)}, [{', '.join(objs)}]).")
             if parent != "object":
                 if parent not in m.types:
-                    raise self.rd.err(SList([], 1, 1), f"unknown type {parent}")
+                    raise self.rd.err(self.rd.where_type(parent), f"unknown type {parent}")
                 out.append(f"subtype({n.atom(t)}, {n.atom(parent)}).")
         for u, members in m.either.items():            # (either a b): a and b below it
             for t in members:
                 if t == "object":
                     continue                   # everything is an object already
                 if t not in m.types:
-                    raise self.rd.err(SList([], 1, 1), f"unknown type {t} in (either ...)")
+                    raise self.rd.err(self.rd.where_type(u), f"unknown type {t} in (either ...)")
                 out.append(f"subtype({n.atom(t)}, {n.atom(u)}).")
         plain = [n.atom(o) for o, ots in self.objects.items() if ots == ["object"]]
         if plain:
@@ -806,7 +840,7 @@ class Translator:
         out.append("")
         # predicates
         for pred, types in m.predicates.items():
-            ts = [self.type_atom(t, SList([], 1, 1), self.rd) for t in types]
+            ts = [self.type_atom(t, self.rd.where_type(t), self.rd) for t in types]
             if pred in self.fluents:
                 sv = f"{n.atom(pred)}({', '.join(ts)})" if ts else n.atom(pred)
                 out.append(f"state_var({sv}, boolean, f).")
@@ -856,10 +890,10 @@ class Translator:
                        f"       [{', '.join(body)}]).")
         out.append("")
         # problem
-        for pred, args in p.init:
+        for (pred, args), node in zip(p.init, p.init_nodes):
             if pred not in m.predicates:
-                raise self.rp.err(SList([], 1, 1), f"unknown predicate {pred} in :init")
-            term = self.pred_term(pred, args, {}, SList([], 1, 1), self.rp)
+                raise self.rp.err(node, f"unknown predicate {pred} in :init")
+            term = self.pred_term(pred, args, {}, node, self.rp)
             out.append(f"init({term}, t)." if pred in self.fluents else f"{term}.")
         # a static predicate with no true fact still needs a definition
         for pred in m.predicates:
@@ -872,8 +906,8 @@ class Translator:
             # variables of the initial task network: one root method binds
             # them (an empty network: the root method has no subtasks, and
             # the plan is empty if the goal holds)
-            vars_, typed = self.params(p.htn_params, SList([], 1, 1), self.rp)
-            body = [self.call(name, args, vars_, SList([], 1, 1), self.rp, "the initial task network")
+            vars_, typed = self.params(p.htn_params, p.htn_node, self.rp)
+            body = [self.call(name, args, vars_, p.htn_node, self.rp, "the initial task network")
                     for name, args in p.htn]
             root = n.atom(ROOT_TASK)
             head = n.atom(ROOT_TASK + '_method')
@@ -890,7 +924,7 @@ class Translator:
             raise self.rp.err(p.htn_constraints, "unsupported feature: :constraints on an "
                               "initial task network without :parameters")
         for name, args in ([] if p.htn_params else p.htn):
-            out.append(f"task({self.call(name, args, {}, SList([], 1, 1), self.rp, 'the initial task network')}).")
+            out.append(f"task({self.call(name, args, {}, p.htn_node, self.rp, 'the initial task network')}).")
         if p.goal is not None:
             pos, neg = [], []
             self.formula(p.goal, {}, self.rp, "the goal", pos, neg)

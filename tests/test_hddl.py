@@ -2,6 +2,7 @@
 plan format, and malformed or unsupported HDDL."""
 import json
 import re
+from pathlib import Path
 
 import pytest
 
@@ -203,6 +204,33 @@ def test_position_of_an_hddl_error(tmp_path):
     lines = bad.splitlines()
     row = next(i for i, l in enumerate(lines, 1) if "(lnk ?a ?b)" in l)
     assert (diag.line, diag.col) == (row, lines[row - 1].index("lnk") + 1)
+
+
+@pytest.mark.parametrize("where,old,new,at", [
+    # an initial fact naming an unknown predicate or object: that fact
+    ("problem", "(:init (at a) (link a b))", "(:init (at a)\n (lnk a b))", (5, 2)),
+    ("problem", "(:init (at a) (link a b))", "(:init (at a)\n (link a c))", (5, 2)),
+    # an unknown type: where it is first named
+    ("problem", "(:objects a b - place)", "(:objects a\n b - plaice)", (3, 6)),
+    ("domain", "(:predicates (at ?p - place)", "(:predicates\n (at ?p - plaice)", (5, 11)),
+    # a ')' missing at the end of a method: the next section opens inside it
+    ("domain", ":precondition (at ?to) :ordered-subtasks ())", ":precondition (at ?to) :ordered-subtasks ()",
+     (8, 3)),
+])
+def test_errors_point_at_the_line_that_is_wrong(tmp_path, where, old, new, at):
+    d_text, p_text = GOOD_DOMAIN, GOOD_PROBLEM
+    if where == "domain":
+        assert old in d_text
+        d_text = d_text.replace(old, new)
+    else:
+        assert old in p_text
+        p_text = p_text.replace(old, new)
+    d, p = write(tmp_path, d_text, p_text)
+    with pytest.raises(DomainError) as e:
+        translate_files(d, p)
+    diag = e.value.diagnostics[0]
+    assert Path(diag.file).name == f"{where}.hddl", diag
+    assert (diag.line, diag.col) == at, diag
 
 
 def test_the_first_actions_precondition_is_hoisted_into_the_method():
