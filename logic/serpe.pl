@@ -150,7 +150,8 @@ bind_unused(D, H, T) :-
     ;   true
     ).
 
-bind_type(D, V-Ty) :- ( var(V), D:'$isa'(O, Ty) -> V = O ; true ).
+%  (the first object of the type that every type check waiting on V accepts)
+bind_type(D, V-Ty) :- ( var(V), D:'$isa'(O, Ty), V = O -> true ; true ).
 
 %  Iterative deepening on the refinement depth: bound 1, 2, ... DL.
 id_search(Bound, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
