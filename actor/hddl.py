@@ -808,6 +808,19 @@ class Translator:
         self.formula(a.pre, mapping, self.rd, f"action {a.name}", pos, neg)
         return pos, neg
 
+    @staticmethod
+    def delayed_inequalities(neg: list[str], pos_vars: set[str],
+                             free: set[str]) -> tuple[list[str], set[str]]:
+        """The negative tests with each inequality on a free parameter that no
+        other test mentions written as dif/2, and those parameters."""
+        ineq = {t: m for t in neg if (m := _INEQ.fullmatch(t))}
+        others = set(_VAR.findall(" ".join(t for t in neg if t not in ineq)))
+        only = {v for t in ineq for v in _VAR.findall(t)} & free
+        only -= pos_vars | others
+        out = [f"dif({m.group(1)}, {m.group(2)})" if set(_VAR.findall(t)) & only else t
+               for t in neg for m in [ineq.get(t)]]
+        return out, only
+
     def translate(self) -> str:
         m, p, n = self.m, self.p, self.n
         out = [f"% Imported from {Path(m.file).name} and {Path(p.file).name} by `rae import`.",
@@ -873,8 +886,14 @@ class Translator:
             # parameters in negative literals and (in)equalities must be bound
             # before those are tested: a type check binds (or checks) them;
             # the task's own arguments may be unbound too (lifted)
-            neg_vars = set(_VAR.findall(" ".join(neg)))
             pos_vars = set(_VAR.findall(" ".join(pos)))
+            # a free parameter that only inequalities mention is not
+            # enumerated: dif/2 waits until a later step binds it (the
+            # middle device of Entertainment's chains, bound by the first
+            # subtask, which is then a left-recursive call with one table)
+            neg, free_dif = self.delayed_inequalities(neg, pos_vars, {vars_[v] for v, _ in me.params
+                                                                     if v not in targs})
+            neg_vars = set(_VAR.findall(" ".join(neg))) - free_dif
             # a parameter the task passes is checked where the method asks
             # for a narrower type than the task declares
             task_types = dict(zip(targs, m.tasks[tname]))
@@ -953,6 +972,7 @@ def read_text(path: Union[str, Path]) -> str:
 
 
 _VAR = re.compile(r"\bV_\w+")
+_INEQ = re.compile(r"(\S+) \\= (\S+)")
 
 
 def order_tests(pos: list[str], checks: list[str], neg: list[str]) -> list[str]:

@@ -577,3 +577,45 @@ def test_method_parameters_keep_their_types_when_a_later_step_binds_them(tmp_pat
                                            .replace("m_test(", "m_test_tv(")))
              for t in r.trees]
     assert dom.validate(["plug(box,screen)", "test_picture(box)"], trees)
+
+
+CHAIN_DOMAIN = """(define (domain chains)
+  (:requirements :typing :hierarchy :equality :negative-preconditions)
+  (:types device - object)
+  (:predicates (fits ?a - device ?b - device) (linked ?a - device ?b - device) (adapter))
+  (:task connect :parameters (?a - device ?c - device))
+  (:method m_linked :parameters (?a - device ?c - device) :task (connect ?a ?c)
+     :precondition (linked ?a ?c) :ordered-subtasks ())
+  (:method m_direct :parameters (?a - device ?c - device) :task (connect ?a ?c)
+     :ordered-subtasks (and (plug ?a ?c)))
+  (:method m_chain :parameters (?a - device ?b - device ?c - device) :task (connect ?a ?c)
+     :precondition (and (not (= ?a ?b)) (not (= ?b ?c)))
+     :ordered-subtasks (and (connect ?a ?b) (plug ?b ?c)))
+  (:action plug :parameters (?a - device ?b - device)
+     :precondition (and (fits ?a ?b) (not (linked ?a ?b))) :effect (linked ?a ?b))
+  (:action adapt :parameters (?a - device ?b - device)
+     :precondition (adapter) :effect (and (fits ?a ?b) (not (adapter)))))
+"""
+
+
+def chain_problem(spare: int) -> str:
+    """src -> mid -> dst, and `spare` devices that fit nothing, declared
+    before mid (enumerated, they would be tried as the middle first)."""
+    objs = " ".join(["src"] + [f"d{i}" for i in range(spare)] + ["mid", "dst"])
+    return (f"(define (problem p) (:domain chains) (:objects {objs} - device)"
+            " (:htn :parameters () :ordered-subtasks (and (t1 (connect src dst))))"
+            " (:init (fits src mid) (fits mid dst)))")
+
+
+def test_a_free_parameter_only_inequalities_mention_is_bound_by_the_later_step(tmp_path):
+    """m_chain's ?b is bound by nothing before its first subtask, a
+    left-recursive call: enumerating it would try every device as the
+    middle of every chain (every ordering of the spare devices, as in the
+    competition's Entertainment domain); left unbound, with the
+    inequalities waiting on it (dif/2), the call is answered once."""
+    d, p = write(tmp_path, CHAIN_DOMAIN, chain_problem(7))
+    # enumerated: 229, 10,439 and 794,609 nodes for 3, 5 and 7 spare devices
+    r = load_domain(d, p).plan(time_limit=20, node_limit=1000)
+    assert r.solved and r.valid, r.status
+    assert r.plan == ["plug(src,mid)", "plug(mid,dst)"], r.plan
+    assert "dif(V_a, V_b)" in translate_files(d, p)
