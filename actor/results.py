@@ -140,6 +140,25 @@ class TreeNode:
                 stack.append((k, kd))
         return root
 
+    def to_nodes(self) -> list[dict]:
+        """The flat JSON form, readable at any depth: the nodes in preorder,
+        each with its `id` (its index in the list) and its children's ids
+        (`children`; `concurrent`: one list of ids per branch)."""
+        out: list[dict] = []
+        stack: list[tuple[TreeNode, Optional[list]]] = [(self, None)]
+        while stack:
+            n, where = stack.pop()
+            d = {"id": len(out), **n._own_json()}
+            out.append(d)
+            if where is not None:
+                where.append(d["id"])
+            if n.kind == "method":
+                stack.extend((k, d["children"]) for k in reversed(n.children))
+            elif n.kind == "concurrent":
+                stack.extend((k, d["concurrent"][i]) for i, b in reversed(list(enumerate(n.branches)))
+                             for k in reversed(b))
+        return out
+
     def walk(self):
         """This node and all below it, depth first, in order."""
         stack = [self]
@@ -157,6 +176,9 @@ class TreeNode:
             stack.extend((k, d + 1) for k in n.children)
             stack.extend((k, d + 1) for b in n.branches for k in b)
         return best
+
+
+NESTED_DEPTH = 500     # deeper trees are given in the flat form only (PlanResult.to_json)
 
 
 @dataclass
@@ -191,12 +213,18 @@ class PlanResult:
         return self.trees[0] if self.trees else None
 
     def to_json(self) -> dict:
+        """`tree` and `trees` nest as the refinement does; past NESTED_DEPTH
+        levels (where most JSON readers give up: Python's at about 1000)
+        they are null, and `nodes`, the flat form of each tree, is the one
+        to read."""
+        nested = all(t.depth() <= NESTED_DEPTH for t in self.trees)
         return {
             "status": self.status.value,
             "tasks": self.tasks,
             "plan": self.plan,
-            "tree": self.tree.to_json() if self.tree else None,
-            "trees": [t.to_json() for t in self.trees],
+            "tree": self.tree.to_json() if self.tree and nested else None,
+            "trees": [t.to_json() for t in self.trees] if nested else None,
+            "nodes": [t.to_nodes() for t in self.trees],
             "stats": vars(self.stats),
             "valid": self.valid,
             "validation_errors": self.validation_errors,

@@ -29,6 +29,36 @@ def test_plan_json_schema(rae):
     assert d["tree"]["children"][1] == {"action": "load(r1,c1,nil,p1,d1)"}
     assert set(d["stats"]) >= {"nodes", "backtracks", "seconds", "depth"}
     assert d["valid"] is True
+    # the flat form: preorder, children by id
+    nodes = d["nodes"][0]
+    assert [n["id"] for n in nodes] == list(range(len(nodes)))
+    assert nodes[0]["method"] == d["tree"]["method"]
+    assert [nodes[i] for i in nodes[0]["children"]][1] == {"id": nodes[0]["children"][1],
+                                                           "action": "load(r1,c1,nil,p1,d1)"}
+
+
+def test_a_deep_tree_is_given_flat(rae, tmp_path):
+    """A refinement 2,000 levels deep: nested JSON that deep is more than
+    Python's reader takes; the document must stay readable."""
+    dom = tmp_path / "deep.pl"
+    dom.write_text(LOOPS.replace("integer, 0)", "integer, 0).\n"
+                                 "method(m_down(R), down(R), [n(R) >= 2000], []).\n"
+                                 "method(m_down2(R), down(R), [n(R) < 2000], [tick(R), down(R)])"))
+    code, out, err = rae("plan", dom, "--task", "down(r1)", "--json")
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["status"] == "solved" and len(d["plan"]) == 2000
+    assert d["tree"] is None and d["trees"] is None
+    nodes = d["nodes"][0]
+    actions = [n["action"] for n in nodes if "action" in n]
+    assert actions == d["plan"]
+    # following the ids from the root reaches every node once
+    seen, stack = [], [0]
+    while stack:
+        i = stack.pop()
+        seen.append(i)
+        stack.extend(reversed(nodes[i].get("children", [])))
+    assert seen == list(range(len(nodes)))
 
 
 def test_plan_readable(rae):
