@@ -106,6 +106,10 @@ def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
     Raises DomainError with every diagnostic when a file has errors."""
     if str(domain).lower().endswith(".hddl"):
         return _load_hddl(domain, problem)
+    if problem is not None and str(problem).lower().endswith(".hddl"):
+        raise DomainError([Diagnostic("error", str(problem), 0, 0,
+                                      f"an HDDL problem needs its HDDL domain; {domain} is a "
+                                      "domain in rae's own language")])
     files = [str(Path(domain))] + ([str(Path(problem))] if problem else [])
     _check_text(files)
     bridge = PrologBridge.get()
@@ -138,9 +142,17 @@ def _load_hddl(domain: PathLike, problem: Optional[PathLike]) -> Domain:
 
     from .hddl import translate_files
 
+    if not Path(domain).exists():
+        raise DomainError([Diagnostic("error", str(domain), 0, 0, "cannot read file: no such file")])
     if problem is None:
         raise DomainError([Diagnostic("error", str(domain), 0, 0,
                                       "an HDDL domain needs its HDDL problem file")])
+    if not str(problem).lower().endswith(".hddl") and Path(problem).is_file():
+        head = Path(problem).read_text(errors="replace")[:4000].lstrip("\ufeff \t\r\n")
+        if not head.startswith(("(", ";")):
+            raise DomainError([Diagnostic("error", str(problem), 0, 0,
+                                          f"an HDDL domain needs an HDDL problem; this looks like "
+                                          "a problem in rae's own language")])
     text = translate_files(domain, problem)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / (Path(problem).stem + ".pl")

@@ -619,3 +619,17 @@ def test_a_free_parameter_only_inequalities_mention_is_bound_by_the_later_step(t
     assert r.solved and r.valid, r.status
     assert r.plan == ["plug(src,mid)", "plug(mid,dst)"], r.plan
     assert "dif(V_a, V_b)" in translate_files(d, p)
+
+
+def test_files_of_the_two_languages_are_not_mixed_up(rae, tmp_path):
+    d, p = write(tmp_path)
+    cases = [
+        ((tmp_path / "missing.hddl", p), "missing.hddl", "no such file"),
+        ((ROOT / "domains/fetch.pl", p), "problem.hddl", "an HDDL problem needs its HDDL domain"),
+        ((d, ROOT / "domains/fetch_known.pl"), "fetch_known.pl", "needs an HDDL problem"),
+    ]
+    for args, where, fragment in cases:
+        code, _, err = rae("plan", *args)
+        assert code == 20, err
+        line = err.strip().splitlines()[0]
+        assert where in line and ": error: " in line and fragment in line, err
