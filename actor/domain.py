@@ -153,10 +153,12 @@ def _load_hddl(domain: PathLike, problem: Optional[PathLike]) -> Domain:
             raise DomainError([Diagnostic("error", str(problem), 0, 0,
                                           f"an HDDL domain needs an HDDL problem; this looks like "
                                           "a problem in rae's own language")])
-    text = translate_files(domain, problem)
+    warnings: list[Diagnostic] = []
+    text = translate_files(domain, problem, warnings)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / (Path(problem).stem + ".pl")
         path.write_text(text)
         dom = load_domain(path)
     dom.files = [str(domain), str(problem)]
+    dom.warnings = warnings + dom.warnings
     return dom

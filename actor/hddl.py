@@ -13,7 +13,8 @@ format), checks them, and writes one domain file of ours:
   its effects as assignments, deletes before adds (an add wins, as in
   HDDL);
 - an abstract task is a task; a method becomes a method whose body is its
-  subtasks in their (total) order; method parameters the task and the
+  subtasks in their (total) order, or one method per order its partial
+  order allows (a warning says so); method parameters the task and the
   precondition do not bind stay unbound until a later step binds them
   (`parameters(lifted)`), as HDDL's semantics says;
 - the problem's initial task network becomes `task/1` facts in order, its
@@ -25,8 +26,8 @@ original names are kept as `hddl_symbol/2` facts, so that a plan can be
 printed in the competition's format. Universal and conditional effects
 become `forall/2` and `if/2` effects; `(increase (total-cost) N)` becomes the
 action's cost. Malformed input is reported as `file:line:col: error:
-message`; unsupported features (partial order, numeric fluents other than
-total-cost) by name.
+message`; unsupported features (numeric fluents other than total-cost, a
+partial order with more than MAX_ORDERS orders) by name.
 """
 from __future__ import annotations
 
@@ -180,6 +181,7 @@ class Method:
     pre: Optional[Node]
     subtasks: list[tuple[str, list[str]]]
     node: Node
+    origin: Optional[str] = None      # the HDDL method this one is an order of
 
 
 def add_typed(objects: dict[str, list[str]], pairs: list[tuple[str, str]]) -> None:
@@ -209,6 +211,7 @@ class Problem:
     objects: dict[str, list[str]] = field(default_factory=dict)   # object -> its declared types
     init: list[tuple[str, list[str]]] = field(default_factory=list)
     htn: list[tuple[str, list[str]]] = field(default_factory=list)
+    htn_orders: list[list[tuple[str, list[str]]]] = field(default_factory=lambda: [[]])
     htn_params: list[tuple[str, str]] = field(default_factory=list)
     htn_constraints: Optional[Node] = None
     goal: Optional[Node] = None
@@ -222,6 +225,7 @@ class Reader:
         self.spelling: dict[str, str] = {}   # lower case -> as first written
         self.either: dict[str, list[str]] = {}   # union types met, by their made-up name
         self.type_at: dict[str, Node] = {}       # where each type is first named
+        self.warnings: list[Diagnostic] = []
 
     def where_type(self, t: str) -> Node:
         """Where type t is first named in this file (for error messages)."""
@@ -348,7 +352,7 @@ class Reader:
                                          "parameters") if ":parameters" in kv else []
                 m.tasks[name] = [t for _, t in params]
             elif key == ":method":
-                m.methods.append(self.method(s))
+                m.methods.extend(self.method(s))
             elif key == ":action":
                 a = self.action(s)
                 m.actions[a.name] = a
@@ -366,8 +370,11 @@ class Reader:
         kv = self.keyed(s.items, 2, s)
         return Action(name, self.params(kv, s), kv.get(":precondition"), kv.get(":effect"), s)
 
-    def subtask_list(self, node: Node, ordering: Optional[Node], owner: str) -> list:
-        """Subtasks in their total order: [(name, args)]."""
+    def subtask_list(self, node: Node, ordering: Optional[Node], owner: str,
+                     ordered: bool) -> list[list]:
+        """The orders of the subtasks, each a list [(name, args)]: one for
+        `:ordered-subtasks`, else every order the `:ordering` allows (all
+        of them without one), the order written first, at most MAX_ORDERS."""
         lst = self.lst(node, "subtasks")
         items = lst.items
         if items and isinstance(items[0], Sym) and items[0].low == "and":
@@ -381,8 +388,10 @@ class Reader:
                 subs.append((il.items[0].low, self.atom(il.items[1], "subtask"), il))
             else:
                 subs.append((None, self.atom(il, "subtask"), il))
+        if ordered:
+            return [[s[1] for s in subs]]
         if ordering is None:
-            return [s[1] for s in subs]
+            ordering = SList([], node.line, node.col)
         ol = self.lst(ordering, "an ordering")
         pairs = ol.items[1:] if ol.items and isinstance(ol.items[0], Sym) and \
             ol.items[0].low == "and" else ([ol] if ol.items else [])
@@ -406,20 +415,30 @@ class Reader:
                 if x not in ids:
                     raise self.err(node, f"unknown subtask id {x} in the ordering of {owner}")
             edges.append((a, b))
-        # Kahn's algorithm; a total order has exactly one choice at each step
-        order: list[str] = []
-        preds = {i: {a for a, b in edges if b == i} for i in ids}
-        left = list(ids)
-        while left:
-            ready = [i for i in left if not (preds[i] - set(order))]
-            if len(ready) != 1:
-                what = "a cycle" if not ready else "partial order"
-                raise self.err(ordering, f"unsupported feature: {what} in the subtasks of {owner}"
-                               if ready else f"the ordering of {owner} has a cycle")
-            order.append(ready[0])
-            left.remove(ready[0])
-        by_id = {s[0]: s[1] for s in subs}
-        return [by_id[i] for i in order]
+        # the linear extensions, depth first, the subtask written first first
+        keys = [s[0] if s[0] is not None else k for k, s in enumerate(subs)]
+        preds = {k: {a for a, b in edges if b == k} for k in keys}
+        orders: list[list] = []
+
+        def extend(order: list, left: list) -> None:
+            if not left:
+                orders.append(order)
+                return
+            ready = [k for k in left if not (preds[k] - set(order))]
+            if not ready:
+                raise self.err(ordering, f"the ordering of {owner} has a cycle")
+            for k in ready:
+                if len(orders) > MAX_ORDERS:
+                    return
+                extend(order + [k], [x for x in left if x != k])
+
+        extend([], keys)
+        if len(orders) > MAX_ORDERS:
+            raise self.err(ordering if ordering.items else node,
+                           f"unsupported feature: partial order in the subtasks of {owner} "
+                           f"(more than {MAX_ORDERS} orders)")
+        by_key = dict(zip(keys, (s[1] for s in subs)))
+        return [[by_key[k] for k in o] for o in orders]
 
     def task_network(self, kv: dict, owner: str, what: str) -> list:
         """The subtasks of a method or of the initial task network, in their
@@ -430,11 +449,14 @@ class Reader:
             if k in kv:
                 node, ordered = kv[k], k.startswith(":ordered")
         if node is None:
-            return []
-        subtasks = self.subtask_list(node, None if ordered else kv.get(":ordering"), owner)
-        if not ordered and ":ordering" not in kv and len(subtasks) > 1:
-            raise self.err(node, f"unsupported feature: partial order in {what} (no :ordering)")
-        return subtasks
+            return [[]]
+        orders = self.subtask_list(node, None if ordered else kv.get(":ordering"), owner, ordered)
+        if len(orders) > 1:
+            self.warnings.append(Diagnostic(
+                "warning", self.file, node.line, node.col,
+                f"partial order in {what}: planned as each of its {len(orders)} total orders "
+                "(the subtasks of one task are not interleaved with another's)"))
+        return orders
 
     def method(self, s: SList) -> Method:
         name = self.sym(s.items[1], "a method name")
@@ -442,9 +464,12 @@ class Reader:
         if ":task" not in kv:
             raise self.err(s, f"method {name} has no :task")
         task = self.atom(kv[":task"], "task")
-        subtasks = self.task_network(kv, name, f"the subtasks of {name}")
+        orders = self.task_network(kv, name, f"the subtasks of {name}")
         pre = self.with_constraints(kv.get(":precondition"), kv.get(":constraints"), name)
-        return Method(name, self.params(kv, s), task, pre, subtasks, s)
+        params = self.params(kv, s)
+        # one method per order of the subtasks, the others named apart
+        return [Method(name if k == 0 else f"{name}__order{k + 1}", params, task, pre, o, s,
+                       None if k == 0 else name) for k, o in enumerate(orders)]
 
     def with_constraints(self, pre: Optional[Node], cons: Optional[Node], owner: str) -> Optional[Node]:
         """A task network's :constraints ((in)equalities of its variables)
@@ -505,8 +530,9 @@ class Reader:
                 if ":parameters" in kv:
                     p.htn_params = self.typed_list(self.lst(kv[":parameters"], "parameters").items,
                                                    "parameters")
-                p.htn = self.task_network(kv, "the initial task network",
-                                          "the initial task network")
+                p.htn_orders = self.task_network(kv, "the initial task network",
+                                                 "the initial task network")
+                p.htn = p.htn_orders[0]
                 p.htn_constraints = self.with_constraints(None, kv.get(":constraints"),
                                                           "the initial task network")
             elif key == ":goal":
@@ -523,6 +549,7 @@ class Reader:
 # ------------------------------------------------------------- translating
 
 ROOT_TASK = "__top"   # the task that binds the variables of an initial task network
+MAX_ORDERS = 24       # the orders of one task network that are planned (4 unordered subtasks)
 
 
 def is_total_cost(lst: SList, at: int = 1) -> bool:
@@ -904,7 +931,10 @@ class Translator:
             pre = order_tests(pos, checks, neg)
             body = [self.call(s, a, vars_, me.node, self.rd, f"method {me.name}") for s, a in me.subtasks]
             hparams = [f"{v}:{t}" for v, t in typed]
-            head = f"{n.atom(me.name)}({', '.join(hparams)})" if hparams else n.atom(me.name)
+            atom = n.atom(me.name)
+            if me.origin is not None:             # another order of an HDDL method
+                n.original[atom] = n.original[n.atom(me.origin)]
+            head = f"{atom}({', '.join(hparams)})" if hparams else atom
             out.append(f"method({head},\n       {task},\n       [{', '.join(pre)}],\n"
                        f"       [{', '.join(body)}]).")
         out.append("")
@@ -921,28 +951,31 @@ class Translator:
                 args = ", ".join("_" for _ in range(arity))
                 out.append(f"{n.atom(pred)}({args}) :- fail." if arity else f"{n.atom(pred)} :- fail.")
         out.append("")
-        if p.htn_params or not p.htn:
+        rooted = bool(p.htn_params) or not p.htn or len(p.htn_orders) > 1
+        if rooted:
             # variables of the initial task network: one root method binds
             # them (an empty network: the root method has no subtasks, and
-            # the plan is empty if the goal holds)
+            # the plan is empty if the goal holds); one per order of a
+            # partially ordered network
             vars_, typed = self.params(p.htn_params, p.htn_node, self.rp)
-            body = [self.call(name, args, vars_, p.htn_node, self.rp, "the initial task network")
-                    for name, args in p.htn]
             root = n.atom(ROOT_TASK)
-            head = n.atom(ROOT_TASK + '_method')
-            if typed:
-                head += f"({', '.join(f'{v}:{t}' for v, t in typed)})"
             pos, neg = [], []
             self.formula(p.htn_constraints, vars_, self.rp, "the initial task network", pos, neg)
             neg_vars = set(_VAR.findall(" ".join(neg)))
             checks = [f"isa({v}, {t})" for v, t in typed if v in neg_vars]
-            out.append(f"method({head}, {root}, [{', '.join(order_tests(pos, checks, neg))}], "
-                       f"[{', '.join(body)}]).")
+            for k, order in enumerate(p.htn_orders):
+                body = [self.call(name, args, vars_, p.htn_node, self.rp, "the initial task network")
+                        for name, args in order]
+                head = n.atom(ROOT_TASK + "_method" + (f"_{k + 1}" if k else ""))
+                if typed:
+                    head += f"({', '.join(f'{v}:{t}' for v, t in typed)})"
+                out.append(f"method({head}, {root}, [{', '.join(order_tests(pos, checks, neg))}], "
+                           f"[{', '.join(body)}]).")
             out.append(f"task({root}).")
         if p.htn_constraints is not None and not p.htn_params:
             raise self.rp.err(p.htn_constraints, "unsupported feature: :constraints on an "
                               "initial task network without :parameters")
-        for name, args in ([] if p.htn_params else p.htn):
+        for name, args in ([] if rooted else p.htn):
             out.append(f"task({self.call(name, args, {}, p.htn_node, self.rp, 'the initial task network')}).")
         if p.goal is not None:
             pos, neg = [], []
@@ -1007,9 +1040,11 @@ def order_tests(pos: list[str], checks: list[str], neg: list[str]) -> list[str]:
     return out
 
 
-def translate_files(domain: Union[str, Path], problem: Union[str, Path]) -> str:
-    """Our domain-language text for an HDDL domain and problem.
-    Raises DomainError with a file:line:col diagnostic on bad input."""
+def translate_files(domain: Union[str, Path], problem: Union[str, Path],
+                    warnings: Optional[list] = None) -> str:
+    """Our domain-language text for an HDDL domain and problem; what the
+    reader warns of is added to `warnings`. Raises DomainError with a
+    file:line:col diagnostic on bad input."""
     try:
         dr, pr = Reader(str(domain)), Reader(str(problem))
         dtext, ptext = read_text(domain), read_text(problem)
@@ -1018,7 +1053,10 @@ def translate_files(domain: Union[str, Path], problem: Union[str, Path]) -> str:
         for name, members in {**dr.either, **pr.either}.items():
             model.either[name] = members
             model.types.setdefault(name, "object")
-        return Translator(model, prob, dr, pr).translate()
+        text = Translator(model, prob, dr, pr).translate()
+        if warnings is not None:
+            warnings.extend(dr.warnings + pr.warnings)
+        return text
     except HddlError as e:
         raise DomainError([e.diag]) from None
     except (IndexError, KeyError) as e:  # a structure the reader did not expect

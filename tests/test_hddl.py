@@ -175,8 +175,9 @@ def test_goal_must_hold_at_the_end(tmp_path):
     (lambda d, p: (d, p.replace("(go b)", "(go c)")), "problem", "unknown object or constant c"),
     (lambda d, p: (d, p.replace("(go b)", "(fly b)")), "problem", "unknown task or action fly"),
     (lambda d, p: (d.replace(":ordered-subtasks (and (t1 (move ?from ?to)))",
-                             ":subtasks (and (t1 (move ?from ?to)) (t2 (move ?from ?to)))"), p),
-     "domain", "unsupported feature: partial order"),
+                             ":subtasks (and (t1 (move ?from ?to)) (t2 (move ?from ?to)) (t3 (go ?to))"
+                             " (t4 (go ?to)) (t5 (go ?to)))"), p),
+     "domain", "unsupported feature: partial order in the subtasks of m_step (more than 24"),
     (lambda d, p: (d.replace("(:types place - object)", "(:types place - (either))"), p),
      "domain", "expected a type in the types"),
     (lambda d, p: (d.replace("(:types place - object)", "(:types place - object)\n (:functions (cost))"), p),
@@ -633,3 +634,40 @@ def test_files_of_the_two_languages_are_not_mixed_up(rae, tmp_path):
         assert code == 20, err
         line = err.strip().splitlines()[0]
         assert where in line and ": error: " in line and fragment in line, err
+
+
+ORDERS_DOMAIN = """(define (domain swap)
+  (:requirements :typing :hierarchy :negative-preconditions)
+  (:types cell - object)
+  (:predicates (full ?c - cell) (red ?c - cell))
+  (:task paint :parameters (?c - cell))
+  (:method m_repaint :parameters (?c - cell) :task (paint ?c)
+     :subtasks (and (t1 (fill ?c)) (t2 (clear ?c))))
+  (:action fill :parameters (?c - cell) :precondition (not (full ?c)) :effect (and (full ?c) (red ?c)))
+  (:action clear :parameters (?c - cell) :precondition (full ?c) :effect (not (full ?c))))
+"""
+ORDERS_PROBLEM = """(define (problem p) (:domain swap) (:objects a - cell)
+  (:htn :parameters () :subtasks (and (t1 (paint a))))
+  (:init (full a))
+  (:goal (red a)))
+"""
+
+
+def test_unordered_subtasks_are_planned_in_each_of_their_orders(rae, tmp_path):
+    """m_repaint's two subtasks have no :ordering: the order written (fill,
+    then clear) cannot run, since the cell is full; the other can. The
+    competition's Minecraft domains, in the total-order track, write a
+    method so."""
+    d, p = write(tmp_path, ORDERS_DOMAIN, ORDERS_PROBLEM)
+    r = load_domain(d, p).plan()
+    assert r.solved and r.valid and r.plan == ["clear(a)", "fill(a)"], r.plan
+    code, out, err = rae("plan", d, p, "--format", "ipc")
+    assert code == 0, err
+    assert "warning: partial order in the subtasks of m_repaint: planned as each of its 2" in err
+    # the competition's format names the method as the domain does
+    assert "paint a -> m_repaint 0 1" in out, out
+    # an ordering leaves one order: no warning
+    d2, p2 = write(tmp_path, ORDERS_DOMAIN.replace("(t2 (clear ?c))))", "(t2 (clear ?c)))\n"
+                                                   "     :ordering (and (t2 < t1)))"), ORDERS_PROBLEM)
+    code, out, err = rae("plan", d2, p2, "--format", "ipc")
+    assert code == 0 and "warning" not in err, err
