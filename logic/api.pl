@@ -129,7 +129,14 @@ json_text_term(Text, T) :-
 json_text_dict(Text, T) :-
     atom_string(A, Text), atom_json_dict(A, T, [value_string_as(string)]).
 
-term_text(T, S) :- format(string(S), "~q", [T]).
+term_text(T, S) :-
+    (   ground(T)
+    ->  format(string(S), "~q", [T])
+    ;   copy_term(T, T1, _),                    % without waiting checks (freeze, dif)
+        term_variables(T1, Vs),
+        maplist(=('$VAR'('_')), Vs),            % an unbound parameter shows as _
+        format(string(S), "~W", [T1, [quoted(true), numbervars(true)]])
+    ).
 
 %! rae_load(+FilesJSON, -Out) is det.
 rae_load(FilesJSON, Out) :- reply((load_(FilesJSON)), Out).

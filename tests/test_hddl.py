@@ -671,3 +671,10 @@ def test_unordered_subtasks_are_planned_in_each_of_their_orders(rae, tmp_path):
                                                    "     :ordering (and (t2 < t1)))"), ORDERS_PROBLEM)
     code, out, err = rae("plan", d2, p2, "--format", "ipc")
     assert code == 0 and "warning" not in err, err
+
+
+def test_an_unbound_parameter_of_an_instance_shows_as_an_underscore(rae, tmp_path):
+    d, p = write(tmp_path, CHAIN_DOMAIN, chain_problem(1))
+    code, out, err = rae("instances", d, p, "--task", "connect(src,dst)")
+    assert code == 0, err
+    assert "m_chain(src,_,dst)" in out and "V_b=_" in out, out
