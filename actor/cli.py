@@ -168,16 +168,20 @@ def import_(domain: Annotated[Path, typer.Argument(help="HDDL domain file.")],
             problem: Annotated[Path, typer.Argument(help="HDDL problem file.")],
             out: Annotated[Optional[Path], typer.Option("-o", "--out", help="Output file (default: stdout).")] = None,
             ) -> None:
-    """Translate an HDDL domain and problem (total order) into a domain file of ours.
+    """Translate an HDDL domain and problem into a domain file of ours (a partial order
+    becomes one method per order it allows, with a warning).
 
     Example: rae import domains/hddl/tiny_domain.hddl domains/hddl/tiny_problem.hddl -o /tmp/tiny.pl
     """
     from .hddl import translate_files
 
+    warnings: list = []
     try:
-        text = translate_files(domain, problem)
+        text = translate_files(domain, problem, warnings)
     except DomainError as e:
         _bad_input(e)
+    for w in warnings:
+        typer.echo(str(w), err=True)
     if out:
         out.write_text(text)
     else:
