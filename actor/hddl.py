@@ -844,8 +844,8 @@ class Translator:
         others = set(_VAR.findall(" ".join(t for t in neg if t not in ineq)))
         only = {v for t in ineq for v in _VAR.findall(t)} & free
         only -= pos_vars | others
-        out = [f"dif({m.group(1)}, {m.group(2)})" if set(_VAR.findall(t)) & only else t
-               for t in neg for m in [ineq.get(t)]]
+        out = [f"dif({ineq[t].group(1)}, {ineq[t].group(2)})"
+               if t in ineq and set(_VAR.findall(t)) & only else t for t in neg]
         return out, only
 
     def translate(self) -> str:
