@@ -101,7 +101,7 @@ def read_sexprs(text: str, file: str) -> list[Node]:
     the first section keyword that opens inside another section."""
     stack: list[SList] = []
     top: list[Node] = []
-    misplaced: Optional[SList] = None
+    misplaced: Optional[tuple[int, int]] = None
     last_section: Optional[tuple[int, int]] = None
     line, col, i, n = 1, 1, 0, len(text)
     while i < n:
@@ -122,7 +122,7 @@ def read_sexprs(text: str, file: str) -> list[Node]:
             if misplaced is None and len(stack) >= 2:
                 word = re.match(r"\(\s*(:[A-Za-z-]+)", text[i:i + 40])
                 if word and word.group(1).lower() in SECTIONS:
-                    misplaced = SList([], line, col)
+                    misplaced = (line, col)
             stack.append(SList([], line, col))
             i, col = i + 1, col + 1
             continue
@@ -142,7 +142,7 @@ def read_sexprs(text: str, file: str) -> list[Node]:
         i = j
     if stack:
         if misplaced is not None:
-            raise HddlError(file, misplaced.line, misplaced.col,
+            raise HddlError(file, *misplaced,
                             "a ')' is missing before this section: it opens inside the one "
                             "before it, and a '(' is never closed")
         s = stack[-1]
@@ -210,13 +210,17 @@ class Problem:
     file: str
     objects: dict[str, list[str]] = field(default_factory=dict)   # object -> its declared types
     init: list[tuple[str, list[str]]] = field(default_factory=list)
-    htn: list[tuple[str, list[str]]] = field(default_factory=list)
     htn_orders: list[list[tuple[str, list[str]]]] = field(default_factory=lambda: [[]])
     htn_params: list[tuple[str, str]] = field(default_factory=list)
     htn_constraints: Optional[Node] = None
     goal: Optional[Node] = None
     init_nodes: list[Node] = field(default_factory=list)         # where each initial fact is
     htn_node: Node = field(default_factory=lambda: SList([], 1, 1))
+
+    @property
+    def htn(self) -> list[tuple[str, list[str]]]:
+        """The initial task network in the order written."""
+        return self.htn_orders[0]
 
 
 class Reader:
@@ -532,7 +536,6 @@ class Reader:
                                                    "parameters")
                 p.htn_orders = self.task_network(kv, "the initial task network",
                                                  "the initial task network")
-                p.htn = p.htn_orders[0]
                 p.htn_constraints = self.with_constraints(None, kv.get(":constraints"),
                                                           "the initial task network")
             elif key == ":goal":
