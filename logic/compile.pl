@@ -1,5 +1,6 @@
 :- module(compile,
           [ compile_test/4,        % +D, +Test, -Compiled, -Clause
+            compile_pre/5,         % +D, +Test, +Head, -Compiled, -Clause
             compile_body/4         % +D, +Body0, -Body, -Clauses
           ]).
 :- use_module(library(lists)).
@@ -33,7 +34,65 @@ next_id(Id) :-
 compile_test(D, Test, '$ct'(Id, Vars), ('$test'(Id, S, Vars) :- Goal)) :-
     next_id(Id),
     term_variables(Test, Vars),
-    ct(Test, D, S, Goal).
+    ct(Test, D, S, Goal0),
+    untrue(Goal0, Goal).
+
+%! compile_pre(+D, +Test, +Head, -Compiled, -Clause) is det.
+%  compile_test/4 for the precondition of a method instance Head: each
+%  way it holds that binds Head's variables the same way counts once
+%  (Instances is a set). Only where answers can repeat is that checked
+%  (distinct/2 keeps a table per call, alive as long as the call's choice
+%  point: on a long depth-first refinement path, most of the live data);
+%  elsewhere every answer is new already.
+compile_pre(D, Test, Head, Compiled, (H :- G)) :-
+    compile_test(D, Test, Compiled, (H :- G0)),
+    (   unique_answers(D, Test, Head)
+    ->  G = G0
+    ;   term_variables(Head, W),
+        G = distinct(W, G0)
+    ).
+
+%  unique_answers(+D, +Test, +Head): no two answers of Test bind the
+%  variables of Head the same way: Test has no variable of its own, and is
+%  a conjunction of tests each of whose answers is new: a state variable
+%  (its entries are unique), a comparison, a type test, a test that binds
+%  nothing (negation, forall), an if-then-else of such, or a rigid
+%  relation given by distinct facts ('$rigid_set'/2). A disjunction, a
+%  derived predicate or a rigid relation with rules may repeat an answer.
+unique_answers(D, Test, Head) :-
+    term_variables(Test, TV),
+    term_variables(Head, HV),
+    forall(member(V, TV), ( member(W, HV), W == V )),
+    ua(Test, D).
+
+ua(T, _) :- var(T), !, fail.
+ua([], _) :- !.
+ua([X|Xs], D) :- !, ua(X, D), ua(Xs, D).
+ua((A, B), D) :- !, ua(A, D), ua(B, D).
+ua((C -> T ; E), D) :- !, ua(C, D), ua(T, D), ua(E, D).
+ua((C -> T), D) :- !, ua(C, D), ua(T, D).
+ua((_ ; _), _) :- !, fail.
+ua(\+ _, _) :- !.
+ua(not(_), _) :- !.
+ua(forall(_, _), _) :- !.
+ua(true, _) :- !.
+ua(false, _) :- !.
+ua(isa(_, _), _) :- !.
+ua(some(_, _), _) :- !, fail.
+ua(free(_), _) :- !.
+ua(T, _) :- compound(T), compound_name_arity(T, Op, 2),
+    ( memberchk(Op, [=, \=]) ; state:compare_op(Op) ), !.
+ua(T, D) :- state:state_var_term(D, T), !.
+ua(T, D) :- callable(T), functor(T, N, A), D:'$rigid_set'(N, A).
+
+%  untrue(+G0, -G): G0 without the `true` conjuncts ct/4 leaves (each
+%  would be one more call per test).
+untrue((A0, B0), G) :- !, untrue(A0, A), untrue(B0, B), conj(A, B, G).
+untrue((C0 -> T0 ; E0), (C -> T ; E)) :- !, untrue(C0, C), untrue(T0, T), untrue(E0, E).
+untrue((C0 -> T0), (C -> T)) :- !, untrue(C0, C), untrue(T0, T).
+untrue((A0 ; B0), (A ; B)) :- !, untrue(A0, A), untrue(B0, B).
+untrue(\+ A0, \+ A) :- !, untrue(A0, A).
+untrue(G, G).
 
 %! compile_body(+D, +Body0, -Body, -Clauses) is det.
 %  Body with the tests of its if/2, if/3 and while/2 statements compiled.
@@ -74,9 +133,14 @@ ct(free(R), D, S, state:holds(D, S, free(R))) :- !.
 ct(T, D, S, (GX, GY, state:compare_values(Op, T, VX, VY))) :-
     compound(T), compound_name_arguments(T, Op, [X, Y]), state:compare_op(Op), !,
     ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY).
-ct(T, D, S, (GA, state:holds_state_var(D, S, T1))) :-
+ct(T, D, S, (GA, Test)) :-
     state:state_var_term(D, T), !,
-    ca(T, D, S, T1, GA).
+    ca(T, D, S, T1, GA),
+    functor(T, N, A),
+    (   D:'$sv'(N, A, _, _, default(f))    % only its entries can be true
+    ->  Test = state:true_f(S, D, T1)
+    ;   Test = state:holds_state_var(D, S, T1)
+    ).
 ct(T, D, S, (GA, '$derived_c'(S, T1))) :-
     callable(T), functor(T, N, A), functor(H, N, A), D:'$derived'(H, _), !,
     ca(T, D, S, T1, GA).

@@ -688,8 +688,19 @@ assert_decls(Decls, D) :-
     assert_recursive_tasks(D),
     compile_domain(D).
 
+%  '$rigid_set'(N, A): rigid relation N/A is given by facts only, no two
+%  the same, so each of its answers comes once (compile.pl).
+assert_rigid_sets(D) :-
+    retractall(D:'$rigid_set'(_, _)),
+    forall(( D:'$rigid'(N, A),
+             functor(H, N, A),
+             \+ ( clause(D:H, B), B \== true ),
+             findall(H, clause(D:H, true), L), msort(L, M), sort(M, M1), length(M, K), length(M1, K) ),
+           assertz(D:'$rigid_set'(N, A))).
+
 %  The tests known at load time become clauses (compile.pl).
 compile_domain(D) :-
+    assert_rigid_sets(D),
     findall(m(K, T, H, P, B, Ty, Bi), D:'$method'(K, T, H, P, B, Ty, Bi), Ms),
     findall(a(H, P, E, C), D:'$action'(H, P, E, C), As),
     findall(H-B, D:'$derived'(H, B), Ds),
@@ -698,7 +709,7 @@ compile_domain(D) :-
            ( compile:ct(B, D, S, G), assertz(D:('$derived_c'(S, H) :- G)) )),
     retractall(D:'$method'(_, _, _, _, _, _, _)),
     forall(member(m(K, T, H, P, B, Ty, Bi), Ms),
-           ( compile_test(D, P, PC, C1), compile_body(D, B, BC, Cs),
+           ( compile_pre(D, P, H, PC, C1), compile_body(D, B, BC, Cs),
              assert_all([C1|Cs], D),
              assertz(D:'$method_src'(K, T, H, P, Ty)),
              assertz(D:'$method'(K, T, H, PC, BC, Ty, Bi)) )),
@@ -712,12 +723,24 @@ compile_domain(D) :-
 
 %  Effects that only assign constants or parameters to state variables
 %  with constant or parameter arguments (all of HDDL's) need no
-%  evaluation: '$plain_eff'(Pairs, Effects) holds the SV-Value pairs
+%  evaluation: '$plain_eff'(Pairs, Effects, Ops) holds the SV-Value pairs
 %  themselves (state:effects/4 returns them as they are; the original
-%  effects stay inside for whoever reads their shape).
-compile_effects(D, E, '$plain_eff'(Pairs, E)) :-
-    is_list(E), maplist(plain_effect(D), E, Pairs), !.
+%  effects stay inside for whoever reads their shape), and Ops the state
+%  updates they make, decided here where they can be: del(SV) for `f` to a
+%  state variable whose default is f (its entry goes), put(SV, V) for a
+%  constant to any other, set(SV, V, Drop) when V is a parameter.
+compile_effects(D, E, '$plain_eff'(Pairs, E, Ops)) :-
+    is_list(E), maplist(plain_effect(D), E, Pairs), !,
+    maplist(effect_op(D), Pairs, Ops).
 compile_effects(_, E, E).
+
+effect_op(D, X-V, Op) :-
+    functor(X, N, A),
+    (   D:'$sv'(N, A, _, _, default(f)) -> Drop = true ; Drop = false ),
+    (   var(V) -> Op = set(X, V, Drop)
+    ;   V == f, Drop == true -> Op = del(X)
+    ;   Op = put(X, V)
+    ).
 
 plain_effect(D, X := V, X-V) :-
     own_value(D, V),
@@ -768,7 +791,7 @@ ensure_defined(D) :-
                       '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$left_recursive'/2, '$ground_actions'/1,
                       '$test'/3, '$derived_c'/2, '$method_src'/5, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/4,
                       '$reach_goal'/2, '$reach_sub'/3, '$reach_mono'/2, '$act_needs'/2, '$link'/2, '$near'/2, '$free_method'/2, '$focus_near'/3,
-                      '$rigid'/2]),
+                      '$rigid'/2, '$rigid_set'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

@@ -107,7 +107,7 @@ control(acquire(_)). control(release(_)).
 %! deletes_needed(+D, +Command, +Needs) is semidet.
 %  Ground Command, which has one action model, makes one of Needs false.
 deletes_needed(D, Cmd, Needs) :-
-    findall(E, D:'$action'(Cmd, _, E, _), ['$plain_eff'(Pairs, _)]),
+    findall(E, D:'$action'(Cmd, _, E, _), ['$plain_eff'(Pairs, _, _)]),
     member(X-f, Pairs), memberchk(X, Needs), !.
 
 %! body_deletes_needed(+D, +Body, +Needs) is semidet.
@@ -142,7 +142,7 @@ made_true(D, N/A) :-
     (   var(X) -> true ; functor(X, N, A), V \== f ), !.
 made_true(D, N/A) :- body_writes(D, N, A).
 
-effect_sets('$plain_eff'(Pairs, _), X, V) :- !, member(X-V, Pairs).
+effect_sets('$plain_eff'(Pairs, _, _), X, V) :- !, member(X-V, Pairs).
 effect_sets(Es, X, V) :- is_list(Es), !, member(E, Es), effect_sets(E, X, V).
 effect_sets(X := V, X, V) :- !.
 effect_sets(forall(_, Es), X, V) :- !, effect_sets(Es, X, V).
@@ -220,7 +220,7 @@ guarded_([N/A|Todo], Seen, D) :-
 %  Ground Command may make a watched goal atom or a monotone fact false.
 reach_relevant(D, Cmd) :-
     D:'$action'(Cmd, _, E, _),
-    (   E = '$plain_eff'(Pairs, _)
+    (   E = '$plain_eff'(Pairs, _, _)
     ->  member(X-f, Pairs),
         (   D:'$reach_goal'(X, _) -> true ; functor(X, N, A), D:'$reach_mono'(N, A) )
     ;   true                               % effects that need evaluating

@@ -53,8 +53,7 @@ method_name(inst(H, _, _, _), H).
 %  their types are checked when they are bound (freeze/2): a later step
 %  may not bind a parameter to an object of another type.
 candidate(D, Task, S, Inst) :-
-    Inst = inst(Head, _, _, _),
-    distinct(Head, candidate_(D, Task, S, Inst)).
+    candidate_(D, Task, S, Inst).          % (each once: compile:compile_pre/5)
 
 %  distinct/2 links the library predicates it needs on its first call
 %  (autoloading, several milliseconds); done when this module loads, so

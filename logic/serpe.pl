@@ -375,22 +375,28 @@ noop_cycle(D, Task, S0, inst(_, _, Body, _)) :-
 %  candidates whose first command would make goal atoms false that hold
 %  now are tried after the others, fewest broken first, ties broken by
 %  settled_breaks/4 (goal protection; the order changes, the set of
-%  candidates does not). Candidates stay lazy: the others are tried as
-%  they are found, the deferred ones at the end.
+%  candidates does not). Candidates are found two at a time, so that a
+%  lone candidate, the common case, is tried without being judged; the
+%  others are tried as they are found, the deferred ones at the end.
 ordered_candidate(D, Task, S0, Inst) :-
     ordered_candidate_(D, Task, S0, Inst),
     (   b_getval(serpe_prune, true) -> lookahead_ok(D, S0, Inst) ; true ).
 
 ordered_candidate_(D, Task, S0, Inst) :-
     (   D:'$goal_atom'(_)
-    ->  Deferred = deferred([]),             % grows with nb_setarg/3: kept on backtracking
-        (   focus_candidate(D, Task, S0, I),
-            protection_key(D, S0, I, K1),
-            (   K1 > 0
-            ->  arg(1, Deferred, L0),
-                nb_setarg(1, Deferred, [K1-(Task-I)|L0]),
-                fail
-            ;   Inst = I
+    ->  Deferred = deferred([], first),      % changed with nb_setarg/3: kept on backtracking
+        (   findnsols(2, Task-I, focus_candidate(D, Task, S0, I), Chunk),
+            (   Chunk = [Task-Lone], arg(2, Deferred, first)
+            ->  Inst = Lone                   % the only candidate: nothing to order
+            ;   nb_setarg(2, Deferred, later),
+                member(Task-I, Chunk),
+                protection_key(D, S0, I, K1),
+                (   K1 > 0
+                ->  arg(1, Deferred, L0),
+                    nb_setarg(1, Deferred, [K1-(Task-I)|L0]),
+                    fail
+                ;   Inst = I
+                )
             )
         ;   arg(1, Deferred, L),
             reverse(L, InOrder),

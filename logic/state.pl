@@ -322,6 +322,12 @@ sv_value(D, S, Default, SV, V) :-
     ;   state_var_value(D, S, SV, V)
     ).
 
+%  true_f(+S, +D, ?SV): holds_state_var/3 for a state variable whose
+%  default is f (compile.pl calls it where it knows that).
+true_f(state(T, _), _, SV) :- !,
+    (   ground(SV) -> get_assoc(SV, T, t) ; matching(SV, T, t) ).
+true_f(S, D, SV) :- holds_state_var(D, S, SV).
+
 holds_state_var(D, S, T1) :-
     (   ground(T1) -> state_var_value(D, S, T1, t) ; true_entries(D, S, T1) ).
 
@@ -438,7 +444,7 @@ outcome_state(D, A, S1, S) :-
     ;   S = S1
     ).
 
-effects('$plain_eff'(Pairs, _), _, _, As) :- !, As = Pairs.   % domain.pl
+effects('$plain_eff'(Pairs, _, _), _, _, As) :- !, As = Pairs.   % domain.pl
 effects([], _, _, []).
 effects([E|Es], D, S, As) :- effect(E, D, S, As, As1), effects(Es, D, S, As1).
 
@@ -455,8 +461,28 @@ effect(if(C, Effs), D, S, As0, As) :- !,
 %! apply_effects(+D, +Effects, +S0, -Assigns, -S) is det.
 %  S is S0 after the assignments Effects give in S0 (all right-hand sides
 %  evaluated in S0 first).
+apply_effects(_, '$plain_eff'(Pairs, _, Ops), S0, Assigns, S) :- !,
+    Assigns = Pairs,
+    apply_ops(Ops, S0, S).
 apply_effects(D, Effs, S0, Assigns, S) :-
     effects(Effs, D, S0, Assigns),
     foldl(assign_pair(D), Assigns, S0, S).
+
+%  apply_ops(+Ops, +S0, -S): the updates of compile_effects/3 (domain.pl),
+%  as state_set/5 would make them, with what it looks up done at load time.
+apply_ops([], S, S).
+apply_ops([Op|Ops], S0, S) :- apply_op(Op, S0, S1), apply_ops(Ops, S1, S).
+
+apply_op(del(SV), S0, S) :-
+    (   S0 = state(T0, H0)
+    ->  (   del_assoc(SV, T0, Old, T)
+        ->  entry_hash(SV, Old, HO), H is H0 xor HO, S = state(T, H)
+        ;   S = S0
+        )
+    ;   state_assign(S0, SV, f, S)
+    ).
+apply_op(put(SV, V), S0, S) :- state_assign(S0, SV, V, S).
+apply_op(set(SV, V, Drop), S0, S) :-         % Drop: its default is f
+    (   V == f, Drop == true -> apply_op(del(SV), S0, S) ; state_assign(S0, SV, V, S) ).
 
 assign_pair(D, X-V, S0, S) :- state_set(D, S0, X, V, S).

@@ -186,3 +186,27 @@ method(m2(X), other, [( isa(X, thing), size(X) > 5 -> true ; X = c )], [pick(X)]
     dom = load_domain(f)
     assert [i.method for i in dom.instances("choose")] == ["m(b)"]      # not c: committed
     assert [i.method for i in dom.instances("other")] == ["m2(c)"]      # the else branch
+
+
+def test_each_instance_comes_once_however_often_its_precondition_holds(tmp_path):
+    # a disjunction, an existential, a rule and repeated facts can each prove
+    # a precondition twice with the same bindings; Instances is a set
+    f = tmp_path / "once.pl"
+    f.write_text("""
+type(place, [a, b, c]).
+state_var(at(place), boolean, f).
+state_var(lit(place), boolean, f).
+action(go(X), [], [at(X) := t]).
+link(a, b). link(a, b). link(b, c).
+near(X, Y) :- link(X, Y) ; link(Y, X).
+method(m_or(X), visit, [(at(X) ; lit(X))], [go(X)]).
+method(m_some(X), light, [some(Y, (lit(X), lit(Y)))], [go(X)]).
+method(m_rule(X), hop(Y), [near(X, Y)], [go(X)]).
+method(m_facts(Y), next(X), [link(X, Y)], [go(Y)]).
+init(at(a), t). init(lit(a), t). init(lit(b), t).
+""")
+    dom = load_domain(f)
+    assert [i.method for i in dom.instances("visit")] == ["m_or(a)", "m_or(b)"]
+    assert [i.method for i in dom.instances("light")] == ["m_some(a)", "m_some(b)"]
+    assert [i.method for i in dom.instances("hop(b)")] == ["m_rule(a)", "m_rule(c)"]
+    assert [i.method for i in dom.instances("next(a)")] == ["m_facts(b)"]
