@@ -276,7 +276,12 @@ class Reader:
                 pending = []
                 i += 2
                 continue
-            pending.append(self.sym(it, f"a name in the {what}"))
+            name = self.sym(it, f"a name in the {what}")
+            if name.startswith("?") and what in ("types", "constants", "objects"):
+                raise self.err(it, f"a variable, {name}, in the {what}: names there have no '?'")
+            if not name.startswith("?") and what in ("parameters", "predicate", "exists", "forall"):
+                raise self.err(it, f"expected a variable (?name) in the {what}, found {name}")
+            pending.append(name)
             i += 1
         out += [(p, "object") for p in pending]
         return out
@@ -623,6 +628,20 @@ class Translator:
             t = self.m.types.get(t, "object")
         return u == "object"
 
+    def fits(self, obj: str, t: str) -> bool:
+        """Object or constant obj has type t, or one below it."""
+        def under(u: str, w: str) -> bool:
+            return self.below(u, w) or any(under(u, x) for x in self.m.either.get(w, []))
+        return any(under(u, t) for u in self.objects.get(obj, ["object"]))
+
+    def check_types(self, args: list[str], types: list[str], what: str, node: Node,
+                    reader: Reader) -> None:
+        """The objects among args (not variables) have the types declared
+        for their places."""
+        for i, (x, t) in enumerate(zip(args, types), 1):
+            if not x.startswith("?") and x in self.objects and not self.fits(x, t):
+                raise reader.err(node, f"{x} is not of type {t} (argument {i} of {what})")
+
     # terms
     def arg(self, x: str, vars_: dict, node: Node, reader: Reader) -> str:
         if x.startswith("?"):
@@ -811,13 +830,15 @@ class Translator:
 
     def call(self, name: str, args: list[str], vars_, node, reader, what: str) -> str:
         if name in self.m.tasks:
-            arity = len(self.m.tasks[name])
+            types = list(self.m.tasks[name])
         elif name in self.m.actions:
-            arity = len(self.m.actions[name].params)
+            types = [t for _, t in self.m.actions[name].params]
         else:
             raise reader.err(node, f"unknown task or action {name} in {what}")
+        arity = len(types)
         if len(args) != arity:
             raise reader.err(node, f"{name} takes {arity} arguments, given {len(args)} in {what}")
+        self.check_types(args, types, f"{name} in {what}", node, reader)
         a = self.n.atom(name)
         return f"{a}({', '.join(self.arg(x, vars_, node, reader) for x in args)})" if args else a
 
@@ -946,6 +967,7 @@ class Translator:
             if pred not in m.predicates:
                 raise self.rp.err(node, f"unknown predicate {pred} in :init")
             term = self.pred_term(pred, args, {}, node, self.rp)
+            self.check_types(args, m.predicates[pred], pred, node, self.rp)
             out.append(f"init({term}, t)." if pred in self.fluents else f"{term}.")
         # a static predicate with no true fact still needs a definition
         for pred in m.predicates:

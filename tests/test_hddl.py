@@ -184,6 +184,17 @@ def test_goal_must_hold_at_the_end(tmp_path):
      "domain", "unsupported feature: numeric fluents"),
     (lambda d, p: (d, p.replace("(define (problem p)", "(define (domain p)")), "problem",
      "expected (problem NAME)"),
+    # objects of the wrong type, a variable among the objects, a parameter without '?'
+    (lambda d, p: (d.replace("(:types place - object)", "(:types place thing - object)"),
+                   p.replace("(:objects a b - place)", "(:objects a b - place k - thing)")
+                    .replace("(link a b)", "(link a k)")), "problem", "k is not of type place (argument 2 of link)"),
+    (lambda d, p: (d.replace("(:types place - object)", "(:types place thing - object)"),
+                   p.replace("(:objects a b - place)", "(:objects a b - place k - thing)")
+                    .replace("(go b)", "(go k)")), "problem", "k is not of type place (argument 1 of go in"),
+    (lambda d, p: (d, p.replace("(:objects a b - place)", "(:objects a ?b - place)")), "problem",
+     "a variable, ?b, in the objects"),
+    (lambda d, p: (d.replace("(:task go :parameters (?to - place))", "(:task go :parameters (to - place))"), p),
+     "domain", "expected a variable (?name) in the parameters, found to"),
 ])
 def test_malformed_hddl(rae, tmp_path, mutate, where, fragment):
     dt, pt = mutate(GOOD_DOMAIN, GOOD_PROBLEM)
