@@ -215,6 +215,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
 
     status: Optional[Status] = None
     unknown: list[int] = []          # horizons left undecided (see budget below)
+    conflicts = 0                    # the solver's conflicts so far
     error = None
     t = 0
     try:
@@ -233,19 +234,18 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
             s0 = time.perf_counter()
             remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
             # a horizon below the last one tried may take long to prove
-            # plan-free: give it a share of the time spent so far, then
-            # move on to a larger horizon (where a plan is easier found)
+            # plan-free: give it as much search as was done so far, counted
+            # in conflicts (so that the answer does not depend on how busy
+            # the machine is), then move on to a larger horizon (where a
+            # plan is easier found)
             budget = None
             if horizon is None and t < max_horizon:
-                budget = max(0.25, 0.5 * (time.perf_counter() - t_start))
-                if remaining is not None:
-                    budget = min(budget, remaining)
-            wait_for = budget if budget is not None else remaining
-            finished, res = _solve(ctl, on_model, wait_for)
+                budget = max(MIN_CONFLICTS, conflicts)
+            finished, res = _solve(ctl, on_model, remaining, budget)
+            conflicts += _conflicts(ctl)
             solving += time.perf_counter() - s0
-            if not finished and budget is not None and not res.satisfiable and not timed_out():
+            if budget is not None and res.unknown and not res.satisfiable and not timed_out():
                 unknown.append(t)              # undecided: try further out
-                finished = True
             if res.satisfiable and optimal and not (finished and res.exhausted) \
                     and budget is not None and not timed_out():
                 # a plan at this horizon: now the whole remaining time
@@ -302,14 +302,26 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     return out
 
 
-def _solve(ctl, on_model, seconds: Optional[float]):
-    """One solve call, interrupted after `seconds` (None: no limit):
-    (finished, result)."""
+MIN_CONFLICTS = 2000       # the least a horizon below a plan gets
+
+
+def _solve(ctl, on_model, seconds: Optional[float], conflicts: Optional[int] = None):
+    """One solve call, interrupted after `seconds` (None: no limit), stopped
+    after `conflicts` conflicts (None: no limit; the result is then
+    unknown): (finished, result)."""
+    ctl.configuration.solve.solve_limit = "umax" if conflicts is None else str(conflicts)
     with ctl.solve(on_model=on_model, async_=True) as h:
         finished = h.wait(seconds) if seconds is not None else h.wait()
         if not finished:
             h.cancel()
         return finished, h.get()
+
+
+def _conflicts(ctl) -> int:
+    """The conflicts of the last solve call."""
+    with contextlib.suppress(KeyError, TypeError, RuntimeError):
+        return int(ctl.statistics["solving"]["solvers"]["conflicts"])
+    return 0
 
 
 def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline) -> None:
