@@ -28,7 +28,7 @@ from actor import load_domain
 dom = load_domain(sys.argv[1], sys.argv[2])
 r = dom.plan(time_limit=float(sys.argv[3]), validate=False)
 seconds = time.perf_counter() - t0
-errors = dom.validate(r.plan, r.trees) if r.solved else []
+errors = dom.validate_result(r) if r.solved else []
 print(json.dumps({"status": r.status.value, "length": len(r.plan),
                   "valid": (not errors) if r.solved else None, "errors": errors[:3],
                   "seconds": seconds, "search": r.stats.seconds, "nodes": r.stats.nodes}))

@@ -7,7 +7,7 @@ from typing import Optional, Union
 
 from .bridge import Atom, PrologBridge
 from .errors import Diagnostic, DomainError, RaeError
-from .results import Instance, PlanResult, Stats, Status, TreeNode, gc_paused
+from .results import FlatTrees, Instance, PlanResult, Stats, Status, TreeNode
 
 PathLike = Union[str, Path]
 
@@ -59,7 +59,7 @@ class Domain:
         out = self._bridge.call("rae_plan", self._atom(), task or "", opts)
         result = plan_result(out)
         if validate and result.solved:
-            result.validation_errors = self.validate(result.plan, result.trees, task)
+            result.validation_errors = self.validate_result(result, task)
             result.valid = not result.validation_errors
         return result
 
@@ -67,10 +67,15 @@ class Domain:
                  task: Optional[str] = None) -> list[str]:
         """The validator's findings on `plan` with its refinement `trees` for
         `task` (or the problem's tasks) from the initial state; [] if valid."""
-        out = self._bridge.call(
-            "rae_validate", self._atom(), task or "",
-            json.dumps(plan),
-            json.dumps([t.to_flat() for t in trees]))
+        return self._validate_flat(plan, [t.to_flat() for t in trees], task)
+
+    def validate_result(self, result: PlanResult, task: Optional[str] = None) -> list[str]:
+        """validate() on a planning result's plan and trees."""
+        return self._validate_flat(result.plan, result.flat_trees(), task)
+
+    def _validate_flat(self, plan: list[str], flat: list[list[dict]], task: Optional[str]) -> list[str]:
+        out = self._bridge.call("rae_validate", self._atom(), task or "",
+                                json.dumps(plan), json.dumps(flat))
         return out["errors"]
 
 
@@ -92,11 +97,10 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
 
 
 def plan_result(out: dict) -> PlanResult:
-    """A PlanResult from the logic engine's answer to a planning call."""
-    with gc_paused():
-        trees = [TreeNode.from_flat(t) for t in out["trees"]]
+    """A PlanResult from the logic engine's answer to a planning call (its
+    trees made into TreeNodes when first read)."""
     return PlanResult(status=Status(out["status"]), tasks=out["tasks"], plan=out["plan"],
-                      trees=trees, stats=Stats(**out["stats"]))
+                      trees=FlatTrees(out["trees"]), stats=Stats(**out["stats"]))
 
 
 def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:

@@ -14,7 +14,7 @@ import time
 from multiprocessing.connection import wait
 from typing import Optional
 
-from .results import PlanResult, Stats, Status, TreeNode
+from .results import FlatTrees, PlanResult, Stats, Status
 
 
 def _engine(conn, engine: str, files: list[str], task: Optional[str], opts: dict) -> None:
@@ -35,13 +35,13 @@ def _engine(conn, engine: str, files: list[str], task: Optional[str], opts: dict
 
 def _to_wire(r: PlanResult) -> dict:
     return {"status": r.status.value, "tasks": r.tasks, "plan": r.plan,
-            "trees": [t.to_flat() for t in r.trees], "stats": vars(r.stats),
+            "trees": r.flat_trees(), "stats": vars(r.stats),
             "valid": r.valid, "errors": r.validation_errors}
 
 
 def _from_wire(d: dict) -> PlanResult:
     return PlanResult(status=Status(d["status"]), tasks=d["tasks"], plan=d["plan"],
-                      trees=[TreeNode.from_flat(t) for t in d["trees"]], stats=Stats(**d["stats"]),
+                      trees=FlatTrees(d["trees"]), stats=Stats(**d["stats"]),
                       valid=d["valid"], validation_errors=d["errors"])
 
 

@@ -212,6 +212,14 @@ class PlanResult:
         """The refinement tree of the first (usually only) task."""
         return self.trees[0] if self.trees else None
 
+    def flat_trees(self) -> list[list[dict]]:
+        """The trees in the bridge's flat form: as the engine gave them when
+        they have not been made into TreeNodes (validation sends them back
+        as they came)."""
+        if self._trees is None and self._flat is not None:
+            return self._flat
+        return [t.to_flat() for t in self.trees]
+
     def to_json(self) -> dict:
         """`tree` and `trees` nest as the refinement does; past NESTED_DEPTH
         levels (where most JSON readers give up: Python's at about 1000)
@@ -229,6 +237,33 @@ class PlanResult:
             "valid": self.valid,
             "validation_errors": self.validation_errors,
         }
+
+
+class FlatTrees(list):
+    """Refinement trees in the bridge's flat form (one preorder node list
+    per tree), given as PlanResult's `trees`: they become TreeNodes when
+    first read, so that a caller who wants only the plan (or validates the
+    trees, which the engine reads in this form) never pays for the objects
+    (a 65,535-step Towers plan has 196,623 nodes)."""
+
+
+def _get_trees(self: PlanResult) -> list[TreeNode]:
+    if self._trees is None:
+        with gc_paused():
+            self._trees = [TreeNode.from_flat(t) for t in self._flat or []]
+    return self._trees
+
+
+def _set_trees(self: PlanResult, value) -> None:
+    if isinstance(value, FlatTrees):
+        self._trees, self._flat = None, list(value)
+    else:
+        self._trees, self._flat = list(value), None
+
+
+PlanResult.trees = property(_get_trees, _set_trees)   # type: ignore[assignment]
+PlanResult._trees = None                              # type: ignore[attr-defined]
+PlanResult._flat = None                               # type: ignore[attr-defined]
 
 
 @dataclass

@@ -295,12 +295,12 @@ status_text(horizon, horizon).
 %  dicts in between: a quarter less time on trees of 50,000 nodes).
 tree_json(Tree, raw(['['|Pieces])) :-
     phrase(flat_json(Tree, ""), Pieces, [']']),
-    retractall(text_json_(_, _, _)).
+    retractall(text_json_(_, _, _)),
+    retractall(node_json_(_, _, _, _)).
 
 flat_json(node(T, inst(H, _, _, Bs), Kids), Sep) --> !,
-    { length(Kids, N), msort(Bs, Sorted) },
-    [Sep, '{"k":"m","task":'], term_json(T), [',"method":'], term_json(H),
-    [',"bindings":{'], bindings_json(Sorted, ""), ['},"n":', N, '}'],
+    { length(Kids, N) },
+    [Sep], node_json(T, H, Bs), [N, '}'],
     kids_json(Kids).
 flat_json(action(A), Sep) --> !, [Sep, '{"k":"a","action":'], term_json(A), ['}'].
 flat_json(reached(T), Sep) --> !, [Sep, '{"k":"r","task":'], term_json(T), ['}'].
@@ -313,6 +313,22 @@ kids_json([]) --> [].
 kids_json([K|Ks]) --> flat_json(K, ","), kids_json(Ks).
 branches_json([]) --> [].
 branches_json([B|Bs]) --> kids_json(B), branches_json(Bs).
+
+%  node_json(T, H, Bs): a method node's text up to its number of children,
+%  remembered for one answer when ground (a long plan refines the same
+%  task by the same instance again and again: Towers' rotate and exchange).
+node_json(T, H, Bs) --> { ground(T-H-Bs) }, !, { term_hash(T-H, K) },
+    (   { node_json_(K, T1, H1, P), T1 == T, H1 == H } -> [P]
+    ;   { phrase(node_json_pieces(T, H, Bs), Ps), atomic_list_concat(Ps, P),
+          assertz(node_json_(K, T, H, P)) },
+        [P]
+    ).
+node_json(T, H, Bs) --> node_json_pieces(T, H, Bs).
+
+node_json_pieces(T, H, Bs) -->
+    { msort(Bs, Sorted) },
+    ['{"k":"m","task":'], term_json(T), [',"method":'], term_json(H),
+    [',"bindings":{'], bindings_json(Sorted, ""), ['},"n":'].
 
 bindings_json([], _) --> [].
 bindings_json([K=V|Bs], Sep) --> [Sep], json_key(K), term_json(V), bindings_json(Bs, ",").
@@ -334,7 +350,7 @@ term_json(T) --> { json_piece(T, P) }, [P].
 json_piece(T, P) :-
     term_text(T, S), phrase(json_string(S), Ps), atomic_list_concat(Ps, P).
 
-:- dynamic atom_json_/2, text_json_/3.
+:- dynamic atom_json_/2, text_json_/3, node_json_/4.
 
 %  The inverse: a flat tree (nodes given by Python) to a tree term.
 flat_tree(Flat, Tree) :-
