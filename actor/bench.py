@@ -11,6 +11,7 @@ import csv
 import json
 import math
 import os
+import re
 import resource
 import subprocess
 import sys
@@ -18,6 +19,8 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Callable, Optional
+
+from .hddl import hddl_kind
 
 #  The time counted is reading, translating and planning; the validation
 #  that follows is not (the competition validates outside the planner).
@@ -41,12 +44,40 @@ def agile(seconds: Optional[float]) -> float:
     return 1.0 if seconds < 1 else max(0.0, 1 - math.log(seconds) / math.log(1800))
 
 
-def problems(root: Path) -> list[tuple[str, Path, Path]]:
+def problems(root: Path) -> list[tuple[str, Optional[Path], Path]]:
+    """(domain name, domain file, problem file) for every problem under
+    each folder of root, as the competitions lay them out: one domain.hddl
+    beside the problems; one domain per problem (domains/dfile01.hddl for
+    problems/pfile01.hddl, pfile10-domain.hddl for pfile10.hddl); HDDL in
+    .hddl or .pddl files, told apart by their `(define (domain` or
+    `(define (problem`. A problem with no domain to pair it with comes with
+    None."""
     out = []
-    for d in sorted(p for p in root.iterdir() if (p / "domain.hddl").exists()):
-        for prob in sorted(p for p in d.glob("*.hddl") if p.name != "domain.hddl"):
-            out.append((d.name, d / "domain.hddl", prob))
+    for d in sorted(p for p in root.iterdir() if p.is_dir()):
+        files = sorted(f for f in d.rglob("*") if f.is_file() and f.suffix.lower() in (".hddl", ".pddl"))
+        kinds = {f: hddl_kind(f) for f in files}
+        doms = [f for f in files if kinds[f] == "domain"]
+        for prob in (f for f in files if kinds[f] == "problem"):
+            out.append((d.name, domain_for(prob, doms), prob))
     return out
+
+
+def domain_for(problem: Path, domains: list[Path]) -> Optional[Path]:
+    """The domain file that goes with `problem` among `domains`."""
+    if len(domains) == 1:
+        return domains[0]
+    stem = problem.stem.lower()
+    names = {f"{stem}-domain", f"{stem}_domain", f"domain-{stem}", f"domain_{stem}"}
+    if stem.startswith("p"):
+        names.add("d" + stem[1:])
+    numbers = re.findall(r"\d+", stem)
+    by_name = [f for f in domains if f.stem.lower() in names]
+    plain = [f for f in domains if f.stem.lower() == "domain"]
+    same_digits = [f for f in domains if numbers and re.findall(r"\d+", f.stem) == numbers]
+    for group in (by_name, [f for f in plain if f.parent == problem.parent], plain, same_digits):
+        if len(group) == 1:
+            return group[0]
+    return None
 
 
 def _limit_memory(gib: float) -> Callable[[], None]:
@@ -83,6 +114,10 @@ def bench_ipc(root: Path, time_limit: float, out: Optional[Path], jobs: int, mem
 
     def work(item):
         dom_name, d, p = item
+        if d is None:
+            return {"domain": dom_name, "problem": p.name, "status": "error", "valid": None,
+                    "seconds": None, "length": None, "score": 0.0,
+                    "message": "no domain file to pair this problem with"}
         r = run_one(d, p, time_limit, memory_gib)
         solved = r["status"] == "solved" and r.get("valid") is True and r["seconds"] is not None \
             and r["seconds"] <= time_limit

@@ -260,7 +260,8 @@ app.add_typer(bench_app, name="bench")
 
 
 @bench_app.command("ipc")
-def bench_ipc(root: Annotated[Path, typer.Argument(help="A folder of domain folders (domain.hddl + problems).")],
+def bench_ipc(root: Annotated[Path, typer.Argument(help="A folder of domain folders (domain.hddl and its "
+                                                     "problems, or a domain file per problem).")],
               time_limit: Annotated[float, typer.Option(help="Seconds per problem.")] = 30.0,
               out: Annotated[Optional[Path], typer.Option(help="Write the results as CSV.")] = None,
               jobs: Annotated[int, typer.Option(help="Problems planned at once.")] = 1,

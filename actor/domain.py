@@ -105,12 +105,17 @@ def plan_result(out: dict) -> PlanResult:
 
 def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
     """Read, check and load a domain file and optionally a problem file.
-    An HDDL domain (`.hddl`, with its HDDL problem) is translated first.
+    An HDDL domain (a `.hddl` file, or any file that reads as
+    `(define (domain ...)`, such as the competitions' `.pddl` ones; with its
+    HDDL problem) is translated first.
 
     Raises DomainError with every diagnostic when a file has errors."""
-    if str(domain).lower().endswith(".hddl"):
+    from .hddl import hddl_kind
+
+    if str(domain).lower().endswith(".hddl") or hddl_kind(domain) == "domain":
         return _load_hddl(domain, problem)
-    if problem is not None and str(problem).lower().endswith(".hddl"):
+    if problem is not None and (str(problem).lower().endswith(".hddl")
+                                or hddl_kind(problem) == "problem"):
         raise DomainError([Diagnostic("error", str(problem), 0, 0,
                                       f"an HDDL problem needs its HDDL domain; {domain} is a "
                                       "domain in rae's own language")])

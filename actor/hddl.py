@@ -1012,6 +1012,23 @@ class Translator:
         return "\n".join(out) + "\n"
 
 
+_DEFINE = re.compile(r"\(\s*define\s*\(\s*(domain|problem)\b", re.IGNORECASE)
+
+
+def hddl_kind(path: Union[str, Path]) -> Optional[str]:
+    """"domain" or "problem" for a file that reads as an HDDL (or PDDL)
+    definition, whatever its name ends with (the competitions ship HDDL as
+    .hddl and as .pddl); None otherwise (a domain in rae's own language)."""
+    try:
+        with open(path, encoding="utf-8", errors="replace") as f:
+            head = f.read(8192)
+    except OSError:
+        return None
+    text = "\n".join(line.split(";", 1)[0] for line in head.lstrip("\ufeff").splitlines())
+    m = _DEFINE.search(text)
+    return m.group(1).lower() if m and not text[:m.start()].strip() else None
+
+
 def read_text(path: Union[str, Path]) -> str:
     """The text of a file, or an HddlError naming what is wrong with it."""
     try:

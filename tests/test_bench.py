@@ -32,3 +32,36 @@ def test_bench_over_a_small_tree(tmp_path):
     assert rows[1]["status"] == "no_plan" and rows[1]["score"] == 0.0
     assert (tmp_path / "out.csv").read_text().startswith("domain,problem,status")
     assert "Tiny" in summary(rows)
+
+
+def test_the_competitions_layouts_are_paired(tmp_path):
+    # one domain per problem (domains/dfile01 for problems/pfile01, or
+    # pfile02-domain beside pfile02), HDDL in .pddl files, and a problem with
+    # no domain of its own, reported rather than skipped
+    from actor.bench import problems
+    dom, prob = DOMAINS / "hddl" / "tiny_domain.hddl", DOMAINS / "hddl" / "tiny_problem.hddl"
+    a, b = tmp_path / "A", tmp_path / "B"
+    for sub in (a / "domains", a / "problems", b):
+        sub.mkdir(parents=True)
+    shutil.copy(dom, a / "domains" / "dfile01.hddl")
+    shutil.copy(dom, a / "domains" / "dfile02.hddl")
+    shutil.copy(prob, a / "problems" / "pfile01.hddl")
+    shutil.copy(prob, a / "problems" / "pfile02.hddl")
+    shutil.copy(dom, b / "p07-domain.pddl")
+    shutil.copy(prob, b / "p07.pddl")
+    shutil.copy(dom, b / "p08-domain.hddl")
+    (b / "README.md").write_text("not a problem")
+    (b / "lost.hddl").write_text(prob.read_text())
+    found = {(n, d.name if d else None, p.name) for n, d, p in problems(tmp_path)}
+    assert found == {("A", "dfile01.hddl", "pfile01.hddl"), ("A", "dfile02.hddl", "pfile02.hddl"),
+                     ("B", "p07-domain.pddl", "p07.pddl"), ("B", None, "lost.hddl")}
+    rows = bench_ipc(tmp_path, 20, None, 2, 2.0, "B", lambda s: None)
+    assert {r["problem"]: r["status"] for r in rows} == {"p07.pddl": "solved", "lost.hddl": "error"}
+
+
+def test_an_hddl_domain_in_a_pddl_file_plans(rae, tmp_path):
+    shutil.copy(DOMAINS / "hddl" / "tiny_domain.hddl", tmp_path / "domain.pddl")
+    shutil.copy(DOMAINS / "hddl" / "tiny_problem.hddl", tmp_path / "p.pddl")
+    code, out, err = rae("plan", tmp_path / "domain.pddl", tmp_path / "p.pddl", "--format", "ipc")
+    assert code == 0, err
+    assert out.splitlines()[0] == "==>"
