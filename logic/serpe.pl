@@ -519,27 +519,41 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 %  continuation, has been tried (depth-first search exhausts a subtree
 %  before it leaves it) or is being tried. The chain's visits are facts
 %  '$closed'(Chain, Hash, Task, State), removed when the search ends; a
-%  chain starts at a call that is not a tail call. Not with a depth bound
-%  (a state cut off deeper may succeed shallower), and only once the search
-%  has backtracked more than 100 times: before that no branch has been left
-%  to come back to, and a search that never backtracks (Towers) pays
-%  nothing (states visited before are not recorded; fewer prunings, never
-%  a wrong one).
-closed_sets(ctx(_, Bound, _, _, Counters)) :-
-    Bound >= 1000000,
-    arg(2, Counters, Backtracks), Backtracks > 100.
+%  chain starts at a call that is not a tail call (its first recursive task
+%  gives it an id, `chain` in Anc; a call that is not a tail call marks it
+%  `new`). Not with a depth bound (a state cut off deeper may succeed
+%  shallower). States are recorded only once the search has backtracked
+%  more than 100 times: before that no branch has been left to come back
+%  to, and a search that never backtracks (Towers) pays only for the ids
+%  (states visited before are not recorded; fewer prunings, never a wrong
+%  one). The ids are given from the start, so that a chain that began
+%  before then is still one chain (Lamps' play, a turn then play again:
+%  without that, every play below the point where recording began started
+%  a chain of its own and shared no visits with its siblings).
+chains(ctx(_, Bound, _, _, _)) :- Bound >= 1000000.
 
 chain_check(D, Bound, Counters, Task, S0, Anc0, Anc) :-
-    (   closed_sets(ctx(D, Bound, _, _, Counters)),
-        compound(Task), ground(Task), functor(Task, N, A), D:'$recursive'(N, A)
+    (   Bound >= 1000000,
+        callable(Task), ground(Task), functor(Task, N, A), D:'$recursive'(N, A)
     ->  (   get_assoc(chain, Anc0, Id0), Id0 \== new
         ->  Id = Id0, Anc = Anc0
         ;   flag(serpe_chain, Id, Id + 1),
             put_assoc(chain, Anc0, Id, Anc)
         ),
-        S0 = state(_, H),
-        \+ ( D:'$closed'(Id, H, T1, S1), T1 == Task, same_state(D, S0, S1) ),
-        record_closed(D, Id, H, Task, S0)
+        (   arg(2, Counters, Backtracks), Backtracks > 100
+        ->  S0 = state(_, H),
+            \+ ( D:'$closed'(Id, H, T1, S1), T1 == Task, same_state(D, S0, S1) ),
+            record_closed(D, Id, H, Task, S0)
+        ;   true
+        )
+    ;   Anc = Anc0
+    ).
+
+%  new_chain(+Ctx, +Anc0, -Anc): a call that is not a tail call starts a
+%  chain of its own.
+new_chain(Ctx, Anc0, Anc) :-
+    (   chains(Ctx), get_assoc(chain, Anc0, Id), Id \== new
+    ->  put_assoc(chain, Anc0, new, Anc)
     ;   Anc = Anc0
     ).
 
@@ -650,7 +664,7 @@ ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|K
 ptf_step(task(T), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [Tree|Kids]) :-
     (   Code == [], \+ goal_of(Task, _)     % T's continuation is Task's
     ->  AncT = Anc
-    ;   (   closed_sets(Ctx) -> put_assoc(chain, Anc, new, AncT0) ; AncT0 = Anc ),
+    ;   new_chain(Ctx, Anc, AncT0),
         not_last(AncT0, AncT1),
         with_needs(Ctx, Code, S0, AncT1, AncT)
     ),
@@ -670,10 +684,8 @@ ptf_step(release(_), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
 
 branches([], _, S, _, _, S, P, P, []).
 branches([B|Bs], Ctx, S0, Depth, Anc, S, P0, P, [K|Ks]) :-
-    (   closed_sets(Ctx)                     % the branches after it follow
-    ->  put_assoc(chain, Anc, new, AncB0), not_last(AncB0, AncB)
-    ;   not_last(Anc, AncB)
-    ),
+    new_chain(Ctx, Anc, AncB0),              % the branches after it follow
+    not_last(AncB0, AncB),
     progress_to_finish([B], branch, Ctx, S0, Depth, AncB, S1, P0, P1, K),
     branches(Bs, Ctx, S1, Depth, Anc, S, P1, P, Ks).
 

@@ -849,3 +849,43 @@ def test_a_step_that_would_spoil_what_a_later_command_needs_is_not_tried(tmp_pat
     r = load_domain(d, p).plan(time_limit=20, node_limit=1000)
     assert r.solved and r.valid, r.status
     assert r.plan[-1] == "build(t0,a_spot)" and "build(t1,s1)" in r.plan, r.plan
+
+
+SWITCHES = """(define (domain switches)
+  (:requirements :typing :hierarchy :conditional-effects :negative-preconditions)
+  (:types switch)
+  (:predicates (lit ?s - switch) (adj ?a ?b - switch))
+  (:task play :parameters ())
+  (:task turn :parameters ())
+  (:method do_play :parameters () :task (play) :ordered-subtasks (and (turn) (play)))
+  (:method end_game :parameters () :task (play) :ordered-subtasks (and))
+  (:method do_turn :parameters (?s - switch) :task (turn) :ordered-subtasks (and (press ?s)))
+  (:action press :parameters (?s - switch)
+     :effect (forall (?t - switch) (and (when (and (adj ?s ?t) (lit ?t)) (not (lit ?t)))
+                                        (when (and (adj ?s ?t) (not (lit ?t))) (lit ?t))))))
+"""
+
+
+def switches_problem(n, lit):
+    objs = " ".join(f"s{i}" for i in range(n))
+    adj = " ".join(f"(adj s{i} s{j})" for i in range(n) for j in range(n) if abs(i - j) <= 1)
+    goal = " ".join(f"(lit s{i})" for i in range(n))
+    init = " ".join(f"(lit s{i})" for i in lit)
+    return (f"(define (problem p) (:domain switches) (:objects {objs} - switch)"
+            f" (:htn :ordered-subtasks (and (play))) (:init {adj} {init}) (:goal (and {goal})))")
+
+
+def test_a_chain_of_tail_calls_is_one_chain_from_the_start(tmp_path):
+    """Lights out on a line of 8 switches (pressing one toggles it and its
+    neighbours), play being a turn and then play again: 256 states, and from
+    one lit switch the goal cannot be reached. Each play in a state its chain
+    has had is pruned, so the search proves that in a few thousand nodes;
+    when the chain's id was only given once states began to be recorded,
+    every play below that point began a chain of its own (728,401 nodes and
+    the time limit at 60 s)."""
+    d, p = write(tmp_path, SWITCHES, switches_problem(8, [0]))
+    r = load_domain(d, p).plan(node_limit=20000)
+    assert r.status is Status.NO_PLAN, r.stats
+    d, p = write(tmp_path, SWITCHES, switches_problem(8, [0, 1]))
+    r = load_domain(d, p).plan(node_limit=20000)
+    assert r.solved and r.valid
