@@ -5,6 +5,7 @@
           ]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(library(solution_sequences)).   % distinct/2, in compiled preconditions
 
 /** <module> Tests compiled into clauses
 
@@ -51,6 +52,11 @@ compile_pre(D, Test, Head, Compiled, (H :- G)) :-
     ;   term_variables(Head, W),
         G = distinct(W, G0)
     ).
+
+%  distinct/2 links the library predicates it needs on its first call
+%  (autoloading, several milliseconds); done when this module loads, so
+%  that the first plan does not pay for it.
+:- initialization(forall(distinct(X, member(X, [a, a])), true)).
 
 %  unique_answers(+D, +Test, +Head): no two answers of Test bind the
 %  variables of Head the same way: Test has no variable of its own, and is

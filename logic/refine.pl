@@ -10,7 +10,6 @@
             classical_plan/6       % +D, +Goal, +S0, +MaxLength, -Plan, -S
           ]).
 :- use_module(library(lists)).
-:- use_module(library(solution_sequences)).
 :- use_module(state).
 
 /** <module> Instances(M, τ, s) and the stepping of method bodies
@@ -46,21 +45,15 @@ method_name(inst(H, _, _, _), H).
 
 %! candidate(+D, +Task, +S, -Instance) is nondet.
 %  Instance is an applicable instance of a method for Task in S, in the
-%  domain's method order, each distinct instance once. Parameters not
+%  domain's method order, each distinct instance once (a precondition
+%  whose answers can repeat is compiled with distinct/2 around it:
+%  compile:compile_pre/5). Parameters not
 %  fixed by Task are bound by the precondition or, if still unbound,
 %  enumerated over the objects of their types; in a domain with
 %  `parameters(lifted)` they stay unbound, for later steps to bind, and
 %  their types are checked when they are bound (freeze/2): a later step
 %  may not bind a parameter to an object of another type.
-candidate(D, Task, S, Inst) :-
-    candidate_(D, Task, S, Inst).          % (each once: compile:compile_pre/5)
-
-%  distinct/2 links the library predicates it needs on its first call
-%  (autoloading, several milliseconds); done when this module loads, so
-%  that the first plan does not pay for it.
-:- initialization(forall(distinct(X, member(X, [a, a])), true)).
-
-candidate_(D, Task, S, inst(Head, Task, Body, Bindings)) :-
+candidate(D, Task, S, inst(Head, Task, Body, Bindings)) :-
     task_key(Task, Kind, T),
     D:'$method'(Kind, T, Head, Pre, Body, Types, Bindings),
     holds(D, S, Pre),
