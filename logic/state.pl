@@ -219,7 +219,24 @@ matching(P, T, V) :-
     compound_name_arguments(P, N, Args),
     length(Args, A),
     leading_bound(Args, Prefix),
-    match_avl(T, P, A, N, Prefix, V).
+    (   Prefix == []
+    ->  match_name(T, P, A, N, V)
+    ;   match_avl(T, P, A, N, Prefix, V)
+    ).
+
+%  match_name(?Pattern, +AVL, +A, +N, ?V): match_avl/6 when no leading
+%  argument is bound: every key of name N and arity A is visited, so only
+%  the name and arity are compared (towertop(R, t1), clear(B)).
+match_name(t, _, _, _, _) :- !, fail.
+match_name(t(K, V0, _, L, R), P, A, N, V) :-
+    (   compound(K), compound_name_arity(K, NK, A), NK == N
+    ->  (   match_name(L, P, A, N, V)
+        ;   K = P, V0 = V
+        ;   match_name(R, P, A, N, V)
+        )
+    ;   key_order(K, A, N, [], Order),
+        (   Order == (<) -> match_name(L, P, A, N, V) ; match_name(R, P, A, N, V) )
+    ).
 
 leading_bound([], []).
 leading_bound([X|Xs], P) :- ( var(X) -> P = [] ; P = [X|P1], leading_bound(Xs, P1) ).
