@@ -455,12 +455,19 @@ broken_goals(D, S0, inst(_, _, Body, _), Depth, K) :-
 
 %  tie_broken(+Group, +D, +S0, -Ranked): candidates that break as many
 %  goal atoms, ordered by settled_breaks/4 (computed only when there is a
-%  tie to break: a lone deferred candidate costs no greedy refinement).
+%  tie to break: a lone deferred candidate costs no greedy refinement);
+%  only the first 32 are ranked, the rest follow in their order (a greedy
+%  refinement for each of a thousand clear blocks, Blocksworld-HPDDL, cost
+%  more than it sorted: 248.6 M -> 230.8 M inferences at 1000 blocks, the
+%  same nodes; Multiarm's groups are smaller).
 tie_broken([C], _, _, [C]) :- !.
 tie_broken(Group, D, S0, Ranked) :-
-    findall(K-C, ( member(C, Group), C = _-I, settled_breaks(D, S0, I, K) ), Keyed),
+    length(Prefix, 32),
+    (   append(Prefix, Rest, Group) -> First = Prefix ; First = Group, Rest = [] ),
+    findall(K-C, ( member(C, First), C = _-I, settled_breaks(D, S0, I, K) ), Keyed),
     keysort(Keyed, Sorted),
-    pairs_values(Sorted, Ranked).
+    pairs_values(Sorted, Ranked0),
+    append(Ranked0, Rest, Ranked).
 
 %  settled_breaks(+D, +S0, +Inst, -K): among candidates that break the
 %  same number of goal atoms with their first command, those whose body,
