@@ -637,7 +637,10 @@ class Translator:
     def check_types(self, args: list[str], types: list[str], what: str, node: Node,
                     reader: Reader) -> None:
         """The objects among args (not variables) have the types declared
-        for their places."""
+        for their places. The logic engine's loader checks the initial
+        state's values too, but only for state variables and against the
+        translated file; here every fact and task is checked, at its HDDL
+        line."""
         for i, (x, t) in enumerate(zip(args, types), 1):
             if not x.startswith("?") and x in self.objects and not self.fits(x, t):
                 raise reader.err(node, f"{x} is not of type {t} (argument {i} of {what})")

@@ -417,7 +417,7 @@ ordered_candidate_(D, Task, S0, Inst) :-
 %  ordered 64 at a time, so that a task with very many costs no more than
 %  that before its first is tried.
 focus_candidate(D, Task, S0, Inst) :-
-    (   b_getval(serpe_focus, F), F \== off, F \== none,
+    (   current_focus(F),
         compound(Task), functor(Task, N, A),
         ( \+ ground(Task) -> true ; D:'$free_method'(N, A) ),
         \+ D:'$left_recursive'(N, A)
@@ -540,7 +540,7 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 chains(ctx(_, Bound, _, _, _)) :- Bound >= 1000000.
 
 chain_check(D, Bound, Counters, Task, S0, Anc0, Anc) :-
-    (   Bound >= 1000000,
+    (   chains(ctx(D, Bound, _, _, Counters)),
         callable(Task), ground(Task), functor(Task, N, A), D:'$recursive'(N, A)
     ->  (   get_assoc(chain, Anc0, Id0), Id0 \== new
         ->  Id = Id0, Anc = Anc0
@@ -714,7 +714,7 @@ assumed_outcome(D, A, S1, S) :-
 %  precondition holds is a choice.
 gamma_binding(D, S0, A, S) :-
     action_model(D, A, Pre, Eff, _),
-    (   b_getval(serpe_focus, F), F \== off, F \== none,
+    (   current_focus(F),
         term_variables(A, Vs), Vs = [_|_]
     ->  findall(Vs, ( holds(D, S0, Pre), ground(A) ), Sols0),
         focus_order(D, F, Sols0, Sols),      % nearest the task at hand first
@@ -723,6 +723,11 @@ gamma_binding(D, S0, A, S) :-
         ground(A)
     ),
     apply_effects(D, Eff, S0, _, S).
+
+%  current_focus(-F): the task commands are ordered nearest to (focus.pl):
+%  serpe_focus is `off` in a domain without static links, `none` until a
+%  ground recursive task is met.
+current_focus(F) :- b_getval(serpe_focus, F), F \== off, F \== none.
 
 %  set_focus(+D, +Task): a ground recursive task is the focus of the
 %  commands below it (focus.pl).

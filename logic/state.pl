@@ -105,13 +105,17 @@ assign_new(T0, H0, HO, SV, V, state(T, H)) :-
 %  domains) do not pile up in the tree, and a partly bound pattern visits
 %  only the true ones. Lookups give the same values either way.
 state_set(D, S0, SV, V, S) :-
-    (   V == f, S0 = state(T0, H0),
+    (   V == f, S0 = state(_, _),
         functor(SV, N, A), D:'$sv'(N, A, _, _, default(f))
-    ->  (   del_assoc(SV, T0, Old, T)
-        ->  entry_hash(SV, Old, HO), H is H0 xor HO, S = state(T, H)
-        ;   S = S0
-        )
+    ->  drop_entry(S0, SV, S)
     ;   state_assign(S0, SV, V, S)
+    ).
+
+%  drop_entry(+S0, +SV, -S): S0 = state(T, H) without SV's entry.
+drop_entry(state(T0, H0), SV, S) :-
+    (   del_assoc(SV, T0, Old, T)
+    ->  entry_hash(SV, Old, HO), H is H0 xor HO, S = state(T, H)
+    ;   S = state(T0, H0)
     ).
 
 entry_hash(_, f, 0) :- !.
@@ -491,13 +495,7 @@ apply_ops([], S, S).
 apply_ops([Op|Ops], S0, S) :- apply_op(Op, S0, S1), apply_ops(Ops, S1, S).
 
 apply_op(del(SV), S0, S) :-
-    (   S0 = state(T0, H0)
-    ->  (   del_assoc(SV, T0, Old, T)
-        ->  entry_hash(SV, Old, HO), H is H0 xor HO, S = state(T, H)
-        ;   S = S0
-        )
-    ;   state_assign(S0, SV, f, S)
-    ).
+    (   S0 = state(_, _) -> drop_entry(S0, SV, S) ; state_assign(S0, SV, f, S) ).
 apply_op(put(SV, V), S0, S) :- state_assign(S0, SV, V, S).
 apply_op(set(SV, V, Drop), S0, S) :-         % Drop: its default is f
     (   V == f, Drop == true -> apply_op(del(SV), S0, S) ; state_assign(S0, SV, V, S) ).
