@@ -111,6 +111,9 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     retractall(D:'$answer'(_, _, _, _, _, _, _)),
     retractall(D:'$closed'(_, _, _, _)),
     nb_setval(serpe_closed_cells, 0),
+    length(Buckets, 4096), maplist(=([]), Buckets),
+    Revisits =.. ['$revisits'|Buckets],
+    b_setval(serpe_revisits, Revisits),
     catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
           Limit,
           (   Limit = serpe_horizon(Plan)
@@ -235,7 +238,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     ),
     answers(D, Task, Seen),
     chain_check(D, Bound, Counters, Task, S0, Anc0, Anc1),
-    revisit_check(D, Task, S0, Seen, Anc1, Anc),
+    revisit_check(D, Task, S0, Seen, Anc1, Anc, Mark),
     reach_check(D, Task, S0, Anc),
     set_focus(D, Task),
     Depth1 is Depth + 1,
@@ -247,6 +250,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     count_node(Ctx),
     (   Inst = inst(_, _, Body, _),
         progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
+        revisit_exit(Mark),
         new_answer(Seen, D, Task, S, P0, P, node(Task, Inst, Kids))
     ;   count_backtrack(Counters), fail
     ).
@@ -576,22 +580,32 @@ record_closed(D, Id, H, Task, S0) :-
     ;   true
     ).
 
-revisit_check(D, Task, S0, Seen, Anc0, Anc) :-
+revisit_check(D, Task, S0, Seen, Anc0, Anc, Mark) :-
     (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
     (   D:'$recursive'(N, A), ground(Task)
-    ->  S0 = state(_, H),
-        (   get_assoc(H, Anc0, Entries)
-        ->  \+ ( member(T-S1, Entries), T =@= Task, same_state(D, S0, S1) ),
-            put_assoc(H, Anc0, [Task-S0|Entries], Anc)
-        ;   put_assoc(H, Anc0, [Task-S0], Anc)
-        )
+    ->  Anc = Anc0,
+        S0 = state(_, H),
+        b_getval(serpe_revisits, Table),
+        I is H /\ 4095 + 1,
+        arg(I, Table, Old),
+        \+ ( member(H-T-S1, Old), T == Task, same_state(D, S0, S1) ),
+        setarg(I, Table, [H-Task-S0|Old]),
+        Mark = left(I, Old)
     ;   Seen \== none                        % unbound arguments may bind
     ->  S0 = state(_, H),                    % differently: not a revisit,
         copy_term(Task, Pat),                % but its answers can be shared
         (   get_assoc(H, Anc0, Entries) -> true ; Entries = [] ),
-        put_assoc(H, Anc0, [cons(Pat, S0, Seen)|Entries], Anc)
-    ;   Anc = Anc0
+        put_assoc(H, Anc0, [cons(Pat, S0, Seen)|Entries], Anc),
+        Mark = none
+    ;   Anc = Anc0, Mark = none
     ).
+
+%  revisit_exit(+Mark): the task is refined, so it is no longer an
+%  ancestor of what comes next: its entry leaves the table.
+revisit_exit(none).
+revisit_exit(left(I, Old)) :-
+    b_getval(serpe_revisits, Table),
+    setarg(I, Table, Old).
 
 %  reach_check(+D, +Task, +S0, +Anc): when nothing but Task and the top-level
 %  tasks after it is left to refine (Task is a last step, and so is every
