@@ -348,7 +348,14 @@ term_json(T) --> { ground(T) }, !, { term_hash(T, H) },
 term_json(T) --> { json_piece(T, P) }, [P].
 
 json_piece(T, P) :-
-    term_text(T, S), phrase(json_string(S), Ps), atomic_list_concat(Ps, P).
+    (   ground(T),                       % the common case, in one format/3:
+        format(string(P0), "\"~q\"", [T]),  % a text with no quote or
+        sub_string(P0, 1, _, 1, In),     % backslash inside needs no escapes
+        \+ sub_string(In, _, _, _, "\""),
+        \+ sub_string(In, _, _, _, "\\")
+    ->  P = P0
+    ;   term_text(T, S), phrase(json_string(S), Ps), atomic_list_concat(Ps, P)
+    ).
 
 :- dynamic atom_json_/2, text_json_/3, node_json_/4.
 

@@ -147,7 +147,7 @@ ct(T, D, S, (GA, Test)) :-
     ->  Test = state:true_f(S, D, T1)
     ;   Test = state:holds_state_var(D, S, T1)
     ).
-ct(T, D, S, (GA, '$derived_c'(S, T1))) :-
+ct(T, D, S, (GA, '$derived_c'(T1, S))) :-
     callable(T), functor(T, N, A), functor(H, N, A), D:'$derived'(H, _), !,
     ca(T, D, S, T1, GA).
 ct(T, D, S, (GA, T1)) :-                   % a rigid relation of D itself

@@ -706,7 +706,8 @@ compile_domain(D) :-
     findall(H-B, D:'$derived'(H, B), Ds),
     assert_lookahead(D, Ms, As),
     forall(member(H-B, Ds),
-           ( compile:ct(B, D, S, G), assertz(D:('$derived_c'(S, H) :- G)) )),
+           ( compile:ct(B, D, S, G0), compile:untrue(G0, G),
+             assertz(D:('$derived_c'(H, S) :- G)) )),
     retractall(D:'$method'(_, _, _, _, _, _, _)),
     forall(member(m(K, T, H, P, B, Ty, Bi), Ms),
            ( compile_pre(D, P, H, PC, C1), compile_body(D, B, BC, Cs),
@@ -787,7 +788,7 @@ reaches(Edges, [X|Xs], Seen, To) :-
 
 ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
-                      '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2,
+                      '$derived'/2, '$init'/2, '$init_state'/1, '$world'/2, '$task'/3, '$event'/2,
                       '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$left_recursive'/2, '$ground_actions'/1,
                       '$test'/3, '$derived_c'/2, '$method_src'/5, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/4,
                       '$reach_goal'/2, '$reach_sub'/3, '$reach_mono'/2, '$act_needs'/2, '$link'/2, '$near'/2, '$free_method'/2, '$focus_near'/3,
@@ -846,6 +847,14 @@ assert_decl(_, _, _).
 
 %! domain_initial_state(+D, -S0) is det.
 %  The actor's initial state: the problem's init/2 facts.
+%  Made once and kept as '$init_state'/1 ('$init' facts come only from
+%  loading): reading it copies a term, where building it puts the entries
+%  into a tree one by one (at 100 blocks, 7.8 M instructions against
+%  0.3 M, of a planning call's 191 M).
 domain_initial_state(D, S) :-
-    findall(SV-V, D:'$init'(SV, V), Pairs),
-    state_from_pairs(Pairs, S).
+    (   D:'$init_state'(S0)
+    ->  S = S0
+    ;   findall(SV-V, D:'$init'(SV, V), Pairs),
+        state_from_pairs(Pairs, S),
+        assertz(D:'$init_state'(S))
+    ).

@@ -111,8 +111,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     retractall(D:'$answer'(_, _, _, _, _, _, _)),
     retractall(D:'$closed'(_, _, _, _)),
     nb_setval(serpe_closed_cells, 0),
-    length(Buckets, 4096), maplist(=([]), Buckets),
-    Revisits =.. ['$revisits'|Buckets],
+    empty_revisits(Revisits),
     b_setval(serpe_revisits, Revisits),
     catch(search(Strategy, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S),
           Limit,
@@ -599,6 +598,12 @@ revisit_check(D, Task, S0, Seen, Anc0, Anc, Mark) :-
         Mark = none
     ;   Anc = Anc0, Mark = none
     ).
+
+%  empty_revisits(-Table): a table of 4096 empty buckets, copied from a
+%  fact made once (building it costs 8,000 inferences, copying it one).
+:- dynamic empty_revisits/1.
+:- initialization(( length(Bs, 4096), maplist(=([]), Bs), T =.. ['$revisits'|Bs],
+                    assertz(empty_revisits(T)) )).
 
 %  revisit_exit(+Mark): the task is refined, so it is no longer an
 %  ancestor of what comes next: its entry leaves the table.
