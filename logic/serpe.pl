@@ -182,17 +182,18 @@ id_search(Bound, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, 
 serpe_tasks([], ctx(D, _, _, _, _), S, S, P, P, []) :-
     forall(D:'$goal'(G), holds_once(D, S, G)).
 serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
-    empty_assoc(Anc),
+    empty_anc(Anc),
     b_setval(serpe_pending, Ts),
     serpe(Ctx, S0, T, 0, Anc, S1, P0, P1, Tree),
     serpe_tasks(Ts, Ctx, S1, S, P1, P, Trees).
 
 %! serpe(+Ctx, +S0, +Task, +Depth, +Anc, -S, -Plan0, ?Plan, -Tree) is nondet.
-%  Plan0-Plan is a plan for Task from S0 that ends in S. Anc holds the
-%  recursive tasks on the path from the root with their states (an AVL
-%  from state hash to Task-State): a ground recursive task met again in
-%  the same state as an ancestor is a cycle, and is not refined again (a
-%  plan through it is a plan for the ancestor too). A task with unbound
+%  Plan0-Plan is a plan for Task from S0 that ends in S. Anc is what the
+%  refinement knows of its ancestors (empty_anc/1). The ground recursive
+%  tasks on the path from the root are in the revisit table with their
+%  states (revisit_check/7): one met again in the same state as an
+%  ancestor is a cycle, and is not refined again (a plan through it is a
+%  plan for the ancestor too). A task with unbound
 %  arguments is not checked: the outer occurrence may need bindings that
 %  only the deeper refinement produces.
 serpe(ctx(D, _, _, _, _), S0, achieve(G), _, _, S, P0, P, reached(achieve(G))) :-
@@ -244,7 +245,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     max_depth(Counters, Depth1),
     ordered_candidate(D, Task, S0, Inst),
     \+ noop_cycle(D, Task, S0, Inst),
-    \+ ( get_assoc('$needs', Anc, Needs), Inst = inst(_, _, Body, _),
+    \+ ( anc_needs(Anc, Needs), Inst = inst(_, _, Body, _),
          body_deletes_needed(D, Body, Needs) ),
     count_node(Ctx),
     (   Inst = inst(_, _, Body, _),
@@ -350,7 +351,8 @@ consume(D, Seen, K, Ans) :-
 consumer(Anc, D, Task, S0, Seen) :-
     compound(Task), \+ ground(Task),
     S0 = state(_, H),
-    get_assoc(H, Anc, Entries),
+    Anc = anc(_, _, _, Cons),
+    get_assoc(H, Cons, Entries),
     member(cons(Pat, SA, Seen), Entries), Pat =@= Task,
     same_state(D, S0, SA), !.
 
@@ -530,8 +532,8 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 %  before it leaves it) or is being tried. The chain's visits are facts
 %  '$closed'(Chain, Hash, Task, State), removed when the search ends; a
 %  chain starts at a call that is not a tail call (its first recursive task
-%  gives it an id, `chain` in Anc; a call that is not a tail call marks it
-%  `new`). Not with a depth bound (a state cut off deeper may succeed
+%  gives it an id, the first field of Anc; a call that is not a tail call
+%  marks it `new`). Not with a depth bound (a state cut off deeper may succeed
 %  shallower). States are recorded only once the search has backtracked
 %  more than 100 times: before that no branch has been left to come back
 %  to, and a search that never backtracks (Towers) pays only for the ids
@@ -545,10 +547,11 @@ chains(ctx(_, Bound, _, _, _)) :- Bound >= 1000000.
 chain_check(D, Bound, Counters, Task, S0, Anc0, Anc) :-
     (   chains(ctx(D, Bound, _, _, Counters)),
         callable(Task), ground(Task), functor(Task, N, A), D:'$recursive'(N, A)
-    ->  (   get_assoc(chain, Anc0, Id0), Id0 \== new
+    ->  Anc0 = anc(Id0, NotLast, Needs, Cons),
+        (   Id0 \== new
         ->  Id = Id0, Anc = Anc0
         ;   flag(serpe_chain, Id, Id + 1),
-            put_assoc(chain, Anc0, Id, Anc)
+            Anc = anc(Id, NotLast, Needs, Cons)
         ),
         (   arg(2, Counters, Backtracks), Backtracks > 100
         ->  S0 = state(_, H),
@@ -562,8 +565,8 @@ chain_check(D, Bound, Counters, Task, S0, Anc0, Anc) :-
 %  new_chain(+Ctx, +Anc0, -Anc): a call that is not a tail call starts a
 %  chain of its own.
 new_chain(Ctx, Anc0, Anc) :-
-    (   chains(Ctx), get_assoc(chain, Anc0, Id), Id \== new
-    ->  put_assoc(chain, Anc0, new, Anc)
+    (   chains(Ctx), Anc0 = anc(Id, NotLast, Needs, Cons), Id \== new
+    ->  Anc = anc(new, NotLast, Needs, Cons)
     ;   Anc = Anc0
     ).
 
@@ -579,6 +582,16 @@ record_closed(D, Id, H, Task, S0) :-
     ;   true
     ).
 
+%  revisit_check(+D, +Task, +S0, +Seen, +Anc0, -Anc, -Mark): fails if the
+%  ground recursive Task is an ancestor of itself in the same state;
+%  else files it in the revisit table, a term of 4096 buckets (by state
+%  hash) in the global variable serpe_revisits, extended with setarg/3,
+%  which backtracking undoes; revisit_exit(Mark) takes the entry out when
+%  Task is refined (and backtracking into its refinement puts it back).
+%  Every level of a path 131,071 tasks deep (Towers p17) used to copy a
+%  path of an AVL of all the ancestors: most of the live data, and most
+%  of the garbage collector's work. A task with unbound arguments that
+%  records its answers (Seen) is filed in Anc for its consumers instead.
 revisit_check(D, Task, S0, Seen, Anc0, Anc, Mark) :-
     (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
     (   D:'$recursive'(N, A), ground(Task)
@@ -593,8 +606,10 @@ revisit_check(D, Task, S0, Seen, Anc0, Anc, Mark) :-
     ;   Seen \== none                        % unbound arguments may bind
     ->  S0 = state(_, H),                    % differently: not a revisit,
         copy_term(Task, Pat),                % but its answers can be shared
-        (   get_assoc(H, Anc0, Entries) -> true ; Entries = [] ),
-        put_assoc(H, Anc0, [cons(Pat, S0, Seen)|Entries], Anc),
+        Anc0 = anc(Chain, NotLast, Needs, Cons0),
+        (   get_assoc(H, Cons0, Entries) -> true ; Entries = [] ),
+        put_assoc(H, Cons0, [cons(Pat, S0, Seen)|Entries], Cons),
+        Anc = anc(Chain, NotLast, Needs, Cons),
         Mark = none
     ;   Anc = Anc0, Mark = none
     ).
@@ -604,6 +619,19 @@ revisit_check(D, Task, S0, Seen, Anc0, Anc, Mark) :-
 :- dynamic empty_revisits/1.
 :- initialization(( length(Bs, 4096), maplist(=([]), Bs), T =.. ['$revisits'|Bs],
                     assertz(empty_revisits(T)) )).
+
+%  What a task's refinement knows of its ancestors:
+%    anc(Chain, NotLast, Needs, Cons)
+%  Chain: the id of the chain of tail calls it belongs to (chain_check/7),
+%  `new` where a chain starts; NotLast: whether some ancestor is not the
+%  last step of its method (reach_check/4); Needs: the monotone facts the
+%  commands after it need (with_needs/5); Cons: an AVL from state hash to
+%  the left-recursive calls whose answers it may consume (consumer/5). One
+%  term, so that setting a field costs one small term, not a path of a
+%  tree (the revisits of ground tasks are in a table of their own).
+empty_anc(anc(new, false, [], t)).
+
+anc_needs(anc(_, _, Needs, _), Needs) :- Needs \== [].
 
 %  revisit_exit(+Mark): the task is refined, so it is no longer an
 %  ancestor of what comes next: its entry leaves the table.
@@ -620,7 +648,7 @@ revisit_exit(left(I, Old)) :-
 reach_check(D, Task, S0, Anc) :-
     (   b_getval(serpe_reach, true),
         b_getval(serpe_reach_dirty, true),
-        \+ get_assoc('$not_last', Anc, _),
+        Anc = anc(_, false, _, _),
         (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
         D:'$recursive'(N, A)
     ->  b_getval(serpe_pending, Ts),
@@ -645,15 +673,19 @@ with_needs(ctx(D, _, _, _, _), Code, S0, Anc0, Anc) :-
     (   b_getval(serpe_needs, true),
         pending_needs(D, Code, New), New \== []
     ->  forall(member(X, New), state_var_value(D, S0, X, t)),
-        (   get_assoc('$needs', Anc0, Old) -> append(New, Old, All) ; All = New ),
-        put_assoc('$needs', Anc0, All, Anc)
+        Anc0 = anc(Chain, NotLast, Old, Cons),
+        append(New, Old, All),
+        Anc = anc(Chain, NotLast, All, Cons)
     ;   Anc = Anc0
     ).
 
 %  not_last(+Anc0, -Anc): the subtask is not the last step of its method
 %  (something waits for it), so reach_check/4 does not apply below it.
 not_last(Anc0, Anc) :-
-    (   b_getval(serpe_reach, true) -> put_assoc('$not_last', Anc0, true, Anc) ; Anc = Anc0 ).
+    (   b_getval(serpe_reach, true), Anc0 = anc(Chain, false, Needs, Cons)
+    ->  Anc = anc(Chain, true, Needs, Cons)
+    ;   Anc = Anc0
+    ).
 
 plain_task(T) :- \+ T = rest(_, _), \+ T = with_method(_, _), \+ T = achieve(_).
 
@@ -682,7 +714,7 @@ ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|K
     ;   gamma_binding(D, S0, A, S1a)      % lifted: the precondition binds A
     ),
     assumed_outcome(D, A, S1a, S1),
-    \+ ( get_assoc('$needs', Anc, Needs), deletes_needed(D, A, Needs) ),
+    \+ ( anc_needs(Anc, Needs), deletes_needed(D, A, Needs) ),
     reach_note(D, A),
     count_node(Ctx),
     horizon_step(Ctx, A),

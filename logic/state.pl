@@ -84,14 +84,30 @@ state_assign(db(M, K), SV, V, S) :- !,
     retractall(M:'$sv_value'(K, H, SV, _)),
     assertz(M:'$sv_value'(K, H, SV, V)).
 state_assign(state(T0, H0), SV, V, S) :-
-    (   get_assoc(SV, T0, Old)
-    ->  (   Old == V
+    (   replace_entry(T0, SV, Old, V, T)  % an entry there already: its value
+    ->  (   Old == V                      % replaced in one pass down the tree
         ->  S = state(T0, H0)             % unchanged: the same state, so that
         ;   entry_hash(SV, Old, HO),      % comparing it with its parent is
-            assign_new(T0, H0, HO, SV, V, S)   % one identity test
+            entry_hash(SV, V, HN),        % one identity test
+            H is H0 xor HO xor HN,
+            S = state(T, H)
         )
     ;   assign_new(T0, H0, 0, SV, V, S)
     ).
+
+%  replace_entry(+T0, +Key, -Old, +V, -T): AVL T0 has Key, with value Old;
+%  T is T0 with V there instead. The shape does not change, so nothing is
+%  rebalanced (put_assoc/4 on a key it has finds it once more and
+%  rebalances a path that needs none). Fails if Key is not in T0.
+replace_entry(t(K, V0, B, L, R), Key, Old, V, T) :-
+    compare(O, Key, K),
+    replace_entry_(O, Key, Old, V, K, V0, B, L, R, T).
+
+replace_entry_(=, _, V0, V, K, V0, B, L, R, t(K, V, B, L, R)).
+replace_entry_(<, Key, Old, V, K, V0, B, L, R, t(K, V0, B, L1, R)) :-
+    replace_entry(L, Key, Old, V, L1).
+replace_entry_(>, Key, Old, V, K, V0, B, L, R, t(K, V0, B, L, R1)) :-
+    replace_entry(R, Key, Old, V, R1).
 
 assign_new(T0, H0, HO, SV, V, state(T, H)) :-
     entry_hash(SV, V, HN),
