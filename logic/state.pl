@@ -84,12 +84,13 @@ state_assign(db(M, K), SV, V, S) :- !,
     retractall(M:'$sv_value'(K, H, SV, _)),
     assertz(M:'$sv_value'(K, H, SV, V)).
 state_assign(state(T0, H0), SV, V, S) :-
-    (   replace_entry(T0, SV, Old, V, T)  % an entry there already: its value
-    ->  (   Old == V                      % replaced in one pass down the tree
+    (   get_assoc(SV, T0, Old)
+    ->  (   Old == V
         ->  S = state(T0, H0)             % unchanged: the same state, so that
         ;   entry_hash(SV, Old, HO),      % comparing it with its parent is
             entry_hash(SV, V, HN),        % one identity test
             H is H0 xor HO xor HN,
+            replace_entry(T0, SV, _, V, T),   % the shape stays: no rebalancing
             S = state(T, H)
         )
     ;   assign_new(T0, H0, 0, SV, V, S)
