@@ -14,7 +14,9 @@ half of itself (0, 1, 2, 3, 4, 6, 9, 13, 19, ...), since a plan may finish
 before the horizon and proving that none fits just below the needed
 length is the expensive part. With `optimal`, the least total action cost
 among the plans of at most H steps, H the first horizon with a plan (or the
-one given).
+one given) and a few beyond; where the control graph has no cycle, also at
+step_bound(), past which no plan goes, so that the least cost is over all
+plans (within the stack limit).
 
 What comes back has the Prolog engine's shape (PlanResult: status, plan,
 refinement trees, stats), with the ASP figures in `stats.asp`.
@@ -23,6 +25,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import re
 import resource
 import time
 from dataclasses import dataclass
@@ -91,9 +94,13 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     g = grounded or ground(domain, task)
     info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
             "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
+    bound = step_bound(g.facts) if optimal and horizon is None else None
+    if bound is not None and (bound[1] > max_level or bound[0] > max_horizon):
+        bound = None                   # plans the stack or horizon limits cut off
+    info["step_bound"] = bound[0] if bound else None
     opts = dict(optimal=optimal, horizon=horizon, max_horizon=max_horizon,
                 time_limit=None if time_limit is None else max(0.0, time_limit - g.seconds),
-                max_level=max_level, slack=slack)
+                max_level=max_level, slack=slack, bound=bound[0] if bound else None)
     if memory_limit_mb:
         out = _solve_in_child(g.facts, opts, memory_limit_mb)
     else:
@@ -113,6 +120,14 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
         # (a plan of cost 0 cannot be bettered: costs are not negative)
         info["optimal"] = bool(optimal and (out.get("proven") or out.get("exhausted")
                                             or info["cost"] == 0))
+        # over which plans: all of them when the horizon reached the step
+        # bound (or the cost is 0), else those of at most `covered` steps
+        info["optimal_over"] = None
+        if optimal and (out.get("all_plans") or info["cost"] == 0):
+            info["optimal"], info["optimal_over"] = True, "all plans"
+        elif info["optimal"]:
+            k = out.get("covered") or out.get("horizon")
+            info["optimal_over"] = f"plans of at most {k} steps"
     seconds = time.perf_counter() - t_start
     stats = Stats(nodes=g.nodes, backtracks=0, seconds=seconds,
                   depth=max((tr.depth() for tr in trees), default=0), engine="asp", asp=info)
@@ -260,8 +275,8 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
                 status = Status.SOLVED
                 best["exhausted"] = res.exhausted and finished
                 best["horizon"] = t
-                if optimal and horizon is None and slack > 0:
-                    _widen(ctl, t, slack, best, on_model, deadline)
+                if optimal and horizon is None and (slack > 0 or opts.get("bound")):
+                    _widen(ctl, t, slack, best, on_model, deadline, opts.get("bound"))
                 break
             if not finished:
                 status = Status.TIME_LIMIT
@@ -298,11 +313,112 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
            "ground_size": ground_size, "undecided_horizons": unknown, "error": error}
     if status is Status.SOLVED:
         out.update(symbols=best["symbols"], cost=best["cost"], proven=best.get("proven"),
-                   exhausted=best.get("exhausted"))
+                   exhausted=best.get("exhausted"), covered=best.get("covered"),
+                   all_plans=bool(best.get("global")))
     return out
 
 
 MIN_CONFLICTS = 2000       # the least a horizon below a plan gets
+
+_FACT = re.compile(r"(o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|out|"
+                   r"inst|entry|root|goal_task)\(([-0-9,]*)\)\.")
+
+
+def step_bound(facts: str) -> Optional[tuple[int, int]]:
+    """(steps, levels): the most steps of the refinement stacks any
+    complete plan of the control graph can take, and the deepest stack it
+    can need; None if that is unbounded: a call that can reach itself (a
+    recursive task, a loop), or a goal that may fall back on classical
+    planning (any number of actions). Each outcome is one step (a call,
+    with the step that pushes the instance; a return); frames that only
+    return are left in the step that reaches them, so a plan may take
+    fewer. Solving at this horizon covers every plan, so an optimum proved
+    there is the least cost of all plans, not only of the short ones."""
+    outs: dict[int, list[tuple[str, list[int]]]] = {}
+    insts: dict[int, list[int]] = {}
+    entry: dict[int, int] = {}
+    branches: dict[tuple[int, int], list[int]] = {}
+    roots: list[int] = []
+    for name, args in _FACT.findall(facts):
+        a = [int(x) for x in args.split(",")] if args else []
+        if name == "goal_task":
+            return None
+        if name == "root":
+            roots.append(a[1])
+        elif name == "inst":
+            insts.setdefault(a[0], []).append(a[1])
+        elif name == "entry":
+            entry[a[0]] = a[1]
+        elif name == "o_branch":
+            branches.setdefault((a[0], a[1]), []).append(a[3])
+        else:
+            outs.setdefault(a[0], []).append((name, a))
+    memo: dict[int, tuple[int, int]] = {}
+
+    def node(n: int) -> tuple[int, int]:
+        """(steps, levels) from node n at the top of its frame to its return:
+        depth first, iteratively (graphs can be deeper than Python's stack);
+        a successor still on the path is a cycle."""
+        if n in memo:
+            return memo[n]
+        path = {n}
+        stack = [(n, iter(successors(n)))]
+        while stack:
+            m, todo = stack[-1]
+            k = next((k for k in todo if k not in memo), None)
+            if k is None:
+                memo[m] = combine(m)
+                path.discard(m)
+                stack.pop()
+            elif k in path:
+                raise _Unbounded
+            else:
+                path.add(k)
+                stack.append((k, iter(successors(k))))
+        return memo[n]
+
+    def successors(m: int) -> list[int]:
+        out = []
+        for name, a in outs.get(m, []):
+            if name in ("o_act", "o_set", "o_nop"):
+                out.append(a[-1])
+            elif name == "o_call":
+                out.extend(entry[i] for i in insts.get(a[2], []) if i in entry)
+                out.append(a[3])
+            elif name == "o_fork":
+                out.extend(branches.get((a[0], a[1]), []))
+                out.append(a[2])
+        return list(dict.fromkeys(out))
+
+    def combine(m: int) -> tuple[int, int]:
+        steps, levels = 0, 1
+        for name, a in outs.get(m, []):
+            if name in ("o_act", "o_set", "o_nop"):
+                s2, l2 = memo[a[-1]]
+                steps, levels = max(steps, 1 + s2), max(levels, l2)
+            elif name == "o_call":
+                body = [memo[entry[i]] for i in insts.get(a[2], []) if i in entry]
+                s2, l2 = memo[a[3]]
+                steps = max(steps, 1 + max((b[0] for b in body), default=0) + s2)
+                levels = max(levels, l2, 1 + max((b[1] for b in body), default=0))
+            elif name == "o_fork":
+                bs = [memo[e] for e in branches.get((a[0], a[1]), [])]
+                s2, l2 = memo[a[2]]
+                steps = max(steps, 1 + sum(b[0] for b in bs) + s2)
+                levels = max(levels, l2, *(b[1] for b in bs))
+            else:                                # o_ret, o_goal, o_fail: one step
+                steps = max(steps, 1)
+        return steps, levels
+
+    try:
+        found = [node(r) for r in roots]
+    except _Unbounded:
+        return None
+    return sum(f[0] for f in found), max((f[1] for f in found), default=0)
+
+
+class _Unbounded(Exception):
+    """A cycle in the control graph."""
 
 
 def _solve(ctl, on_model, seconds: Optional[float], conflicts: Optional[int] = None):
@@ -324,24 +440,40 @@ def _conflicts(ctl) -> int:
     return 0
 
 
-def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline) -> None:
-    """Optimal mode: look for cheaper plans at horizons t+1 .. t+slack."""
+def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline,
+           bound: Optional[int] = None) -> None:
+    """Optimal mode: look for cheaper plans at horizons t+1 .. t+slack, and
+    at `bound` (step_bound/1: no plan needs more steps) when there is one.
+    best["covered"] is the largest horizon whose every plan was weighed
+    (its solve ran to the end); best["global"] whether that covers all
+    plans."""
     import clingo
 
     found = dict(best)
-    for k in range(t + 1, t + slack + 1):
+    found["covered"] = t if best.get("exhausted") else None
+    horizons = list(range(t + 1, t + slack + 1))
+    if bound is not None:
+        horizons = [k for k in horizons if k < bound] + ([bound] if bound > t else [])
+    prev = t
+    for k in horizons:
         if deadline is not None and time.perf_counter() > deadline:
             break
-        ctl.release_external(clingo.Function("query", [clingo.Number(k - 1)]))
-        ctl.ground([("step", [clingo.Number(k)]), ("check", [clingo.Number(k)])])
+        ctl.release_external(clingo.Function("query", [clingo.Number(prev)]))
+        ctl.ground([("step", [clingo.Number(j)]) for j in range(prev + 1, k + 1)]
+                   + [("check", [clingo.Number(k)])])
         ctl.assign_external(clingo.Function("query", [clingo.Number(k)]), True)
+        prev = k
         best.clear()
         remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
         done, res = _solve(ctl, on_model, remaining)
         if res.satisfiable and "cost" in best and best["cost"] < found["cost"]:
-            found = dict(best, exhausted=res.exhausted and done, horizon=k)
+            found = dict(best, exhausted=res.exhausted and done, horizon=k,
+                         covered=found.get("covered"))
         if not done:
             break
+        found["covered"] = k                     # every plan of at most k steps weighed
+    found["global"] = bound is not None and found.get("covered") is not None \
+        and found["covered"] >= bound
     best.clear()
     best.update(found)
 

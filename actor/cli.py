@@ -101,7 +101,9 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
                                               "tasks and concurrent branches) or portfolio "
                                               "(both at once, the first valid plan).")] = "prolog",
          optimal: Annotated[bool, typer.Option("--optimal", help="asp: least total action cost "
-                                               "within the horizon.")] = False,
+                                               "(over all plans where the control graph "
+                                               "bounds their steps, else within the "
+                                               "horizon).")] = False,
          horizon: Annotated[Optional[int], typer.Option(help="asp: solve at this many steps "
                                                         "(default: grow until a plan).")] = None,
          memory_limit: Annotated[int, typer.Option(help="asp: megabytes for clingo (it runs "

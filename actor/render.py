@@ -51,7 +51,8 @@ def result_text(result: PlanResult) -> str:
                 f"solving {(a.get('solving_seconds') or 0) * 1000:.0f} ms, {s.seconds * 1000:.0f} ms in all)")
         out = [line]
         if result.solved:
-            out.append(f"cost: {a.get('cost')}" + (" (optimal within the horizon)" if a.get("optimal") else ""))
+            over = a.get("optimal_over") or "plans within the horizon"
+            out.append(f"cost: {a.get('cost')}" + (f" (optimal over {over})" if a.get("optimal") else ""))
     else:
         out = [f"status: {result.status.value}  ({s.nodes} nodes, {s.backtracks} backtracks, "
                f"depth {s.depth}, {s.seconds * 1000:.1f} ms)"]
@@ -59,7 +60,7 @@ def result_text(result: PlanResult) -> str:
         pf = s.asp["portfolio"]
         out.append(f"portfolio: {pf['winner']} answered first ({pf['seconds']:.2f} s); the other: {pf['other']}")
     if result.solved:
-        out.append(f"plan ({len(result.plan)} actions):")
+        out.append(f"plan ({len(result.plan)} action{'' if len(result.plan) == 1 else 's'}):")
         out += [f"  {i:3d}. {a}" for i, a in enumerate(result.plan, 1)]
         if result.valid is not None:
             out.append("validator: plan and refinement tree valid" if result.valid

@@ -273,3 +273,53 @@ def test_classical_fallback_gives_up_within_its_horizon():
     r = dom.plan("achieve([top(p1)=c2, top(p3)=c3, pos(c1)=c2])", time_limit=60)
     assert r.status is Status.NO_PLAN
     assert r.stats.seconds < 20
+
+
+DEEP = """% the cheap plan is deep: one action under 13 levels of tasks
+state_var(done, boolean, f).
+action(a1, [], [done := t]).
+action(a2, [], []).
+action(a3, [], []).
+action(b, [], [done := t]).
+method(m_shallow, top, [], [a1, a2, a3]).
+method(m_deep, top, [], [d1]).
+""" + "".join(f"method(m_d{i}, d{i}, [], [d{i + 1}]).\n" for i in range(1, 13)) + """
+method(m_d13, d13, [], [b]).
+task(top).
+"""
+
+
+def test_optimal_covers_every_plan_where_the_graph_bounds_the_steps(tmp_path):
+    from actor.asp import ground, step_bound
+    f = tmp_path / "deep.pl"
+    f.write_text(DEEP)
+    dom = load_domain(f)
+    steps, levels = step_bound(ground(dom).facts)
+    assert levels == 15 and steps >= 28     # the root frame and 14 methods deep
+    # the first horizon with a plan holds only the shallow one (3 actions);
+    # the cheap one needs a step per call and per return on the way down
+    r = plan_asp(dom, optimal=True, slack=0)
+    assert r.solved and r.valid and r.plan == ["b"]
+    assert r.stats.asp["optimal"] and r.stats.asp["optimal_over"] == "all plans"
+    assert r.stats.asp["step_bound"] == steps
+    first = plan_asp(dom)                          # not optimal: the first plan found
+    assert first.plan == ["a1", "a2", "a3"]
+
+
+def test_optimal_in_a_recursive_domain_says_how_far_it_looked():
+    from actor.asp import ground, step_bound
+    dom = load_domain(DOMAINS / "containers_interleave.pl")
+    assert step_bound(ground(dom).facts) is None   # navigate/2 calls itself
+    r = plan_asp(dom, optimal=True)
+    assert r.stats.asp["step_bound"] is None
+    assert r.stats.asp["optimal_over"] == f"plans of at most {r.stats.asp['horizon'] + 6} steps"
+
+
+@pytest.mark.parametrize("name", ["dispatch.pl", "dead_ends.pl"])
+def test_the_step_bound_is_never_below_a_plan(name):
+    from actor.asp import ground, step_bound
+    dom = load_domain(DOMAINS / name)
+    steps, _ = step_bound(ground(dom).facts)
+    r = plan_asp(dom, optimal=True)
+    assert r.solved and r.stats.asp["horizon"] <= steps
+    assert r.stats.asp["optimal_over"] == "all plans"
