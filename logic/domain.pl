@@ -686,7 +686,8 @@ assert_decls(Decls, D) :-
     forall(member(Decl, Decls), assert_decl(Decl, Env, D)),
     ensure_defined(D),
     assert_recursive_tasks(D),
-    compile_domain(D).
+    compile_domain(D),
+    catch(domain_initial_state(D, _), _, true).   % made now, not by the first plan
 
 %  '$rigid_set'(N, A): rigid relation N/A is given by facts only, no two
 %  the same, so each of its answers comes once (compile.pl).
