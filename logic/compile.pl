@@ -6,6 +6,8 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(solution_sequences)).   % distinct/2, in compiled preconditions
+:- use_module(library(yall)).
+:- use_module(library(pairs)).
 
 /** <module> Tests compiled into clauses
 
@@ -36,7 +38,68 @@ compile_test(D, Test, '$ct'(Id, Vars), ('$test'(Id, S, Vars) :- Goal)) :-
     next_id(Id),
     term_variables(Test, Vars),
     ct(Test, D, S, Goal0),
-    untrue(Goal0, Goal).
+    untrue(Goal0, Goal1),
+    shared_reads(Goal1, Goal).
+
+%! shared_reads(+G0, -G) is det.
+%  A state variable read more than once in one test (is_done(B) reads
+%  pos(B) under a negation and in both branches of a disjunction) is read
+%  once, when the clause is entered, if its term is ground then: each read
+%  takes that value (`nonvar(P) -> V = P`), and reads the state itself
+%  only if the term was not ground at entry (or had no value).
+shared_reads(G0, G) :-
+    sv_reads(G0, Xs, []),                 % not findall/3: it would copy the terms
+    repeated(Xs, Rep),
+    (   Rep == []
+    ->  G = G0
+    ;   maplist([X, X-_]>>true, Rep, Cells),
+        cache_reads(G0, Cells, G1),
+        hoisted(Cells, G0, G1, G)
+    ).
+
+%  hoisted(+Cells, +G0, +G1, -G): G1 after a read of each shared term
+%  (from the sv_value/5 goal of G0 that reads it) when it is ground.
+hoisted([], _, G, G).
+hoisted([X-P|Cs], G0, G1, (( ground(X), Read -> P = P0 ; true ), G)) :-
+    once(( sv_goal(G0, Read0), arg(2, Read0, SV), arg(4, SV, Y), Y == X )),
+    Read0 = state:sv_value(D, S, Def, _, _),
+    Read = state:sv_value(D, S, Def, X, P0),
+    hoisted(Cs, G0, G1, G).
+
+sv_goal(G, _) :- var(G), !, fail.
+sv_goal((A, B), R) :- !, ( sv_goal(A, R) ; sv_goal(B, R) ).
+sv_goal((A ; B), R) :- !, ( sv_goal(A, R) ; sv_goal(B, R) ).
+sv_goal((A -> B), R) :- !, ( sv_goal(A, R) ; sv_goal(B, R) ).
+sv_goal(\+ A, R) :- !, sv_goal(A, R).
+sv_goal(R, R) :- R = state:sv_value(_, _, _, _, _).
+
+sv_reads(G, Xs, Xs) :- var(G), !.
+sv_reads((A, B), Xs0, Xs) :- !, sv_reads(A, Xs0, Xs1), sv_reads(B, Xs1, Xs).
+sv_reads((A ; B), Xs0, Xs) :- !, sv_reads(A, Xs0, Xs1), sv_reads(B, Xs1, Xs).
+sv_reads((A -> B), Xs0, Xs) :- !, sv_reads(A, Xs0, Xs1), sv_reads(B, Xs1, Xs).
+sv_reads(\+ A, Xs0, Xs) :- !, sv_reads(A, Xs0, Xs).
+sv_reads(state:sv_value(_, _, _, X, _), [X|Xs], Xs) :- compound(X), !.
+sv_reads(_, Xs, Xs).
+
+%  repeated(+Xs, -Rep): the terms that occur more than once in Xs (==).
+repeated([], []).
+repeated([X|Xs], Rep) :-
+    (   member(Y, Xs), Y == X
+    ->  exclude(==(X), Xs, Rest), Rep = [X|Rep1]
+    ;   Rest = Xs, Rep = Rep1
+    ),
+    repeated(Rest, Rep1).
+
+cache_reads(G, _, G) :- var(G), !.
+cache_reads((A0, B0), Cs, (A, B)) :- !, cache_reads(A0, Cs, A), cache_reads(B0, Cs, B).
+cache_reads((A0 ; B0), Cs, (A ; B)) :- !, cache_reads(A0, Cs, A), cache_reads(B0, Cs, B).
+cache_reads((A0 -> B0), Cs, (A -> B)) :- !, cache_reads(A0, Cs, A), cache_reads(B0, Cs, B).
+cache_reads(\+ A0, Cs, \+ A) :- !, cache_reads(A0, Cs, A).
+cache_reads(state:sv_value(D, S, Def, X, V), Cs,
+            ( nonvar(P) -> V = P ; state:sv_value(D, S, Def, X, V) )) :-
+    member(Y-P, Cs), Y == X, !.
+cache_reads(G, _, G).
+
 
 %! compile_pre(+D, +Test, +Head, -Compiled, -Clause) is det.
 %  compile_test/4 for the precondition of a method instance Head: each

@@ -707,7 +707,7 @@ compile_domain(D) :-
     findall(H-B, D:'$derived'(H, B), Ds),
     assert_lookahead(D, Ms, As),
     forall(member(H-B, Ds),
-           ( compile:ct(B, D, S, G0), compile:untrue(G0, G),
+           ( compile:ct(B, D, S, G0), compile:untrue(G0, G1), compile:shared_reads(G1, G),
              assertz(D:('$derived_c'(H, S) :- G)) )),
     retractall(D:'$method'(_, _, _, _, _, _, _)),
     forall(member(m(K, T, H, P, B, Ty, Bi), Ms),

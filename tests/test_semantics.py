@@ -210,3 +210,30 @@ init(at(a), t). init(lit(a), t). init(lit(b), t).
     assert [i.method for i in dom.instances("light")] == ["m_some(a)", "m_some(b)"]
     assert [i.method for i in dom.instances("hop(b)")] == ["m_rule(a)", "m_rule(c)"]
     assert [i.method for i in dom.instances("next(a)")] == ["m_facts(b)"]
+
+
+def test_a_state_variable_read_twice_in_a_test_gives_the_same_answers(tmp_path):
+    # compile:shared_reads/2 reads such a state variable once, at the
+    # clause's entry, when its term is ground then; not when it is bound
+    # later (X by isa/2, again on backtracking), nor when it has no value
+    f = tmp_path / "twice.pl"
+    f.write_text("""
+type(place, [a, b, c, d]).
+state_var(color(place), [red, green]).
+state_var(mark(place), [m1, m2]).
+action(go(X), [], []).
+init(color(a), red). init(color(b), green). init(color(c), red). init(color(d), green).
+init(mark(a), m1). init(mark(b), m2).
+derived(red_not_green(X), [isa(X, place), color(X) = red, \\+ color(X) = green]).
+derived(not_m2(X), [\\+ mark(X) = m2, (mark(X) = m1 ; true)]).
+derived(m1_twice(X), [mark(X) = m1, \\+ mark(X) = m2]).
+method(m_red(X), red, [red_not_green(X)], [go(X)]).
+method(m_not2(X), not2, [isa(X, place), not_m2(X)], [go(X)]).
+method(m_one(X), one(X), [m1_twice(X)], [go(X)]).
+""")
+    dom = load_domain(f)
+    assert [i.method for i in dom.instances("red")] == ["m_red(a)", "m_red(c)"]
+    # c and d have no mark: the negation holds, the disjunction's second way
+    assert [i.method for i in dom.instances("not2")] == ["m_not2(a)", "m_not2(c)", "m_not2(d)"]
+    assert [i.method for i in dom.instances("one(a)")] == ["m_one(a)"]
+    assert dom.instances("one(b)") == [] and dom.instances("one(c)") == []
