@@ -6,8 +6,6 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(solution_sequences)).   % distinct/2, in compiled preconditions
-:- use_module(library(yall)).
-:- use_module(library(pairs)).
 
 /** <module> Tests compiled into clauses
 
@@ -48,58 +46,51 @@ compile_test(D, Test, '$ct'(Id, Vars), ('$test'(Id, S, Vars) :- Goal)) :-
 %  takes that value (`nonvar(P) -> V = P`), and reads the state itself
 %  only if the term was not ground at entry (or had no value).
 shared_reads(G0, G) :-
-    sv_reads(G0, Xs, []),                 % not findall/3: it would copy the terms
-    repeated(Xs, Rep),
+    sv_reads(G0, Reads, []),              % not findall/3: it would copy the terms
+    repeated(Reads, Rep),
     (   Rep == []
     ->  G = G0
-    ;   maplist([X, X-_]>>true, Rep, Cells),
-        cache_reads(G0, Cells, G1),
-        hoisted(Cells, G0, G1, G)
+    ;   cache_reads(Rep, G0, G1),
+        foldl(hoist, Rep, G1, G)
     ).
 
-%  hoisted(+Cells, +G0, +G1, -G): G1 after a read of each shared term
-%  (from the sv_value/5 goal of G0 that reads it) when it is ground.
-hoisted([], _, G, G).
-hoisted([X-P|Cs], G0, G1, (( ground(X), Read -> P = P0 ; true ), G)) :-
-    once(( sv_goal(G0, Read0), arg(2, Read0, SV), arg(4, SV, Y), Y == X )),
-    Read0 = state:sv_value(D, S, Def, _, _),
-    Read = state:sv_value(D, S, Def, X, P0),
-    hoisted(Cs, G0, G1, G).
+%  hoist(+Read-P, +G0, -G): G0 after reading Read's term into P, if ground.
+hoist((state:sv_value(D, S, Def, X, _))-P, G0,
+      (( ground(X), state:sv_value(D, S, Def, X, V) -> P = V ; true ), G0)).
 
-sv_goal(G, _) :- var(G), !, fail.
-sv_goal((A, B), R) :- !, ( sv_goal(A, R) ; sv_goal(B, R) ).
-sv_goal((A ; B), R) :- !, ( sv_goal(A, R) ; sv_goal(B, R) ).
-sv_goal((A -> B), R) :- !, ( sv_goal(A, R) ; sv_goal(B, R) ).
-sv_goal(\+ A, R) :- !, sv_goal(A, R).
-sv_goal(R, R) :- R = state:sv_value(_, _, _, _, _).
+%  sub_goals(?G, ?Parts, ?G1, ?Parts1): G is a control construct of the
+%  compiled tests with the goals Parts; G1 the same with Parts1.
+sub_goals((A, B), [A, B], (A1, B1), [A1, B1]).
+sub_goals((A ; B), [A, B], (A1 ; B1), [A1, B1]).
+sub_goals((A -> B), [A, B], (A1 -> B1), [A1, B1]).
+sub_goals(\+ A, [A], \+ A1, [A1]).
 
-sv_reads(G, Xs, Xs) :- var(G), !.
-sv_reads((A, B), Xs0, Xs) :- !, sv_reads(A, Xs0, Xs1), sv_reads(B, Xs1, Xs).
-sv_reads((A ; B), Xs0, Xs) :- !, sv_reads(A, Xs0, Xs1), sv_reads(B, Xs1, Xs).
-sv_reads((A -> B), Xs0, Xs) :- !, sv_reads(A, Xs0, Xs1), sv_reads(B, Xs1, Xs).
-sv_reads(\+ A, Xs0, Xs) :- !, sv_reads(A, Xs0, Xs).
-sv_reads(state:sv_value(_, _, _, X, _), [X|Xs], Xs) :- compound(X), !.
-sv_reads(_, Xs, Xs).
+%  sv_reads(+G, -Reads, ?Tail): the sv_value/5 goals of G, in order.
+sv_reads(G, Rs0, Rs) :- var(G), !, Rs0 = Rs.
+sv_reads(G, Rs0, Rs) :- sub_goals(G, Parts, _, _), !, foldl(sv_reads, Parts, Rs0, Rs).
+sv_reads(G, [G|Rs], Rs) :- G = state:sv_value(_, _, _, X, _), compound(X), !.
+sv_reads(_, Rs, Rs).
 
-%  repeated(+Xs, -Rep): the terms that occur more than once in Xs (==).
+%  repeated(+Reads, -Rep): Read-P for each term read more than once (==),
+%  P a fresh variable for its value.
 repeated([], []).
-repeated([X|Xs], Rep) :-
-    (   member(Y, Xs), Y == X
-    ->  exclude(==(X), Xs, Rest), Rep = [X|Rep1]
-    ;   Rest = Xs, Rep = Rep1
+repeated([R|Rs], Rep) :-
+    R = state:sv_value(_, _, _, X, _),
+    (   member(state:sv_value(_, _, _, Y, _), Rs), Y == X
+    ->  exclude(reads(X), Rs, Rest), Rep = [R-_|Rep1]
+    ;   Rest = Rs, Rep = Rep1
     ),
     repeated(Rest, Rep1).
 
-cache_reads(G, _, G) :- var(G), !.
-cache_reads((A0, B0), Cs, (A, B)) :- !, cache_reads(A0, Cs, A), cache_reads(B0, Cs, B).
-cache_reads((A0 ; B0), Cs, (A ; B)) :- !, cache_reads(A0, Cs, A), cache_reads(B0, Cs, B).
-cache_reads((A0 -> B0), Cs, (A -> B)) :- !, cache_reads(A0, Cs, A), cache_reads(B0, Cs, B).
-cache_reads(\+ A0, Cs, \+ A) :- !, cache_reads(A0, Cs, A).
-cache_reads(state:sv_value(D, S, Def, X, V), Cs,
-            ( nonvar(P) -> V = P ; state:sv_value(D, S, Def, X, V) )) :-
-    member(Y-P, Cs), Y == X, !.
-cache_reads(G, _, G).
+reads(X, state:sv_value(_, _, _, Y, _)) :- Y == X.
 
+cache_reads(_, G, G) :- var(G), !.
+cache_reads(Rep, G0, G) :- sub_goals(G0, Parts0, G, Parts), !,
+    maplist(cache_reads(Rep), Parts0, Parts).
+cache_reads(Rep, state:sv_value(D, S, Def, X, V),
+            ( nonvar(P) -> V = P ; state:sv_value(D, S, Def, X, V) )) :-
+    member((state:sv_value(_, _, _, Y, _))-P, Rep), Y == X, !.
+cache_reads(_, G, G).
 
 %! compile_pre(+D, +Test, +Head, -Compiled, -Clause) is det.
 %  compile_test/4 for the precondition of a method instance Head: each
