@@ -90,25 +90,24 @@ state_assign(state(T0, H0), SV, V, S) :-
         ;   entry_hash(SV, Old, HO),      % comparing it with its parent is
             entry_hash(SV, V, HN),        % one identity test
             H is H0 xor HO xor HN,
-            replace_entry(T0, SV, _, V, T),   % the shape stays: no rebalancing
+            replace_entry(T0, SV, V, T),   % the shape stays: no rebalancing
             S = state(T, H)
         )
     ;   assign_new(T0, H0, 0, SV, V, S)
     ).
 
-%  replace_entry(+T0, +Key, -Old, +V, -T): AVL T0 has Key, with value Old;
-%  T is T0 with V there instead. The shape does not change, so nothing is
-%  rebalanced (put_assoc/4 on a key it has finds it once more and
-%  rebalances a path that needs none). Fails if Key is not in T0.
-replace_entry(t(K, V0, B, L, R), Key, Old, V, T) :-
+%  replace_entry(+T0, +Key, +V, -T): T is AVL T0, which has Key, with V
+%  as Key's value. The shape does not change, so nothing is rebalanced
+%  (put_assoc/4 on a key it has rebalances a path that needs none).
+replace_entry(t(K, V0, B, L, R), Key, V, T) :-
     compare(O, Key, K),
-    replace_entry_(O, Key, Old, V, K, V0, B, L, R, T).
+    replace_entry_(O, Key, V, K, V0, B, L, R, T).
 
-replace_entry_(=, _, V0, V, K, V0, B, L, R, t(K, V, B, L, R)).
-replace_entry_(<, Key, Old, V, K, V0, B, L, R, t(K, V0, B, L1, R)) :-
-    replace_entry(L, Key, Old, V, L1).
-replace_entry_(>, Key, Old, V, K, V0, B, L, R, t(K, V0, B, L, R1)) :-
-    replace_entry(R, Key, Old, V, R1).
+replace_entry_(=, _, V, K, _, B, L, R, t(K, V, B, L, R)).
+replace_entry_(<, Key, V, K, V0, B, L, R, t(K, V0, B, L1, R)) :-
+    replace_entry(L, Key, V, L1).
+replace_entry_(>, Key, V, K, V0, B, L, R, t(K, V0, B, L, R1)) :-
+    replace_entry(R, Key, V, R1).
 
 assign_new(T0, H0, HO, SV, V, state(T, H)) :-
     entry_hash(SV, V, HN),
