@@ -4,7 +4,8 @@ The method structure is GTPyhop's own blocks_htn example (m_moveblocks,
 m_take, m_put); ours is domains/blocks.pl, written after it. For each size
 both plan the same generated problem, each in a fresh process; the script
 prints their times (the fastest of --repeat fresh processes each), peak
-memory, the ratio, and whether the two plans are the same. Needs gtpyhop (`pip install gtpyhop`, or `make bench-gtpyhop`).
+memory, the ratio, our search's own time (the planning call without the
+bridge and the answer's text), and whether the two plans are the same. Needs gtpyhop (`pip install gtpyhop`, or `make bench-gtpyhop`).
 Not a test.
 
     python bench/vs_gtpyhop.py [--sizes 10,20,50,100,200,500,1000] [--seed 1] [--repeat 3]
@@ -33,7 +34,8 @@ with tempfile.TemporaryDirectory() as tmp:
     r = dom.plan(validate=False, time_limit=600)
     secs = time.perf_counter() - t0
 peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-print(json.dumps({"seconds": secs, "peak_kb": peak, "plan": r.plan, "status": r.status.value}))
+print(json.dumps({"seconds": secs, "search": r.stats.seconds, "peak_kb": peak, "plan": r.plan,
+                  "status": r.status.value}))
 """
 
 
@@ -65,14 +67,14 @@ def main() -> None:
     except ImportError:
         raise SystemExit("gtpyhop is not installed: pip install gtpyhop (or make bench-gtpyhop)")
     print(f"{'blocks':>6} {'actions':>8} {'GTPyhop s':>10} {'SeRPE s':>9} {'speed-up':>9} "
-          f"{'GTPyhop MB':>10} {'SeRPE MB':>9} {'same plan':>9}")
+          f"{'search s':>9} {'GTPyhop MB':>10} {'SeRPE MB':>9} {'same plan':>9}")
     for n in map(int, args.sizes.split(",")):
         g = best([sys.executable, str(ROOT / "bench" / "gtpyhop_blocks.py"), str(n), str(args.seed)],
                  args.repeat)
         o = best([sys.executable, "-c", OURS, str(n), str(args.seed), str(ROOT / "domains" / "blocks.pl")],
                  args.repeat)
         print(f"{n:>6} {len(o['plan']):>8} {g['seconds']:>10.3f} {o['seconds']:>9.3f} "
-              f"{g['seconds'] / o['seconds']:>8.2f}x {g['peak_kb'] / 1024:>10.1f} "
+              f"{g['seconds'] / o['seconds']:>8.2f}x {o['search']:>9.3f} {g['peak_kb'] / 1024:>10.1f} "
               f"{o['peak_kb'] / 1024:>9.1f} {str(o['plan'] == g['plan']):>9}")
 
 
