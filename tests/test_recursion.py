@@ -100,3 +100,31 @@ def test_a_tail_recursive_walk_does_not_revisit_a_state_of_its_chain(tmp_path):
     assert r.stats.nodes < 20000
     r = grid(tmp_path, 6, walled=False).plan("reach(c5_5)", time_limit=60)
     assert r.status is Status.SOLVED and r.valid and r.plan[-1].endswith(",c5_5)")
+
+
+def test_a_refined_task_is_no_longer_an_ancestor_of_its_siblings(tmp_path):
+    # t refined in a state, then t again in the same state as the next step:
+    # the second is not inside the first, so it is no revisit (the revisit
+    # table takes a task's entry out once the task is refined, and puts it
+    # back when backtracking goes into that refinement again)
+    f = tmp_path / "siblings.pl"
+    f.write_text("""
+state_var(done, boolean, f).
+action(a, [], []).
+action(finish, [], [done := t]).
+method(m_again, t, [done = t], [a, t]).
+method(m_stop, t, [], []).
+method(m_top, top, [], [t, t, finish]).
+method(m_stop2, u, [], []).
+method(m_loop, u, [], [u]).
+method(m_top2, top2, [], [u, check]).
+method(m_check, check, [done = t], []).
+""")
+    dom = load_domain(f)
+    r = dom.plan("top")
+    assert r.status is Status.SOLVED and r.valid and r.plan == ["finish"]
+    # check fails after u's first refinement; backtracking into u tries
+    # m_loop, whose u is met in u's own state: its entry is back in the
+    # table, so that is a cycle, and the search ends (no plan), not deeper
+    r = dom.plan("top2", time_limit=20)
+    assert r.status is Status.NO_PLAN and r.stats.nodes < 10
