@@ -44,7 +44,7 @@ only, and the symbol tables turn the answer back into terms.
 The fact interface is documented in logic/README-asp.md.
 */
 
-:- dynamic g_id/3, g_next/2, g_dom/2, g_fact/1, g_todo/2, g_new_value/2.
+:- dynamic g_id/4, g_next/2, g_dom/2, g_fact/2, g_todo/2, g_new_value/2.
 
 %! ground_program(+D, +S0, +Tasks, +Options, -Program) is det.
 %  Program = program(FactsText, Symbols, Stats).
@@ -64,13 +64,13 @@ ground_program(D, S0, Tasks, Options, Program) :-
 option_value(K, Options, Def, V) :- ( Opt =.. [K, V0], memberchk(Opt, Options) -> V = V0 ; V = Def ).
 
 reset :-
-    retractall(g_id(_, _, _)), retractall(g_next(_, _)), retractall(g_dom(_, _)),
-    retractall(g_fact(_)), retractall(g_todo(_, _)), retractall(g_new_value(_, _)).
+    retractall(g_id(_, _, _, _)), retractall(g_next(_, _)), retractall(g_dom(_, _)),
+    retractall(g_fact(_, _)), retractall(g_todo(_, _)), retractall(g_new_value(_, _)).
 
 %  Compile; when an unbounded state variable met a new value, widen its
 %  domain and compile again.
 fixpoint(D, S0, Tasks, VLimit, NLimit, Round) :-
-    retractall(g_id(_, _, _)), retractall(g_next(_, _)), retractall(g_fact(_)),
+    retractall(g_id(_, _, _, _)), retractall(g_next(_, _)), retractall(g_fact(_, _)),
     retractall(g_todo(_, _)), retractall(g_new_value(_, _)),
     compile_all(D, S0, Tasks, NLimit),
     (   g_new_value(_, _)
@@ -92,16 +92,26 @@ fixpoint(D, S0, Tasks, VLimit, NLimit, Round) :-
 
 id(Kind, Term, Id) :-
     variant_key(Term, Key),
-    (   g_id(Kind, Key, Id0) -> Id = Id0
+    term_hash(Key, H),
+    (   g_id(H, Kind, Key, Id0) -> Id = Id0
     ;   ( retract(g_next(Kind, N0)) -> true ; N0 = 0 ),
         Id is N0 + 1, assertz(g_next(Kind, Id)),
-        assertz(g_id(Kind, Key, Id)),
+        assertz(g_id(H, Kind, Key, Id)),
         (   memberchk(Kind, [node, task, action]) -> assertz(g_todo(Kind, Key)) ; true )
     ).
 
+%  g_id(Hash, Kind, Key, Id) and g_fact(Hash, Fact) lead with the
+%  term_hash/2 of the key or fact, so that looking one up is one hashed
+%  index step (indexed on a compound, a lookup compared every key with the
+%  same name: a generated containers problem with 2 tasks, 711 M -> 650 M
+%  instructions a graph).
+id_of(Kind, Key, Id) :- term_hash(Key, H), g_id(H, Kind, Key, Id).
+
+has_fact(F) :- term_hash(F, H), g_fact(H, F).
+
 variant_key(T, K) :- copy_term(T, K), numbervars(K, 0, _).
 
-fact(F) :- ( g_fact(F) -> true ; assertz(g_fact(F)) ).
+fact(F) :- term_hash(F, H), ( g_fact(H, F) -> true ; assertz(g_fact(H, F)) ).
 
 % ------------------------------------------------------------ domains
 
@@ -191,7 +201,7 @@ sym_branch(A, SV, Tmpl, S, Goal, V, L0, L) :-
 cond_id(A, C) :-
     assoc_to_list(A, Pairs),
     id(cond, Pairs, C),
-    (   g_fact(cond(C)) -> true
+    (   has_fact(cond(C)) -> true
     ;   fact(cond(C)),
         forall(member(SV-V, Pairs), ( sv_id(SV, I), value_id(V, J), fact(lit(C, I, J)) ))
     ).
@@ -232,13 +242,13 @@ work(D, NLimit) :-
     ).
 
 compile(node, Key, D) :-
-    g_id(node, Key, N),
+    id_of(node, Key, N),
     unnumber(Key, Owner-Code),
     sym_leaves(R, S, node_step(D, S, Owner, Code, R), Leaves),
     forall(nth1(I, Leaves, leaf(A, [R1|_])),
            ( cond_id(A, C), fact(out(N, I, C)), outcome(R1, N, I, Owner, D) )).
 compile(task, Key, D) :-
-    g_id(task, Key, TI),
+    id_of(task, Key, TI),
     unnumber(Key, T),
     (   T = achieve(G)
     ->  fact(goal_task(TI)), Owner = goal(G),
@@ -253,14 +263,14 @@ compile(task, Key, D) :-
              forall(nth1(Pos, Insts, inst(H, _, Body, Bs)),
                     ( ground_instance(H),
                       id(method, T-H, M),
-                      (   g_fact(inst(TI, M)) -> true
+                      (   has_fact(inst(TI, M)) -> true
                       ;   fact(inst(TI, M)),
-                          assertz(g_fact(method_info(M, H, T, Bs))),
+                          fact(method_info(M, H, T, Bs)),
                           node_id(Owner, [Body], E), fact(entry(M, E))
                       ),
                       fact(cleaf(TI, C, M)), fact(cpos(TI, C, M, Pos)) )) )).
 compile(action, A, D) :-
-    g_id(action, A, AI),                      % commands are ground
+    id_of(action, A, AI),                     % commands are ground
     sym_leaves(R, S, action_answer(D, S, A, R), Leaves),
     forall(member(leaf(Cd, [R1|_]), Leaves),
            (   R1 = ok(Pairs, Cost)
@@ -275,8 +285,8 @@ compile(action, A, D) :-
 %  A goal may have no applicable method: the encoding then plans for it
 %  with any ground action (the classical fallback), so all are compiled.
 classical_actions(D) :-
-    (   g_fact(cl_actions_done) -> true
-    ;   assertz(g_fact(cl_actions_done)),
+    (   has_fact(cl_actions_done) -> true
+    ;   fact(cl_actions_done),
         ground_actions(D, As),
         forall(member(A, As), ( id(action, A, AI), fact(cl_action(AI)) ))
     ).
@@ -348,20 +358,20 @@ compile_problem_goal(D) :-
 
 program(D, S0, program(Text, Symbols, Stats)) :-
     % the initial state and the value domains of the state variables met
-    forall(g_id(sv, SV, I),
+    forall(g_id(_, sv, SV, I),
            ( ( state_var_value(D, S0, SV, V0) -> true ; V0 = '$undef' ),
              value_id(V0, J), fact(init(I, J)),
              domain_of(SV, Vs),
              forall(member(V, Vs), ( value_id(V, K), fact(value(I, K)) )) )),
-    findall(F, ( g_fact(F), F \= method_info(_, _, _, _), F \== cl_actions_done ), Fs),
+    findall(F, ( g_fact(_, F), F \= method_info(_, _, _, _), F \== cl_actions_done ), Fs),
     with_output_to(string(Text), forall(member(F, Fs), ( write_canonical(F), write('.\n') ))),
-    findall(I-A, g_id(action, A, I), As),
-    findall(I-T, ( g_id(task, K, I), unnumber(K, T) ), Ts),
-    findall(M-info(H, T, Bs), g_fact(method_info(M, H, T, Bs)), Ms),
-    findall(I-SV, g_id(sv, SV, I), SVs),
-    findall(I-V, g_id(value, V, I), Vals),
+    findall(I-A, g_id(_, action, A, I), As),
+    findall(I-T, ( g_id(_, task, K, I), unnumber(K, T) ), Ts),
+    findall(M-info(H, T, Bs), g_fact(_, method_info(M, H, T, Bs)), Ms),
+    findall(I-SV, g_id(_, sv, SV, I), SVs),
+    findall(I-V, g_id(_, value, V, I), Vals),
     Symbols = symbols(As, Ts, Ms, SVs, Vals),
-    aggregate_all(count, g_id(node, _, _), NN),
-    aggregate_all(count, g_id(cond, _, _), NC),
+    aggregate_all(count, g_id(_, node, _, _), NN),
+    aggregate_all(count, g_id(_, cond, _, _), NC),
     length(Fs, NF),
     Stats = stats(NN, NC, NF).
