@@ -109,7 +109,10 @@ id_of(Kind, Key, Id) :- term_hash(Key, H), g_id(H, Kind, Key, Id).
 
 has_fact(F) :- term_hash(F, H), g_fact(H, F).
 
-variant_key(T, K) :- copy_term(T, K), numbervars(K, 0, _).
+variant_key(T, K) :-
+    (   ground(T) -> K = T                  % most keys: nothing to number
+    ;   copy_term(T, K), numbervars(K, 0, _)
+    ).
 
 fact(F) :- term_hash(F, H), ( g_fact(H, F) -> true ; assertz(g_fact(H, F)) ).
 
