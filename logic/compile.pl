@@ -54,9 +54,12 @@ shared_reads(G0, G) :-
         foldl(hoist, Rep, G1, G)
     ).
 
-%  hoist(+Read-P, +G0, -G): G0 after reading Read's term into P, if ground.
+%  hoist(+Read-P, +G0, -G): G0 after reading Read's term into P, if ground
+%  and the state a search state (in the ASP grounder's partial states a read
+%  the test would not have made would split its answer on one more state
+%  variable).
 hoist((state:sv_value(D, S, Def, X, _))-P, G0,
-      (( ground(X), state:sv_value(D, S, Def, X, V) -> P = V ; true ), G0)).
+      (( ground(X), S = state(_, _), state:sv_value(D, S, Def, X, V) -> P = V ; true ), G0)).
 
 %  sub_goals(?G, ?Parts, ?G1, ?Parts1): G is a control construct of the
 %  compiled tests with the goals Parts; G1 the same with Parts1.
