@@ -1,5 +1,8 @@
 """The portfolio: SeRPE and the ASP engine at once, each in its own process;
-the first valid plan wins and the other engine is stopped.
+the first valid plan wins and the other engine is stopped. With `optimal`,
+the first plan proven optimal wins (only the ASP engine proves it); when
+none is, the ASP engine's valid plan (the least cost it found within its
+horizon), else SeRPE's.
 
 Each engine runs in a spawned process with its own SWI-Prolog (pyswip is
 single-threaded) that reads the domain files itself. An answer that is not
@@ -45,9 +48,15 @@ def _from_wire(d: dict) -> PlanResult:
                       valid=d["valid"], validation_errors=d["errors"])
 
 
+def _proven(r: PlanResult) -> bool:
+    """An answer of the ASP engine whose cost it proved the least."""
+    return r.stats.engine == "asp" and bool((r.stats.asp or {}).get("optimal"))
+
+
 def plan_portfolio(domain, task: Optional[str] = None, **opts) -> PlanResult:
-    """Both engines on `task`; the first valid plan. stats.asp (or a
-    `portfolio` entry in it) says which engine answered."""
+    """Both engines on `task`; the first valid plan (with `optimal`, the
+    first proven optimal, see above). stats.asp (or a `portfolio` entry in
+    it) says which engine answered and why."""
     ctx = mp.get_context("spawn")
     files = [str(f) for f in domain.files]
     t0 = time.perf_counter()
@@ -61,6 +70,7 @@ def plan_portfolio(domain, task: Optional[str] = None, **opts) -> PlanResult:
     answers: dict[str, PlanResult] = {}
     errors: dict[str, str] = {}
     winner: Optional[str] = None
+    why = "answered first"
     try:
         while conns and winner is None:
             for c in wait(list(conns)):
@@ -75,14 +85,22 @@ def plan_portfolio(domain, task: Optional[str] = None, **opts) -> PlanResult:
                     continue
                 r = _from_wire(payload)
                 answers[engine] = r
-                if r.solved and r.valid:
+                if r.solved and r.valid and (not opts.get("optimal") or _proven(r)):
                     winner = engine
+                    if opts.get("optimal"):
+                        why = "answered with a plan proven optimal"
                     break
     finally:
         for p in procs.values():
             if p.is_alive():
                 p.terminate()
             p.join(timeout=5)
+    if winner is None:
+        valid = [e for e in ("asp", "prolog") if e in answers and answers[e].solved
+                 and answers[e].valid]
+        winner = valid[0] if valid else None
+        why = ("answered with a plan not proven optimal" if valid
+               else "gave the more informative answer: neither found a plan")
     if winner is None:
         if not answers:
             from .errors import EngineError
@@ -93,7 +111,7 @@ def plan_portfolio(domain, task: Optional[str] = None, **opts) -> PlanResult:
                      if answers[e].status in order else len(order))
     r = answers[winner]
     other = "asp" if winner == "prolog" else "prolog"
-    extra = {"winner": winner, "seconds": time.perf_counter() - t0,
+    extra = {"winner": winner, "why": why, "seconds": time.perf_counter() - t0,
              "other": answers[other].status.value if other in answers else
              ("error: " + errors[other] if other in errors else "stopped")}
     r.stats.asp = {**(r.stats.asp or {}), "portfolio": extra}

@@ -58,7 +58,8 @@ def result_text(result: PlanResult) -> str:
                f"depth {s.depth}, {s.seconds * 1000:.1f} ms)"]
     if s.asp and "portfolio" in s.asp:
         pf = s.asp["portfolio"]
-        out.append(f"portfolio: {pf['winner']} answered first ({pf['seconds']:.2f} s); the other: {pf['other']}")
+        out.append(f"portfolio: {pf['winner']} {pf.get('why', 'answered first')} "
+                   f"({pf['seconds']:.2f} s); the other: {pf['other']}")
     if result.solved:
         out.append(f"plan ({len(result.plan)} action{'' if len(result.plan) == 1 else 's'}):")
         out += [f"  {i:3d}. {a}" for i, a in enumerate(result.plan, 1)]

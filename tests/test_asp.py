@@ -217,6 +217,19 @@ def test_cli_backends(rae):
     assert code == 13 and "depth_limit" in out
 
 
+def test_the_portfolio_with_optimal_waits_for_a_proof():
+    # SeRPE answers first but proves nothing: with --optimal the plan that
+    # wins is the one clingo proved least costly; without, the first
+    from actor.portfolio import plan_portfolio
+    dom = load_domain(DOMAINS / "dispatch.pl")
+    r = plan_portfolio(dom, optimal=True, time_limit=60)
+    assert r.solved and r.valid and r.stats.engine == "asp"
+    assert r.stats.asp["optimal"] and r.stats.asp["optimal_over"] == "all plans"
+    assert r.stats.asp["portfolio"]["why"] == "answered with a plan proven optimal"
+    r = plan_portfolio(dom, time_limit=60)
+    assert r.solved and r.valid and r.stats.asp["portfolio"]["why"] == "answered first"
+
+
 def test_classical_fallback_in_both_engines():
     """achieve(G) with no method for G: both engines plan for G with the
     action models, and the tree says so."""
