@@ -320,8 +320,8 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
 
 MIN_CONFLICTS = 2000       # the least a horizon below a plan gets
 
-_FACT = re.compile(r"(o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|out|"
-                   r"inst|entry|root|goal_task)\(([-0-9,]*)\)\.")
+_FACT = re.compile(r"\b(o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|"
+                   r"inst|entry|root|goal_task)\(([-0-9,\s]*)\)\s*\.")
 
 
 def step_bound(facts: str) -> Optional[tuple[int, int]]:
@@ -340,7 +340,7 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
     branches: dict[tuple[int, int], list[int]] = {}
     roots: list[int] = []
     for name, args in _FACT.findall(facts):
-        a = [int(x) for x in args.split(",")] if args else []
+        a = [int(x) for x in args.split(",")] if args.strip() else []
         if name == "goal_task":
             return None
         if name == "root":
@@ -353,6 +353,8 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
             branches.setdefault((a[0], a[1]), []).append(a[3])
         else:
             outs.setdefault(a[0], []).append((name, a))
+    if not roots:
+        return None                              # not a control graph we can read
     memo: dict[int, tuple[int, int]] = {}
 
     def node(n: int) -> tuple[int, int]:
