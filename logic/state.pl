@@ -246,7 +246,10 @@ matching(P, T, V) :-
 
 %  match_name(?Pattern, +AVL, +A, +N, ?V): match_avl/6 when no leading
 %  argument is bound: every key of name N and arity A is visited, so only
-%  the name and arity are compared (towertop(R, t1), clear(B)).
+%  the name and arity are compared (towertop(R, t1), clear(B)); a key of
+%  another name is compared with the pattern itself, which comes before
+%  every key of its name (its first argument is unbound, and a variable
+%  comes before anything in the standard order).
 match_name(t, _, _, _, _) :- !, fail.
 match_name(t(K, V0, _, L, R), P, A, N, V) :-
     (   compound(K), compound_name_arity(K, NK, A), NK == N
@@ -254,43 +257,36 @@ match_name(t(K, V0, _, L, R), P, A, N, V) :-
         ;   K = P, V0 = V
         ;   match_name(R, P, A, N, V)
         )
-    ;   key_order(K, A, N, [], Order),
+    ;   compare(Order, P, K),
         (   Order == (<) -> match_name(L, P, A, N, V) ; match_name(R, P, A, N, V) )
     ).
 
 leading_bound([], []).
 leading_bound([X|Xs], P) :- ( var(X) -> P = [] ; P = [X|P1], leading_bound(Xs, P1) ).
 
+%  match_avl(?Pattern, +AVL, +A, +N, +Prefix, ?V): the keys of name N and
+%  arity A whose leading arguments are Prefix are contiguous, and the
+%  pattern comes before all of them (its argument after Prefix is
+%  unbound): a key before the pattern is left of them; one after it is
+%  among them or right of them, which its leading arguments tell.
 match_avl(t, _, _, _, _, _) :- !, fail.
 match_avl(t(K, V0, _, L, R), P, A, N, Prefix, V) :-
-    key_order(K, A, N, Prefix, Order),
-    (   Order == (<)                      % the pattern's keys are all left of K
-    ->  match_avl(L, P, A, N, Prefix, V)
-    ;   Order == (>)
+    compare(Order, K, P),
+    (   Order == (<)
     ->  match_avl(R, P, A, N, Prefix, V)
-    ;   (   match_avl(L, P, A, N, Prefix, V)
+    ;   compound(K), compound_name_arity(K, N, A), has_prefix(Prefix, 1, K)
+    ->  (   match_avl(L, P, A, N, Prefix, V)
         ;   K = P, V0 = V
         ;   match_avl(R, P, A, N, Prefix, V)
         )
+    ;   match_avl(L, P, A, N, Prefix, V)
     ).
 
-%  key_order(+K, +A, +N, +Prefix, -Order): how the keys matching a pattern
-%  of arity A, name N and leading arguments Prefix compare with key K.
-key_order(K, A, N, Prefix, Order) :-
-    (   compound(K)
-    ->  compound_name_arity(K, NK, AK),
-        (   AK =\= A -> compare(Order, A, AK)
-        ;   NK \== N -> compare(Order, N, NK)
-        ;   compare_prefix(Prefix, 1, K, Order)
-        )
-    ;   Order = (>)                       % atoms come before compound terms
-    ).
-
-compare_prefix([], _, _, =).
-compare_prefix([X|Xs], I, K, O) :-
-    arg(I, K, KI),
-    compare(O0, X, KI),
-    (   O0 == (=) -> I1 is I + 1, compare_prefix(Xs, I1, K, O) ; O = O0 ).
+has_prefix([], _, _).
+has_prefix([X|Xs], I, K) :-
+    arg(I, K, KI), KI == X,
+    I1 is I + 1,
+    has_prefix(Xs, I1, K).
 
 %! isa(+D, ?Object, ?Type) is nondet.
 isa(D, O, T) :- D:'$isa'(O, T).
