@@ -314,7 +314,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     if status is Status.SOLVED:
         out.update(symbols=best["symbols"], cost=best["cost"], proven=best.get("proven"),
                    exhausted=best.get("exhausted"), covered=best.get("covered"),
-                   all_plans=bool(best.get("global")))
+                   all_plans=bool(best.get("all_plans")))
     return out
 
 
@@ -447,7 +447,7 @@ def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline,
     """Optimal mode: look for cheaper plans at horizons t+1 .. t+slack, and
     at `bound` (step_bound/1: no plan needs more steps) when there is one.
     best["covered"] is the largest horizon whose every plan was weighed
-    (its solve ran to the end); best["global"] whether that covers all
+    (its solve ran to the end); best["all_plans"] whether that covers all
     plans."""
     import clingo
 
@@ -474,7 +474,7 @@ def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline,
         if not done:
             break
         found["covered"] = k                     # every plan of at most k steps weighed
-    found["global"] = bound is not None and found.get("covered") is not None \
+    found["all_plans"] = bound is not None and found.get("covered") is not None \
         and found["covered"] >= bound
     best.clear()
     best.update(found)

@@ -1,5 +1,6 @@
 :- module(compile,
           [ compile_test/4,        % +D, +Test, -Compiled, -Clause
+            compile_goal/4,        % +D, +Test, ?S, -Goal
             compile_pre/5,         % +D, +Test, +Head, -Compiled, -Clause
             compile_body/4         % +D, +Body0, -Body, -Clauses
           ]).
@@ -35,6 +36,12 @@ next_id(Id) :-
 compile_test(D, Test, '$ct'(Id, Vars), ('$test'(Id, S, Vars) :- Goal)) :-
     next_id(Id),
     term_variables(Test, Vars),
+    compile_goal(D, Test, S, Goal).
+
+%! compile_goal(+D, +Test, ?S, -Goal) is det.
+%  Goal holds iff Test holds in state S: a compiled test's or derived
+%  predicate's body.
+compile_goal(D, Test, S, Goal) :-
     ct(Test, D, S, Goal0),
     untrue(Goal0, Goal1),
     shared_reads(Goal1, Goal).

@@ -88,9 +88,8 @@ state_assign(state(T0, H0), SV, V, S) :-
     ->  (   Old == V
         ->  S = state(T0, H0)             % unchanged: the same state, so that
         ;   entry_hash(SV, Old, HO),      % comparing it with its parent is
-            entry_hash(SV, V, HN),        % one identity test
-            H is H0 xor HO xor HN,
-            replace_entry(T0, SV, V, T),   % the shape stays: no rebalancing
+            rehash(H0, HO, SV, V, H),     % one identity test
+            replace_entry(T0, SV, V, T),  % the shape stays: no rebalancing
             S = state(T, H)
         )
     ;   assign_new(T0, H0, 0, SV, V, S)
@@ -110,9 +109,14 @@ replace_entry_(>, Key, V, K, V0, B, L, R, t(K, V0, B, L, R1)) :-
     replace_entry(R, Key, V, R1).
 
 assign_new(T0, H0, HO, SV, V, state(T, H)) :-
-    entry_hash(SV, V, HN),
-    H is H0 xor HO xor HN,
+    rehash(H0, HO, SV, V, H),
     put_assoc(SV, T0, V, T).
+
+%  rehash(+H0, +HOld, +SV, +V, -H): the state hash once SV's entry, whose
+%  hash was HOld (0 for none), becomes SV = V.
+rehash(H0, HO, SV, V, H) :-
+    entry_hash(SV, V, HN),
+    H is H0 xor HO xor HN.
 
 %! state_set(+D, +S0, +SV, +V, -S) is det.
 %  state_assign/4 knowing the domain: setting a state variable whose
