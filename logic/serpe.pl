@@ -109,7 +109,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     (   D:'$link'(_, _) -> b_setval(serpe_focus, none) ; b_setval(serpe_focus, off) ),
     Counters = counters(0, 0, false, 0, 0, HZ, []),
     retractall(D:'$answer'(_, _, _, _, _, _, _)),
-    retractall(D:'$closed'(_, _, _, _)),
+    reset_closed(D),
     nb_setval(serpe_closed_cells, 0),
     empty_revisits(Revisits),
     b_setval(serpe_revisits, Revisits),
@@ -390,7 +390,7 @@ ordered_candidate(D, Task, S0, Inst) :-
 ordered_candidate_(D, Task, S0, Inst) :-
     (   D:'$goal_atom'(_)
     ->  Deferred = deferred([], first),      % changed with nb_setarg/3: kept on backtracking
-        (   findnsols(2, Task-I, focus_candidate(D, Task, S0, I), Chunk),
+        (   solutions(2, Task-I, S, focus_candidate(D, Task, S, I), S0, Chunk),
             (   Chunk = [Task-Lone], arg(2, Deferred, first)
             ->  Inst = Lone                   % the only candidate: nothing to order
             ;   nb_setarg(2, Deferred, later),
@@ -426,11 +426,25 @@ focus_candidate(D, Task, S0, Inst) :-
         compound(Task), functor(Task, N, A),
         ( \+ ground(Task) -> true ; D:'$free_method'(N, A) ),
         \+ D:'$left_recursive'(N, A)
-    ->  findnsols(64, Task-I, candidate(D, Task, S0, I), Cands),  % 64 at a time
+    ->  solutions(64, Task-I, S, candidate(D, Task, S, I), S0, Cands),  % 64 at a time
         focus_instances(D, F, Cands, Ordered),
         member(Task-Inst, Ordered)
     ;   candidate(D, Task, S0, Inst)
     ).
+
+%  solutions(+N, +Template, -S, :Goal, +S0, -Chunk): findnsols/4 on Goal
+%  with its variable S bound to the state S0, without copying S0:
+%  findnsols/4 copies its goal, and a state of a few hundred entries made
+%  that copy 14% of a SharpSAT search (IPC 2023). S0 reaches the copy
+%  through a backtrackable global variable, read once as the goal starts
+%  (calls within it may set the variable again).
+solutions(N, Template, S, Goal, S0, Chunk) :-
+    b_setval(serpe_goal_state, S0),
+    findnsols(N, Template, with_state(Goal, S), Chunk).
+
+with_state(Goal, S) :-
+    b_getval(serpe_goal_state, S),
+    call(Goal).
 
 %  protection_key(+D, +S0, +Inst, -K): how many goal atoms that hold in
 %  S0 the first command of Inst makes false (that first command being the
@@ -530,7 +544,7 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 %  nothing new to offer: whatever it can do from there, with that very
 %  continuation, has been tried (depth-first search exhausts a subtree
 %  before it leaves it) or is being tried. The chain's visits are facts
-%  '$closed'(Chain, Hash, Task, State), removed when the search ends; a
+%  '$closed'(Hash, Chain, Task, State), removed when the search ends; a
 %  chain starts at a call that is not a tail call (its first recursive task
 %  gives it an id, the first field of Anc; a call that is not a tail call
 %  marks it `new`). Not with a depth bound (a state cut off deeper may succeed
@@ -554,13 +568,53 @@ chain_check(D, Bound, Counters, Task, S0, Anc0, Anc) :-
             Anc = anc(Id, NotLast, Needs, Cons)
         ),
         (   arg(2, Counters, Backtracks), Backtracks > 100
-        ->  S0 = state(_, H),
-            \+ ( D:'$closed'(Id, H, T1, S1), T1 == Task, same_state(D, S0, S1) ),
-            record_closed(D, Id, H, Task, S0)
+        ->  closed_visit(D, N, A, Id, Task, S0)
         ;   true
         )
     ;   Anc = Anc0
     ).
+
+%  closed_visit(+D, +N, +A, +Id, +Task, +S0): fails if chain Id has met
+%  Task in S0 before; else records it. Each recursive task name N/A keeps
+%  a count of the visits it recorded and of those that pruned (use/2 in
+%  the global serpe_closed_use, changed with nb_setarg/3). Once it has
+%  recorded over 256 more visits than 64 per pruning, it records and
+%  checks no more in this search: a visit costs a copy of the state (5-50
+%  microseconds), and where none comes back that was most of the time
+%  (SharpSAT of IPC 2023: 13,201 visits, no pruning, 39% of the search;
+%  Rover-GTOHP p30 7,401 and 30%). Where visits do come back they come
+%  back often: 6-16% in Lamps and Minecraft, more than one per visit in
+%  Logistics, Assembly and Factories.
+closed_visit(D, N, A, Id, Task, S0) :-
+    (   D:'$closed_slot'(N, A, I)
+    ->  nb_getval(serpe_closed_use, Use),
+        arg(I, Use, U),
+        U = use(Recorded, Pruned),
+        S0 = state(_, H),
+        (   Recorded - 64 * Pruned > 256
+        ->  true
+        ;   D:'$closed'(H, Id, T1, S1), T1 == Task, same_state(D, S0, S1)
+        ->  Pruned1 is Pruned + 1, nb_setarg(2, U, Pruned1),
+            fail
+        ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
+            record_closed(D, Id, H, Task, S0)
+        )
+    ;   true
+    ).
+
+%  reset_closed(+D): no visits recorded; a slot for each recursive task
+%  name, its counts at 0.
+reset_closed(D) :-
+    retractall(D:'$closed'(_, _, _, _)),
+    retractall(D:'$closed_slot'(_, _, _)),
+    findall(N/A, D:'$recursive'(N, A), Names),
+    foldl(closed_slot(D), Names, 1, K1),
+    K is K1 - 1,
+    findall(use(0, 0), between(1, K, _), Uses),
+    Use =.. [use|Uses],
+    nb_setval(serpe_closed_use, Use).     % findall made the use/2 terms distinct
+
+closed_slot(D, N/A, I, I1) :- assertz(D:'$closed_slot'(N, A, I)), I1 is I + 1.
 
 %  new_chain(+Ctx, +Anc0, -Anc): a call that is not a tail call starts a
 %  chain of its own.
@@ -578,7 +632,7 @@ record_closed(D, Id, H, Task, S0) :-
     (   C0 < 50000000
     ->  term_size(S0, N),
         C is C0 + N, nb_setval(serpe_closed_cells, C),
-        assertz(D:'$closed'(Id, H, Task, S0))
+        assertz(D:'$closed'(H, Id, Task, S0))
     ;   true
     ).
 
