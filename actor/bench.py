@@ -30,6 +30,7 @@ t0 = time.perf_counter()
 from actor import load_domain
 dom = load_domain(sys.argv[1], sys.argv[2])
 r = dom.plan(time_limit=float(sys.argv[3]), validate=False)
+r.flat_trees()   # the decomposition is part of the answer: its text is timed too
 seconds = time.perf_counter() - t0
 errors = dom.validate_result(r) if r.solved else []
 print(json.dumps({"status": r.status.value, "length": len(r.plan),

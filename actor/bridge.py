@@ -13,6 +13,7 @@ which costs three times as much as the work of a small call.
 from __future__ import annotations
 
 import atexit
+import collections
 import contextlib
 import ctypes as _ctypes
 import functools
@@ -59,6 +60,7 @@ class PrologBridge:
         self._thread = threading.Thread(target=self._work, name="prolog", daemon=True)
         self._thread.start()
         self._preds: dict = {}
+        self._unread: collections.deque = collections.deque()  # tickets of trees never read
         self._prolog = self._run(self._start)
         atexit.register(self._cleanup)
         # what exists now (modules, classes, the engine's wrappers) lives as
@@ -124,11 +126,28 @@ class PrologBridge:
         query ~12 µs). Rae runs its loop this way."""
         return self._run(fn)
 
+    def forget_trees(self, ticket: int) -> None:
+        """The engine may drop the trees of `ticket` (their answer is gone
+        unread): done at the start of the next call, on the engine's thread
+        (this runs wherever the garbage collector does)."""
+        self._unread.append(ticket)
+
+    def _drop_unread(self) -> None:
+        tickets = []
+        while self._unread:
+            tickets.append(self._unread.popleft())
+        if tickets:
+            self._ffi_call("rae_forget_trees", (json.dumps(tickets),))
+
     def call(self, predicate: str, *args) -> dict:
         """Call `api:predicate(Args..., Out)` and return the decoded JSON
         answer. Arguments: Atom, int, float, or str (a Prolog string).
         Raises EngineError on `{"error": ...}`."""
-        text = self._run(lambda: self._ffi_call(predicate, args))
+        def job() -> str:
+            if self._unread:
+                self._drop_unread()
+            return self._ffi_call(predicate, args)
+        text = self._run(job)
         with gc_paused():
             answer = json.loads(text)
         if isinstance(answer, dict) and "error" in answer:

@@ -7,7 +7,7 @@ from typing import Optional, Union
 
 from .bridge import Atom, PrologBridge
 from .errors import Diagnostic, DomainError, RaeError
-from .results import FlatTrees, Instance, PlanResult, Stats, Status, TreeNode
+from .results import EngineTrees, FlatTrees, Instance, PlanResult, Stats, Status, TreeNode
 
 PathLike = Union[str, Path]
 
@@ -57,7 +57,7 @@ class Domain:
         opts = plan_options(strategy, time_limit, node_limit, depth_limit, prune=prune,
                             classical=classical)
         out = self._bridge.call("rae_plan", self._atom(), task or "", opts)
-        result = plan_result(out)
+        result = plan_result(out, self._bridge)
         if validate and result.solved:
             result.validation_errors = self.validate_result(result, task)
             result.valid = not result.validation_errors
@@ -96,11 +96,14 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
                        "classical": classical})
 
 
-def plan_result(out: dict) -> PlanResult:
-    """A PlanResult from the logic engine's answer to a planning call (its
-    trees made into TreeNodes when first read)."""
+def plan_result(out: dict, bridge: PrologBridge) -> PlanResult:
+    """A PlanResult from the logic engine's answer to a planning call: its
+    trees stay in the engine until first read (a ticket), then become
+    TreeNodes when first read as such."""
+    t = out["trees"]
+    trees = EngineTrees(bridge, t["ticket"]) if isinstance(t, dict) else FlatTrees(t)
     return PlanResult(status=Status(out["status"]), tasks=out["tasks"], plan=out["plan"],
-                      trees=FlatTrees(out["trees"]), stats=Stats(**out["stats"]))
+                      trees=trees, stats=Stats(**out["stats"]))
 
 
 def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:

@@ -127,7 +127,7 @@ class ActingSession:
         from .domain import plan_options, plan_result
         return plan_result(self.call("rae_actor_plan", task,
                                      plan_options(strategy, time_limit, node_limit, depth_limit,
-                                                  horizon, outcomes=True)))
+                                                  horizon, outcomes=True)), self._bridge)
 
     def plan_with(self, task: str, method: str, *, time_limit: Optional[float] = None,
                   node_limit: Optional[int] = None, stack: Optional[list[int]] = None):
@@ -137,7 +137,7 @@ class ActingSession:
         from .domain import plan_options, plan_result
         return plan_result(self.call("rae_actor_plan_with", task, method,
                                      plan_options("dfs", time_limit, node_limit, None,
-                                                  outcomes=True, stack=stack)))
+                                                  outcomes=True, stack=stack)), self._bridge)
 
     def simulate(self, plan: list[str]) -> tuple[bool, Optional[int], Optional[str]]:
         """Simulate(Σ, s, τ, π) with the action models from the current ξ:

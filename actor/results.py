@@ -4,6 +4,7 @@ from __future__ import annotations
 import contextlib
 import enum
 import gc
+import weakref
 from dataclasses import dataclass, field
 from typing import Iterator, Optional
 
@@ -217,7 +218,7 @@ class PlanResult:
         they have not been made into TreeNodes (validation sends them back
         as they came)."""
         if self._trees is None and self._flat is not None:
-            return self._flat
+            return _flat_of(self)
         return [t.to_flat() for t in self.trees]
 
     def to_json(self) -> dict:
@@ -247,15 +248,42 @@ class FlatTrees(list):
     (a 65,535-step Towers plan has 196,623 nodes)."""
 
 
+class EngineTrees:
+    """Refinement trees still in the logic engine (an answer's ticket,
+    logic/api.pl trees_out/2), given as PlanResult's `trees`: their text
+    crosses the bridge when they are first read, and the engine's copy is
+    dropped then, or when this object is collected unread."""
+
+    def __init__(self, bridge, ticket: int) -> None:
+        self._bridge, self.ticket = bridge, ticket
+        self._flat: Optional[list] = None
+        self._unread = weakref.finalize(self, bridge.forget_trees, ticket)
+        self._unread.atexit = False
+
+    def flat(self) -> list:
+        if self._flat is None:
+            self._flat = self._bridge.call("rae_trees", self.ticket)["trees"]
+            self._unread.detach()
+        return self._flat
+
+
+def _flat_of(self: PlanResult) -> Optional[list]:
+    f = self._flat
+    return f.flat() if isinstance(f, EngineTrees) else f
+
+
 def _get_trees(self: PlanResult) -> list[TreeNode]:
     if self._trees is None:
+        flat = _flat_of(self)
         with gc_paused():
-            self._trees = [TreeNode.from_flat(t) for t in self._flat or []]
+            self._trees = [TreeNode.from_flat(t) for t in flat or []]
     return self._trees
 
 
 def _set_trees(self: PlanResult, value) -> None:
-    if isinstance(value, FlatTrees):
+    if isinstance(value, EngineTrees):
+        self._trees, self._flat = None, value
+    elif isinstance(value, FlatTrees):
         self._trees, self._flat = None, list(value)
     else:
         self._trees, self._flat = list(value), None

@@ -1,6 +1,8 @@
 :- module(api,
           [ rae_load/2,          % +FilesJSON, -Out
             rae_plan/4,          % +D, +TaskText, +OptionsJSON, -Out
+            rae_trees/2,         % +Ticket, -Out
+            rae_forget_trees/2,  % +TicketsJSON, -Out
             rae_instances/3,     % +D, +TaskText, -Out
             rae_validate/5,      % +D, +TaskText, +PlanJSON, +TreesJSON, -Out
             rae_describe/2,      % +D, -Out
@@ -263,7 +265,7 @@ plan_dict(D, S0, Tasks, Opts, Dict) :-
     status_text(Status, St),
     maplist(term_text, Plan, PlanT),
     exclude(rest_tree, Trees, OwnTrees),              % REAP's rest of the stack
-    maplist(tree_json, OwnTrees, TreesJ),
+    trees_out(OwnTrees, TreesJ),
     exclude(rest_task, Tasks, OwnTasks),
     maplist(term_text, OwnTasks, TasksT),
     Dict = _{status: St, tasks: TasksT, plan: PlanT, trees: TreesJ,
@@ -271,6 +273,35 @@ plan_dict(D, S0, Tasks, Opts, Dict) :-
 
 rest_tree(rest(_)).
 rest_task(rest(_, _)).
+
+%  trees_out(+Trees, -Json): an answer's refinement trees stay in the
+%  engine, '$trees'(Ticket, Trees), until they are first read: the answer
+%  carries {"ticket": Ticket}, and rae_trees/2 gives their text (once: the
+%  copy is then dropped). A caller who wants only the plan does not pay
+%  for the text, which was a fifth of a 10- to 100-block plan's call
+%  (GTPyhop's blocks). rae_forget_trees/2 drops those never read.
+trees_out([], []) :- !.
+trees_out(Trees, _{ticket: G}) :-
+    flag(rae_trees, G, G + 1),
+    assertz('$trees'(G, Trees)).
+
+:- dynamic '$trees'/2.
+
+%! rae_trees(+Ticket, -Out) is det.
+%  The trees of the answer that gave Ticket, {"trees": [...]}, as
+%  rae_plan/4 gave them before (the flat form, tree_json/2).
+rae_trees(G, Out) :- reply(trees_(G), Out).
+trees_(G, _{trees: TreesJ}) :-
+    (   retract('$trees'(G, Trees))
+    ->  maplist(tree_json, Trees, TreesJ)
+    ;   throw(bad_input("no refinement trees with that ticket (already read or forgotten)"))
+    ).
+
+%! rae_forget_trees(+TicketsJSON, -Out) is det.
+rae_forget_trees(TicketsJSON, Out) :- reply(forget_trees_(TicketsJSON), Out).
+forget_trees_(TicketsJSON, _{forgotten: N}) :-
+    json_text_term(TicketsJSON, Gs),
+    aggregate_all(count, ( member(G, Gs), retract('$trees'(G, _)) ), N).
 
 options(O, Opts) :-
     findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes, prune, classical]),

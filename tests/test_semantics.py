@@ -116,6 +116,36 @@ def test_python_api_returns_data_classes():
     assert r.to_json()["tree"]["task"] == "put_in_pile(c1,p2)"
 
 
+def test_trees_stay_in_the_engine_until_read_and_belong_to_their_answer():
+    import gc
+    import json
+
+    dom = load_domain(DOMAINS / "containers.pl")
+    first = dom.plan("put_in_pile(c1,p2)", validate=False)
+    second = dom.plan("put_in_pile(c3,p1)", validate=False)
+    bridge = dom._bridge
+    # each answer reads its own trees, in any order, as often as it likes
+    assert second.tree.task == "put_in_pile(c3,p1)"
+    assert first.tree.task == "put_in_pile(c1,p2)"
+    assert first.flat_trees() == [first.tree.to_flat()]
+    assert dom.validate_result(first, "put_in_pile(c1,p2)") == []
+    assert dom.validate_result(second, "put_in_pile(c3,p1)") == []
+    # read once: the engine holds no copy any more
+    for r in (first, second):
+        assert bridge.call("rae_forget_trees", json.dumps([r._flat.ticket]))["forgotten"] == 0
+    # an answer dropped unread: its copy goes at the next call
+    unread = dom.plan("put_in_pile(c1,p2)", validate=False)
+    ticket = unread._flat.ticket
+    kept = dom.plan("put_in_pile(c1,p2)", validate=False)
+    del unread
+    gc.collect()
+    dom.plan("put_in_pile(c3,p1)", validate=False)
+    assert bridge.call("rae_forget_trees", json.dumps([ticket]))["forgotten"] == 0
+    assert bridge.call("rae_forget_trees", json.dumps([kept._flat.ticket]))["forgotten"] == 1
+    with pytest.raises(Exception, match="already read or forgotten"):
+        kept.trees
+
+
 @pytest.fixture(scope="module")
 def containers():
     dom = load_domain(DOMAINS / "containers.pl")
