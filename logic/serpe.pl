@@ -236,11 +236,12 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     ->  nb_setarg(3, Counters, true), fail
     ;   true
     ),
-    answers(D, Task, Seen),
-    chain_check(D, Bound, Counters, Task, S0, Anc0, Anc1),
-    revisit_check(D, Task, S0, Seen, Anc1, Anc, Mark),
-    reach_check(D, Task, S0, Anc),
-    set_focus(D, Task),
+    task_class(D, Task, Class),
+    answers(Class, Task, Seen),
+    chain_check(Class, D, Bound, Counters, Task, S0, Anc0, Anc1),
+    revisit_check(Class, D, Task, S0, Seen, Anc1, Anc, Mark),
+    reach_check(Class, D, Task, S0, Anc),
+    set_focus(Class, Task),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
     ordered_candidate(D, Task, S0, Inst),
@@ -308,11 +309,23 @@ replay(D, A, S0, S) :- gamma(D, S0, A, S, _).
 %  call may consume (see consume/4). Only left-recursive tasks (which can
 %  meet themselves before any command) are recorded; a ground task's
 %  cycles are revisits (revisit_check/6).
-answers(D, Task, Seen) :-
-    (   compound(Task), \+ ground(Task), functor(Task, N, A), D:'$left_recursive'(N, A)
+answers(Class, Task, Seen) :-
+    (   Class = open(N, A, D), compound(Task), D:'$left_recursive'(N, A)
     ->  flag(serpe_call, Id, Id + 1),
         Seen = seen(Id, 0)
     ;   Seen = none
+    ).
+
+%  task_class(+D, +Task, -Class): what the checks of a task node ask of
+%  Task, found once: `ground_rec(N, A)` for a ground task of a recursive
+%  name (the revisit, chain, reachability and focus checks), `open(N, A,
+%  D)` for a task with unbound arguments (left-recursive answers),
+%  `other` else.
+task_class(D, Task, Class) :-
+    (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
+    (   \+ ground(Task) -> Class = open(N, A, D)
+    ;   D:'$recursive'(N, A) -> Class = ground_rec(N, A)
+    ;   Class = other
     ).
 
 new_answer(none, _, _, _, _, _, _) :- !.
@@ -558,9 +571,9 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 %  a chain of its own and shared no visits with its siblings).
 chains(ctx(_, Bound, _, _, _)) :- Bound >= 1000000.
 
-chain_check(D, Bound, Counters, Task, S0, Anc0, Anc) :-
-    (   chains(ctx(D, Bound, _, _, Counters)),
-        callable(Task), ground(Task), functor(Task, N, A), D:'$recursive'(N, A)
+chain_check(Class, D, Bound, Counters, Task, S0, Anc0, Anc) :-
+    (   Class = ground_rec(N, A),
+        chains(ctx(D, Bound, _, _, Counters))
     ->  Anc0 = anc(Id0, NotLast, Needs, Cons),
         (   Id0 \== new
         ->  Id = Id0, Anc = Anc0
@@ -606,10 +619,13 @@ closed_visit(D, N, A, Id, Task, S0) :-
 %  name, its counts at 0.
 reset_closed(D) :-
     retractall(D:'$closed'(_, _, _, _)),
-    retractall(D:'$closed_slot'(_, _, _)),
-    findall(N/A, D:'$recursive'(N, A), Names),
-    foldl(closed_slot(D), Names, 1, K1),
-    K is K1 - 1,
+    (   D:'$closed_slots'(K)                 % the slots, made at the first search
+    ->  true
+    ;   findall(N/A, D:'$recursive'(N, A), Names),
+        foldl(closed_slot(D), Names, 1, K1),
+        K is K1 - 1,
+        assertz(D:'$closed_slots'(K))
+    ),
     findall(use(0, 0), between(1, K, _), Uses),
     Use =.. [use|Uses],
     nb_setval(serpe_closed_use, Use).     % findall made the use/2 terms distinct
@@ -646,9 +662,8 @@ record_closed(D, Id, H, Task, S0) :-
 %  path of an AVL of all the ancestors: most of the live data, and most
 %  of the garbage collector's work. A task with unbound arguments that
 %  records its answers (Seen) is filed in Anc for its consumers instead.
-revisit_check(D, Task, S0, Seen, Anc0, Anc, Mark) :-
-    (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
-    (   D:'$recursive'(N, A), ground(Task)
+revisit_check(Class, D, Task, S0, Seen, Anc0, Anc, Mark) :-
+    (   Class = ground_rec(_, _)
     ->  Anc = Anc0,
         S0 = state(_, H),
         b_getval(serpe_revisits, Table),
@@ -699,12 +714,12 @@ revisit_exit(left(I, Old)) :-
 %  ancestor), every goal atom that is false must still have an achiever
 %  they can bring in (reach.pl). Checked on recursive tasks only, where
 %  search goes round and round.
-reach_check(D, Task, S0, Anc) :-
-    (   b_getval(serpe_reach, true),
+reach_check(Class, D, Task, S0, Anc) :-
+    (   Class \== other,
+        b_getval(serpe_reach, true),
         b_getval(serpe_reach_dirty, true),
         Anc = anc(_, false, _, _),
-        (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
-        D:'$recursive'(N, A)
+        (   Class = open(N, A, _) -> D:'$recursive'(N, A) ; true )
     ->  b_getval(serpe_pending, Ts),
         goal_reach_ok(D, S0, [Task|Ts]),
         b_setval(serpe_reach_dirty, false)  % (asked again once a command
@@ -836,9 +851,9 @@ current_focus(F) :- b_getval(serpe_focus, F), F \== off, F \== none.
 
 %  set_focus(+D, +Task): a ground recursive task is the focus of the
 %  commands below it (focus.pl).
-set_focus(D, Task) :-
-    (   b_getval(serpe_focus, F), F \== off,
-        compound(Task), ground(Task), functor(Task, N, A), D:'$recursive'(N, A)
+set_focus(Class, Task) :-
+    (   Class = ground_rec(_, _), compound(Task),
+        b_getval(serpe_focus, F), F \== off
     ->  b_setval(serpe_focus, Task)
     ;   true
     ).
