@@ -133,6 +133,14 @@ def load_domain(domain: PathLike, problem: Optional[PathLike] = None) -> Domain:
     return Domain(out["domain"], files, diags, bridge)
 
 
+def _from_translation(d: Diagnostic, path: Path, domain: PathLike, problem: PathLike) -> Diagnostic:
+    if d.file != str(path):
+        return d
+    return Diagnostic(d.severity, str(domain), 0, 0,
+                      f"{d.message} (with {Path(problem).name}: line {d.line} of their translation, "
+                      "which `rae import` writes out)")
+
+
 def _check_text(files: list[str]) -> None:
     """Files that are not UTF-8 text are refused before the reader sees them."""
     from .hddl import HddlError, read_text
@@ -170,7 +178,13 @@ def _load_hddl(domain: PathLike, problem: Optional[PathLike]) -> Domain:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / (Path(problem).stem + ".pl")
         path.write_text(text)
-        dom = load_domain(path)
+        try:
+            dom = load_domain(path)
+        except DomainError as e:
+            # what the translator let through but the loader refuses: named
+            # against the HDDL files, not the translation that is now gone
+            raise DomainError([_from_translation(d, path, domain, problem) for d in e.diagnostics]) \
+                from None
     dom.files = [str(domain), str(problem)]
     dom.warnings = warnings + dom.warnings
     return dom

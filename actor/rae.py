@@ -349,6 +349,9 @@ class Rae:
             if not cands:
                 rec.status, rec.ended = TaskStatus.NOT_ADDRESSED, self.now
                 rec.message = f"failed to address {task}"
+                if self.session.call("rae_actor_classify", task).get("command"):
+                    rec.message += (": it is a command, which Rae runs from a method's body "
+                                    "(SeRPE plans it as it is)")
                 self._emit("failed_to_address", stack, task=task)
                 continue
             m = self.chooser.choose(self, stack, task, cands)

@@ -534,12 +534,14 @@ input_dict(K, T, TT, Tm, P, I) :-
 %! rae_actor_classify(+A, +TaskText, -Out) is det.
 %  The kind of a task pushed into Rae's input stream (and its goal).
 rae_actor_classify(A, TaskText, Out) :- reply(actor_classify_(A, TaskText), Out).
-actor_classify_(_, TaskText, I) :-
+actor_classify_(A, TaskText, I) :-
     parse_text(TaskText, T),
     (   callable(T) -> true ; throw(bad_input("not a task")) ),
     task_kind(T, K),
     term_text(T, TT),
-    input_dict(K, T, TT, 0, 0, I).
+    input_dict(K, T, TT, 0, 0, I0),
+    (   rae:domain_of(A, D), top_command(D, T) -> C = true ; C = false ),
+    I = I0.put(command, C).
 
 rae_actor_state(A, Which, Out) :- reply(actor_state_(A, Which), Out).
 actor_state_(A, Which, _{state: Ps}) :-

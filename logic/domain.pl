@@ -384,7 +384,8 @@ check_decl(d(task/_, [T|Time], C), _, Env, D) :-
     (   \+ ground(T) -> err(C, T, "a task of the problem must be ground: ~q", [T], D)
     ;   T = achieve(G) -> check_test(C, G, Env, D)
     ;   \+ callable(T) -> err(C, T, "not a task: ~q", [T], D)
-    ;   functor(T, N, A), Env = env(_, _, _, _, Tasks, _, _, _, _, _), \+ memberchk(N/A, Tasks)
+    ;   functor(T, N, A), Env = env(_, _, _, Cmds, Tasks, _, _, _, _, _),
+        \+ memberchk(N/A, Tasks), \+ memberchk(N/A, Cmds)      % a command runs as it is
     ->  unknown_task(C, T, Env, D)
     ;   Time = [Tm], \+ ( number(Tm), Tm >= 0 ) -> err(C, Tm, "an arrival time must be a number >= 0, not ~q", [Tm], D)
     ).

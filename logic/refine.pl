@@ -4,6 +4,7 @@
             task_key/3,            % +Task, -Kind, -Target
             body_step/5,           % +D, +S, +Code0, -Step, -Code
             goal_of/2,             % +Task, -Goal
+            top_command/2,         % +D, +Task
             method_name/2,         % +Instance, -Head
             ground_actions/2,      % +D, -Actions
             range_values/3,        % +D, +Range, -Values
@@ -39,6 +40,12 @@ the state is passed in, never changed here.
 
 %! goal_of(+Task, -Goal) is semidet.
 goal_of(achieve(G), G).
+
+%! top_command(+D, +Task) is semidet.
+%  Task, one of the tasks given to plan, is a command (no method refines
+%  a command): it runs as it is (an HDDL initial task network may hold
+%  primitive tasks).
+top_command(D, T) :- callable(T), functor(T, N, A), D:'$command'(N, A).
 
 %! method_name(+Instance, -Head) is det.
 method_name(inst(H, _, _, _), H).

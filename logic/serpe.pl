@@ -184,8 +184,12 @@ serpe_tasks([], ctx(D, _, _, _, _), S, S, P, P, []) :-
 serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
     empty_anc(Anc),
     b_setval(serpe_pending, Ts),
-    serpe(Ctx, S0, T, 0, Anc, S1, P0, P1, Tree),
-    serpe_tasks(Ts, Ctx, S1, S, P1, P, Trees).
+    Ctx = ctx(D, _, _, _, _),
+    (   top_command(D, T)                 % a command among the tasks (HDDL's
+    ->  progress_to_finish([T], T, Ctx, S0, 0, Anc, S1, P0, P1, [Tree])
+    ;   serpe(Ctx, S0, T, 0, Anc, S1, P0, P1, Tree)   % initial task networks
+    ),                                    % may hold primitive tasks): its tree
+    serpe_tasks(Ts, Ctx, S1, S, P1, P, Trees).  % is the action
 
 %! serpe(+Ctx, +S0, +Task, +Depth, +Anc, -S, -Plan0, ?Plan, -Tree) is nondet.
 %  Plan0-Plan is a plan for Task from S0 that ends in S. Anc is what the

@@ -106,6 +106,11 @@ tree(node(T, M, Kids), Task, D, S0, S, L0, L) :- !,
     ;   invalid("~q is not an applicable method instance for ~q in its state", [Head, Task])
     ),
     run(Body, Task, Kids, D, S0, S, L0, L, Head).
+tree(action(A), Task, D, S0, S, [A|L], L) :-     % a command among the tasks
+    A =@= Task, top_command(D, Task), !,
+    (   gamma(D, S0, A, S, _) -> true
+    ;   invalid("~q is not applicable", [A])
+    ).
 tree(Other, Task, _, _, _, _, _) :-
     invalid("~q is not a refinement of ~q", [Other, Task]).
 

@@ -889,3 +889,35 @@ def test_a_chain_of_tail_calls_is_one_chain_from_the_start(tmp_path):
     d, p = write(tmp_path, SWITCHES, switches_problem(8, [0, 1]))
     r = load_domain(d, p).plan(node_limit=20000)
     assert r.solved and r.valid
+
+
+def test_a_primitive_task_in_the_initial_task_network_runs_as_it_is(tmp_path):
+    # HDDL allows actions in the problem's task network: the action is its
+    # own tree, and the competition's format lists its step id in `root`
+    prim = GOOD_PROBLEM.replace("(:ordered-subtasks (and (t1 (go b))))", "").replace(
+        "(and (t1 (go b)))", "(and (t0 (move a b)) (t1 (go a)))").replace(
+        "(:init (at a) (link a b))", "(:init (at a) (link a b) (link b a))").replace(
+        "(:goal (at b))", "(:goal (at a))")
+    d, p = write(tmp_path, problem=prim)
+    dom = load_domain(d, p)
+    r = dom.plan()
+    assert r.solved and r.valid, r.validation_errors
+    assert r.plan == ["move(a,b)", "move(b,a)"]
+    assert ipc_plan(r, dom.symbols()).splitlines() == [
+        "==>", "0 move a b", "1 move b a", "root 0 2", "2 go a -> m_step 1", "<=="]
+    # the validator holds the root action to the task it stands for
+    wrong = TreeNode.from_flat([{"k": "a", "action": "move(b,a)"}])
+    assert dom.validate(["move(b,a)", "move(b,a)"], [wrong, r.trees[1]])
+
+
+def test_what_only_the_loader_refuses_is_named_against_the_hddl_files(rae, tmp_path):
+    clash = GOOD_DOMAIN.replace("(:task go :parameters (?to - place))",
+                                "(:task go :parameters (?to - place)) (:task move :parameters "
+                                "(?a - place ?b - place)) (:method m_mv :parameters "
+                                "(?a - place ?b - place) :task (move ?a ?b) :ordered-subtasks ())")
+    d, p = write(tmp_path, domain=clash)
+    code, out, err = rae("plan", d, p)
+    assert code != 0 and "Traceback" not in err
+    first = err.strip().splitlines()[0]
+    assert first.startswith(f"{d}:") and "both a command and a task" in first
+    assert "problem.hddl" in first and "tmp" not in first.split(":")[0][len(str(tmp_path)):]
