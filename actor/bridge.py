@@ -103,7 +103,13 @@ class PrologBridge:
             # deep refinements (a recursive task per step of a long plan) need
             # deep stacks; a search that fills them ends as memory_limit
             "set_prolog_flag(stack_limit, 4_294_967_296)",
+            # the engine's own arithmetic compiled into its clauses (swipl
+            # -O): 2.5% fewer instructions a search (Towers p12, SharpSAT).
+            # Not a domain's: a domain's bad arithmetic stays an error of
+            # the step that runs it
+            "set_prolog_flag(optimise, true)",
             f"use_module({prolog_string(str(api))})",
+            "set_prolog_flag(optimise, false)",
         ):
             list(prolog.query(goal))
         _register_asp_solver()
