@@ -146,9 +146,14 @@ entry_hash(SV, V, H) :- term_hash(SV-V, H).
 %  the same entries, an entry `f` of a boolean with default f counting as
 %  no entry.
 same_state(D, state(T1, H), state(T2, H)) :-
-    (   T1 == T2
+    (   T1 == T2                          % the same tree (shape and entries)
     ->  true
-    ;   significant(D, T1, E), significant(D, T2, E)
+    ;   assoc_to_list(T1, L1), assoc_to_list(T2, L2),
+        (   L1 == L2                      % the same entries, another shape
+        ->  true
+        ;   ( memberchk(_-f, L1) ; memberchk(_-f, L2) )
+        ->  significant(D, T1, E), significant(D, T2, E)   % f entries may
+        )                                 % stand for no entry
     ).
 
 significant(D, T, Entries) :-
