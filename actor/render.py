@@ -4,15 +4,24 @@ from __future__ import annotations
 from .results import PlanResult, TreeNode
 
 
+SHOWN_LEVELS = 30
+
+
 def tree_lines(node: TreeNode) -> list[str]:
     """An indented drawing of a refinement tree: each task with the method
     that refines it, then the children of the method (no recursion: trees
-    can be thousands of levels deep)."""
+    can be thousands of levels deep). Below SHOWN_LEVELS levels a line shows
+    its depth and the last SHOWN_LEVELS levels of indentation, so that the
+    drawing grows with the tree, not with its square (a 65,535-step Towers
+    plan is 65,535 levels deep)."""
     lines: list[str] = []
-    # (node, prefix for this line, prefix for its children, is root, label override)
-    stack: list = [(node, "", "", None)]
+    keep = 3 * SHOWN_LEVELS
+    # (node, prefix for this line, prefix for its children, label override, depth)
+    stack: list = [(node, "", "", None, 0)]
     while stack:
-        n, prefix, child_prefix, label = stack.pop()
+        n, prefix, child_prefix, label, depth = stack.pop()
+        if depth > SHOWN_LEVELS:
+            prefix = f"[{depth}] " + prefix[-keep:]
         kids: list = []
         if label is not None:
             lines.append(prefix + label)
@@ -31,11 +40,11 @@ def tree_lines(node: TreeNode) -> list[str]:
         for i, k in enumerate(kids):
             last = i == len(kids) - 1
             p = child_prefix + ("└─ " if last else "├─ ")
-            cp = child_prefix + ("   " if last else "│  ")
+            cp = (child_prefix + ("   " if last else "│  "))[-keep:]
             if isinstance(k, tuple):
-                entries.append((k[1], p, cp, k[0]))
+                entries.append((k[1], p, cp, k[0], depth + 1))
             else:
-                entries.append((k, p, cp, None))
+                entries.append((k, p, cp, None, depth + 1))
         stack.extend(reversed(entries))
     return lines
 

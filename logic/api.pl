@@ -275,7 +275,7 @@ rest_tree(rest(_)).
 rest_task(rest(_, _)).
 
 %  trees_out(+Trees, -Json): an answer's refinement trees stay in the
-%  engine, '$trees'(Ticket, Trees), until they are first read: the answer
+%  engine, in the global variable '$rae_trees_'Ticket, until first read: the answer
 %  carries {"ticket": Ticket}, and rae_trees/2 gives their text (once: the
 %  copy is then dropped). A caller who wants only the plan does not pay
 %  for the text, which was a fifth of a 10- to 100-block plan's call
@@ -283,17 +283,20 @@ rest_task(rest(_, _)).
 trees_out([], []) :- !.
 trees_out(Trees, _{ticket: G}) :-
     flag(rae_trees, G, G + 1),
-    assertz('$trees'(G, Trees)).
-
-:- dynamic '$trees'/2.
+    trees_key(G, K),
+    nb_setval(K, Trees).      % a copy, made without recursion in C: a
+                              % tree 65,535 tasks deep (Towers p16) is too
+                              % deep for assertz/1 to compile
+trees_key(G, K) :- atom_concat('$rae_trees_', G, K).
 
 %! rae_trees(+Ticket, -Out) is det.
 %  The trees of the answer that gave Ticket, {"trees": [...]}, as
 %  rae_plan/4 gave them before (the flat form, tree_json/2).
 rae_trees(G, Out) :- reply(trees_(G), Out).
 trees_(G, _{trees: TreesJ}) :-
-    (   retract('$trees'(G, Trees))
-    ->  maplist(tree_json, Trees, TreesJ)
+    (   integer(G), trees_key(G, K), nb_current(K, Trees)
+    ->  nb_delete(K),
+        maplist(tree_json, Trees, TreesJ)
     ;   throw(bad_input("no refinement trees with that ticket (already read or forgotten)"))
     ).
 
@@ -301,7 +304,8 @@ trees_(G, _{trees: TreesJ}) :-
 rae_forget_trees(TicketsJSON, Out) :- reply(forget_trees_(TicketsJSON), Out).
 forget_trees_(TicketsJSON, _{forgotten: N}) :-
     json_text_term(TicketsJSON, Gs),
-    aggregate_all(count, ( member(G, Gs), retract('$trees'(G, _)) ), N).
+    aggregate_all(count, ( member(G, Gs), integer(G), trees_key(G, K),
+                           nb_current(K, _), nb_delete(K) ), N).
 
 options(O, Opts) :-
     findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes, prune, classical]),

@@ -267,3 +267,24 @@ method(m_one(X), one(X), [m1_twice(X)], [go(X)]).
     assert [i.method for i in dom.instances("not2")] == ["m_not2(a)", "m_not2(c)", "m_not2(d)"]
     assert [i.method for i in dom.instances("one(a)")] == ["m_one(a)"]
     assert dom.instances("one(b)") == [] and dom.instances("one(c)") == []
+
+
+def test_a_refinement_70000_levels_deep_crosses_the_bridge_and_prints(tmp_path):
+    # a tree this deep is too deep for assertz/1 to compile (it brought the
+    # whole process down in the engine's thread) and drew a square of
+    # indentation in the CLI's tree
+    f = tmp_path / "deep.pl"
+    f.write_text("""
+state_var(n, integer, 0).
+action(inc, [], [n := n + 1]).
+method(m_more, down, [n < 70000], [inc, down]).
+method(m_done, down, [n >= 70000], []).
+task(down).
+""")
+    from actor.render import result_text
+    r = load_domain(f).plan(validate=False, time_limit=120)
+    assert r.solved and len(r.plan) == 70000
+    flat = r.flat_trees()
+    assert len(flat) == 1 and len(flat[0]) == 140001
+    text = result_text(r)
+    assert len(text) < 40_000_000 and text.rstrip().endswith("down  ⇐ m_done")
