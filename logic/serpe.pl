@@ -108,7 +108,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     (   D:'$act_needs'(_, _) -> b_setval(serpe_needs, true) ; b_setval(serpe_needs, false) ),
     (   D:'$link'(_, _) -> b_setval(serpe_focus, none) ; b_setval(serpe_focus, off) ),
     Counters = counters(0, 0, false, 0, 0, HZ, []),
-    retractall(D:'$answer'(_, _, _, _, _, _, _)),
+    forget_answers(D),
     reset_closed(D),
     nb_setval(serpe_closed_cells, 0),
     empty_revisits(Revisits),
@@ -119,7 +119,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
           ->  Status = horizon, Trees = [], S = S0
           ;   limit_status(Limit, Which), Status = limit(Which), Plan = [], Trees = [], S = S0
           )),
-    retractall(D:'$answer'(_, _, _, _, _, _, _)),
+    forget_answers(D),
     retractall(D:'$closed'(_, _, _, _)),
     get_time(T1), Secs is T1 - T0,
     Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
@@ -308,8 +308,9 @@ replay(D, A, S0, S) :- gamma(D, S0, A, S, _).
 %  and has already failed with the earlier one (Transport: the many routes
 %  of a truck to the same place). Each call gets an id and a count
 %  (seen(Id, N), N updated with nb_setarg/3, which backtracking does not
-%  undo); its answers are facts '$answer'(Id, K, Hash, Task, S, Plan, Tree)
-%  of the domain module, removed when the search ends, which a recursive
+%  undo); its answers are facts '$answer'(Id, K, Hash, Task, S, Plan, Ref)
+%  of the domain module (Ref: Task-Tree in the recorded database), removed
+%  when the search ends, which a recursive
 %  call may consume (see consume/4). Only left-recursive tasks (which can
 %  meet themselves before any command) are recorded; a ground task's
 %  cycles are revisits (revisit_check/6).
@@ -340,11 +341,17 @@ new_answer(Seen, D, Task, S, P0, P, Tree) :-
     (   nb_getval(serpe_closed_cells, C0), C0 < 50000000
     ->  segment(P0, P, Plan),
         term_size(S-Plan-Tree, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
-        assertz(D:'$answer'(Id, K, H, Task, S, Plan, Tree)),
+        recordz(serpe_answer, Task-Tree, Ref),   % the tree in the recorded
+        assertz(D:'$answer'(Id, K, H, Task, S, Plan, Ref)),  % database: a deep
+                                                  % one is too deep for assertz/1
         K1 is K + 1,
         nb_setarg(2, Seen, K1)
     ;   true                                   % out of room: not recorded
     ).
+
+forget_answers(D) :-
+    retractall(D:'$answer'(_, _, _, _, _, _, _)),
+    forall(recorded(serpe_answer, _, Ref), erase(Ref)).
 
 segment(P0, P, []) :- P0 == P, !.
 segment([A|P0], P, [A|As]) :- segment(P0, P, As).
@@ -361,7 +368,8 @@ segment([A|P0], P, [A|As]) :- segment(P0, P, As).
 consume(D, Seen, K, Ans) :-
     Seen = seen(Id, N),
     K < N,
-    (   D:'$answer'(Id, K, _, Task, S, Plan, Tree), Ans = answer(Task, S, Plan, Tree)
+    (   D:'$answer'(Id, K, _, Task, S, Plan, Ref), recorded(serpe_answer, Task-Tree, Ref),
+        Ans = answer(Task, S, Plan, Tree)
     ;   K1 is K + 1, consume(D, Seen, K1, Ans)
     ).
 
