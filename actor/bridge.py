@@ -35,6 +35,9 @@ class Atom(str):
     """An argument passed to Prolog as an atom (a module name, say)."""
 
 
+ENGINE_C_STACK = 256 << 20
+
+
 def prolog_string(text: str) -> str:
     """`text` as a Prolog string literal."""
     escaped = text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
@@ -57,8 +60,17 @@ class PrologBridge:
 
     def __init__(self) -> None:
         self._jobs: queue.Queue = queue.Queue()
-        self._thread = threading.Thread(target=self._work, name="prolog", daemon=True)
-        self._thread.start()
+        # the engine's C code recurses on deep terms (compiling a clause,
+        # writing a term); a thread's default 8 MB is too little for a
+        # refinement tree tens of thousands of levels deep, and in this
+        # thread SWI-Prolog cannot catch the overflow: the process crashed.
+        # Reserved address space, not memory: only the pages used are.
+        old = threading.stack_size(ENGINE_C_STACK)
+        try:
+            self._thread = threading.Thread(target=self._work, name="prolog", daemon=True)
+            self._thread.start()
+        finally:
+            threading.stack_size(old)
         self._preds: dict = {}
         self._unread: collections.deque = collections.deque()  # tickets of trees never read
         self._prolog = self._run(self._start)

@@ -163,3 +163,25 @@ def test_binary_input(rae, tmp_path, content, fragment):
 def test_directory_instead_of_a_file(rae, tmp_path):
     code, _, err = rae("check", tmp_path)
     assert code == 20 and "it is a directory" in err
+
+
+def test_deep_terms_in_the_engine_do_not_bring_the_process_down(tmp_path):
+    # the engine's thread has room for the C recursion a term 300,000 levels
+    # deep needs (compiling it into a clause): with a thread's default stack
+    # the process died of a segmentation fault
+    f = tmp_path / "deep.pl"
+    f.write_text("""
+state_var(n, integer, 0).
+action(inc, [], [n := n + 1]).
+mk(0, leaf) :- !.
+mk(N, node(x, i, [action(a), T])) :- N1 is N-1, mk(N1, T).
+deep :- mk(300000, T), assertz(st(T)).
+method(m1, go, [deep], [inc]).
+task(go).
+""")
+    import subprocess
+    import sys
+    code = f"from actor import load_domain; print(load_domain({str(f)!r}).plan(validate=False).status.value)"
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr[-500:]
+    assert p.stdout.strip() == "solved"
