@@ -61,7 +61,7 @@ class PrologBridge:
     def __init__(self) -> None:
         self._jobs: queue.Queue = queue.Queue()
         # the engine's C code recurses on deep terms (compiling a clause,
-        # writing a term); a thread's default 8 MB is too little for a
+        # writing a term); a thread's default stack is too little for a
         # refinement tree tens of thousands of levels deep, and in this
         # thread SWI-Prolog cannot catch the overflow: the process crashed.
         # Reserved address space, not memory: only the pages used are.

@@ -275,18 +275,19 @@ rest_tree(rest(_)).
 rest_task(rest(_, _)).
 
 %  trees_out(+Trees, -Json): an answer's refinement trees stay in the
-%  engine, in the global variable '$rae_trees_'Ticket, until first read: the answer
-%  carries {"ticket": Ticket}, and rae_trees/2 gives their text (once: the
-%  copy is then dropped). A caller who wants only the plan does not pay
-%  for the text, which was a fifth of a 10- to 100-block plan's call
-%  (GTPyhop's blocks). rae_forget_trees/2 drops those never read.
+%  engine until first read, in the global variable '$rae_trees_'Ticket
+%  (nb_setval/2 copies without recursion in C; a tree 65,535 tasks deep,
+%  Towers p16, is too deep for assertz/1 to compile). The answer carries
+%  {"ticket": Ticket}, and rae_trees/2 gives their text once, dropping the
+%  copy. A caller who wants only the plan does not pay for the text, a
+%  fifth of a 10- to 100-block plan's call (GTPyhop's blocks).
+%  rae_forget_trees/2 drops those never read.
 trees_out([], []) :- !.
 trees_out(Trees, _{ticket: G}) :-
     flag(rae_trees, G, G + 1),
     trees_key(G, K),
-    nb_setval(K, Trees).      % a copy, made without recursion in C: a
-                              % tree 65,535 tasks deep (Towers p16) is too
-                              % deep for assertz/1 to compile
+    nb_setval(K, Trees).
+
 trees_key(G, K) :- atom_concat('$rae_trees_', G, K).
 
 %! rae_trees(+Ticket, -Out) is det.

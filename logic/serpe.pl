@@ -185,11 +185,11 @@ serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
     empty_anc(Anc),
     b_setval(serpe_pending, Ts),
     Ctx = ctx(D, _, _, _, _),
-    (   top_command(D, T)                 % a command among the tasks (HDDL's
-    ->  progress_to_finish([T], T, Ctx, S0, 0, Anc, S1, P0, P1, [Tree])
-    ;   serpe(Ctx, S0, T, 0, Anc, S1, P0, P1, Tree)   % initial task networks
-    ),                                    % may hold primitive tasks): its tree
-    serpe_tasks(Ts, Ctx, S1, S, P1, P, Trees).  % is the action
+    (   top_command(D, T)       % a command among the tasks (an HDDL initial task
+    ->  progress_to_finish([T], T, Ctx, S0, 0, Anc, S1, P0, P1, [Tree])  % network
+    ;   serpe(Ctx, S0, T, 0, Anc, S1, P0, P1, Tree)   % may hold one): its tree
+    ),                                                % is its action
+    serpe_tasks(Ts, Ctx, S1, S, P1, P, Trees).
 
 %! serpe(+Ctx, +S0, +Task, +Depth, +Anc, -S, -Plan0, ?Plan, -Tree) is nondet.
 %  Plan0-Plan is a plan for Task from S0 that ends in S. Anc is what the
@@ -241,7 +241,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     ;   true
     ),
     task_class(D, Task, Class),
-    answers(Class, Task, Seen),
+    answers(Class, D, Task, Seen),
     chain_check(Class, D, Bound, Counters, Task, S0, Anc0, Anc1),
     revisit_check(Class, D, Task, S0, Seen, Anc1, Anc, Mark),
     reach_check(Class, D, Task, S0, Anc),
@@ -314,8 +314,8 @@ replay(D, A, S0, S) :- gamma(D, S0, A, S, _).
 %  call may consume (see consume/4). Only left-recursive tasks (which can
 %  meet themselves before any command) are recorded; a ground task's
 %  cycles are revisits (revisit_check/6).
-answers(Class, Task, Seen) :-
-    (   Class = open(N, A, D), compound(Task), D:'$left_recursive'(N, A)
+answers(Class, D, Task, Seen) :-
+    (   Class = open(N, A), compound(Task), D:'$left_recursive'(N, A)
     ->  flag(serpe_call, Id, Id + 1),
         Seen = seen(Id, 0)
     ;   Seen = none
@@ -323,12 +323,12 @@ answers(Class, Task, Seen) :-
 
 %  task_class(+D, +Task, -Class): what the checks of a task node ask of
 %  Task, found once: `ground_rec(N, A)` for a ground task of a recursive
-%  name (the revisit, chain, reachability and focus checks), `open(N, A,
-%  D)` for a task with unbound arguments (left-recursive answers),
-%  `other` else.
+%  name (the revisit, chain, reachability and focus checks), `open(N, A)`
+%  for a task with unbound arguments (left-recursive answers), `other`
+%  else.
 task_class(D, Task, Class) :-
     (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
-    (   \+ ground(Task) -> Class = open(N, A, D)
+    (   \+ ground(Task) -> Class = open(N, A)
     ;   D:'$recursive'(N, A) -> Class = ground_rec(N, A)
     ;   Class = other
     ).
@@ -341,9 +341,10 @@ new_answer(Seen, D, Task, S, P0, P, Tree) :-
     (   nb_getval(serpe_closed_cells, C0), C0 < 50000000
     ->  segment(P0, P, Plan),
         term_size(S-Plan-Tree, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
-        recordz(serpe_answer, Task-Tree, Ref),   % the tree in the recorded
-        assertz(D:'$answer'(Id, K, H, Task, S, Plan, Ref)),  % database: a deep
-                                                  % one is too deep for assertz/1
+        % the tree goes to the recorded database: assertz/1 cannot compile
+        % one tens of thousands of levels deep
+        recordz(serpe_answer, Task-Tree, Ref),
+        assertz(D:'$answer'(Id, K, H, Task, S, Plan, Ref)),
         K1 is K + 1,
         nb_setarg(2, Seen, K1)
     ;   true                                   % out of room: not recorded
@@ -731,7 +732,7 @@ reach_check(Class, D, Task, S0, Anc) :-
         b_getval(serpe_reach, true),
         b_getval(serpe_reach_dirty, true),
         Anc = anc(_, false, _, _),
-        (   Class = open(N, A, _) -> D:'$recursive'(N, A) ; true )
+        (   Class = open(N, A) -> D:'$recursive'(N, A) ; true )
     ->  b_getval(serpe_pending, Ts),
         goal_reach_ok(D, S0, [Task|Ts]),
         b_setval(serpe_reach_dirty, false)  % (asked again once a command
