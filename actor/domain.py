@@ -70,7 +70,12 @@ class Domain:
         return self._validate_flat(plan, [t.to_flat() for t in trees], task)
 
     def validate_result(self, result: PlanResult, task: Optional[str] = None) -> list[str]:
-        """validate() on a planning result's plan and trees."""
+        """validate() on a planning result's plan and trees (trees still
+        waiting in the engine are validated there, without crossing)."""
+        f = result._flat
+        if result._trees is None and isinstance(f, EngineTrees) and f.unread:
+            return self._bridge.call("rae_validate_ticket", self._atom(), task or "",
+                                     json.dumps(result.plan), f.ticket)["errors"]
         return self._validate_flat(result.plan, result.flat_trees(), task)
 
     def _validate_flat(self, plan: list[str], flat: list[list[dict]], task: Optional[str]) -> list[str]:

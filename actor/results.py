@@ -260,6 +260,10 @@ class EngineTrees:
         self._unread = weakref.finalize(self, bridge.forget_trees, ticket)
         self._unread.atexit = False
 
+    @property
+    def unread(self) -> bool:
+        return self._flat is None
+
     def flat(self) -> list:
         if self._flat is None:
             self._flat = self._bridge.call("rae_trees", self.ticket)["trees"]

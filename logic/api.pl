@@ -5,6 +5,7 @@
             rae_forget_trees/2,  % +TicketsJSON, -Out
             rae_instances/3,     % +D, +TaskText, -Out
             rae_validate/5,      % +D, +TaskText, +PlanJSON, +TreesJSON, -Out
+            rae_validate_ticket/5, % +D, +TaskText, +PlanJSON, +Ticket, -Out
             rae_describe/2,      % +D, -Out
             rae_ping/1,          % -Out
             rae_symbols/2,       % +D, -Out
@@ -439,6 +440,25 @@ validate_(D, TaskText, PlanJSON, TreesJSON, _{valid: V, errors: Es}) :-
     maplist(parse_text, PlanT, Plan),
     json_text_dict(TreesJSON, TreesJ),
     maplist(flat_tree, TreesJ, Trees),
+    domain_initial_state(D, S0),
+    validate_plan(D, S0, Tasks, Plan, Trees, Es),
+    ( Es == [] -> V = true ; V = false ).
+
+%! rae_validate_ticket(+D, +TaskText, +PlanJSON, +Ticket, -Out) is det.
+%  rae_validate/5 on the refinement trees of an answer not read yet
+%  (trees_out/2), as they wait in the engine: the same trees, without
+%  their text crossing the bridge twice (Towers p14's: 1.1 s of a 2.5 s
+%  validation).
+rae_validate_ticket(D, TaskText, PlanJSON, G, Out) :-
+    reply((validate_ticket_(D, TaskText, PlanJSON, G)), Out).
+validate_ticket_(D, TaskText, PlanJSON, G, _{valid: V, errors: Es}) :-
+    (   integer(G), trees_key(G, K), nb_current(K, Trees)
+    ->  true
+    ;   throw(bad_input("no refinement trees with that ticket (already read or forgotten)"))
+    ),
+    parse_tasks(D, TaskText, Tasks),
+    json_text_term(PlanJSON, PlanT),
+    maplist(parse_text, PlanT, Plan),
     domain_initial_state(D, S0),
     validate_plan(D, S0, Tasks, Plan, Trees, Es),
     ( Es == [] -> V = true ; V = false ).

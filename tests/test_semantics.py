@@ -133,6 +133,14 @@ def test_trees_stay_in_the_engine_until_read_and_belong_to_their_answer():
     # read once: the engine holds no copy any more
     for r in (first, second):
         assert bridge.call("rae_forget_trees", json.dumps([r._flat.ticket]))["forgotten"] == 0
+    # trees still in the engine are validated there, and stay there
+    third = dom.plan("put_in_pile(c3,p1)", validate=False)
+    assert dom.validate_result(third, "put_in_pile(c3,p1)") == [] and third._flat.unread
+    swapped = list(third.plan)
+    swapped[0], swapped[1] = swapped[1], swapped[0]
+    third.plan = swapped
+    assert dom.validate_result(third, "put_in_pile(c3,p1)")          # errors
+    assert third.tree.task == "put_in_pile(c3,p1)"
     # an answer dropped unread: its copy goes at the next call
     unread = dom.plan("put_in_pile(c1,p2)", validate=False)
     ticket = unread._flat.ticket
