@@ -107,6 +107,9 @@ includes([C|Cs], From, Seen, Clauses, Texts, Diags) :-
         (   \+ ( atom(F) ; string(F) )
         ->  Clauses = Clauses1, Texts = Texts1,
             Diags = [diag(error, From, Off, 0, "include/1 takes a file name")|Diags1]
+        ;   sub_atom(F, _, _, _, '\0')
+        ->  Clauses = Clauses1, Texts = Texts1,
+            Diags = [diag(error, From, Off, 0, "include/1: a file name cannot hold a NUL character")|Diags1]
         ;   file_directory_name(From, Dir),
             directory_file_path(Dir, F, Path0),
             (   is_absolute_file_name(F) -> Path = F ; Path = Path0 ),

@@ -60,6 +60,7 @@ CASES = [
     ("bad-time", "task(go(r1, l2), soon).\n", 8, "an arrival time must be a number"),
     ("sv-used-as-statement", "method(m_u(R), u(R), [], [busy(R)]).\n", 8,
      "busy(_"),
+    ("include-nul", "include('other\\0.pl').\n", 8, "a file name cannot hold a NUL character"),
 ]
 
 
