@@ -88,6 +88,10 @@ class ActingSession:
         return self.call("rae_actor_push", eid, task,
                          method)["ok"]
 
+    def push_command(self, eid: int, task: str) -> bool:
+        """Element eid runs task, a command given as a task."""
+        return self.call("rae_actor_push_command", eid, task)["ok"]
+
     def push_branch(self, eid: int, parent: int, k: int) -> None:
         self.call("rae_actor_push_branch", eid, parent, k)
 
@@ -346,12 +350,18 @@ class Rae:
             self._emit("event_arrived" if kind == "event" else "task_arrived", stack, task=task,
                        priority=stack.priority)
             cands = self.session.candidates(task, [])
+            if not cands and kind == "task" and self.session.call("rae_actor_classify", task).get("command"):
+                # a command given as a task (as an HDDL task network may
+                # hold one): no method refines it; its element runs it
+                el = Element(id=self._new_id(), task=task, kind=kind, method=None)
+                self.session.push_command(el.id, task)
+                stack.elements.append(el)
+                self._emit("command_task", stack, task=task)
+                self.agenda.append(stack)
+                continue
             if not cands:
                 rec.status, rec.ended = TaskStatus.NOT_ADDRESSED, self.now
                 rec.message = f"failed to address {task}"
-                if self.session.call("rae_actor_classify", task).get("command"):
-                    rec.message += (": it is a command, which Rae runs from a method's body "
-                                    "(SeRPE plans it as it is)")
                 self._emit("failed_to_address", stack, task=task)
                 continue
             m = self.chooser.choose(self, stack, task, cands)
@@ -587,7 +597,7 @@ class Rae:
             if el.kind == "branch":
                 self._branch_failed(stack, f"branch failed: {el.task}")
                 return
-            tried = el.tried + [el.method]
+            tried = el.tried + ([el.method] if el.method is not None else [])  # None: a command task
             rec = stack.family.record
             if rec:
                 rec.retries += 1

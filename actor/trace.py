@@ -15,6 +15,7 @@ LABELS = {
     "task_succeeded": "task succeeded", "task_failed": "task FAILED",
     "failed_to_address": "failed to address", "failed_to_accomplish": "failed to accomplish",
     "no_candidates": "no candidates", "body_failed": "body fails",
+    "command_task": "command as task",
 }
 
 

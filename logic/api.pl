@@ -14,7 +14,7 @@
             rae_actor_observe/3, rae_actor_drop/3, rae_actor_hold/4, rae_actor_inputs/2, rae_actor_state/3,
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
-            rae_actor_classify/3, rae_sim_world_choices/2, rae_sim_world_choose/4,
+            rae_actor_classify/3, rae_actor_push_command/4, rae_sim_world_choices/2, rae_sim_world_choose/4,
             rae_actor_fork/3, rae_sim_fail/3, rae_ground/3, rae_ground_instances/3,
             rae_actor_mark/2, rae_actor_unchanged/2, rae_flat_instances/3, rae_flat_render/4
           ]).
@@ -502,6 +502,12 @@ rae_actor_push(A, Id, TaskText, HeadText, Out) :-
 actor_push_(A, Id, TaskText, HeadText, _{ok: Ok}) :-
     parse_text(TaskText, Task), parse_text(HeadText, Head),
     ( actor_push(A, Id, Task, Head) -> Ok = true ; Ok = false ).
+
+rae_actor_push_command(A, Id, TaskText, Out) :-
+    reply(actor_push_command_(A, Id, TaskText), Out).
+actor_push_command_(A, Id, TaskText, _{ok: Ok}) :-
+    parse_text(TaskText, Task),
+    ( actor_push_command(A, Id, Task) -> Ok = true ; Ok = false ).
 
 rae_actor_push_branch(A, Id, Parent, K, Out) :- reply(actor_push_branch_(A, Id, Parent, K), Out).
 actor_push_branch_(A, Id, Parent, K, _{ok: true}) :- actor_push_branch(A, Id, Parent, K).

@@ -3,6 +3,7 @@
             actor_free/1,         % +A
             actor_candidates/4,   % +A, +Task, +Tried, -Heads
             actor_push/4,         % +A, +Id, +Task, +Head
+            actor_push_command/3, % +A, +Id, +Task
             actor_push_branch/4,  % +A, +Id, +Parent, +K
             actor_step/4,         % +A, +Id, +Goals, -Result
             actor_holds/2,        % +A, +Test
@@ -165,6 +166,16 @@ actor_push(A, Id, Task, Head) :-
     ), !,
     retractall(A:'$code'(Id, _)),
     assertz(A:'$code'(Id, [Body])),
+    retractall(A:'$task_of'(Id, _)),
+    assertz(A:'$task_of'(Id, Task)).
+
+%! actor_push_command(+A, +Id, +Task) is semidet.
+%  Element Id runs Task, a command given as a task (no method refines a
+%  command): its code is the command alone.
+actor_push_command(A, Id, Task) :-
+    domain_of(A, D), top_command(D, Task), !,
+    retractall(A:'$code'(Id, _)),
+    assertz(A:'$code'(Id, [[Task]])),
     retractall(A:'$task_of'(Id, _)),
     assertz(A:'$task_of'(Id, Task)).
 

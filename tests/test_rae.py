@@ -331,3 +331,24 @@ def test_act_cli_reap_mode(rae, tmp_path):
     assert d["retries"] == 0 and d["planning_seconds"] > 0
     code, _, err = rae("act", f, "--mode", "magic")
     assert code == 2 and "unknown mode" in err
+
+
+def test_a_command_given_as_a_task_is_run_by_its_element(tmp_path):
+    # as an HDDL initial task network may hold one; SeRPE plans it as it is
+    f = tmp_path / "cmd.pl"
+    f.write_text("""
+type(robot, [r1]).
+state_var(n(robot), integer, 0).
+action(tick(R), [], [n(R) := n(R) + 1]).
+action(jam(R), [], []).
+failure_probability(jam(_), 1).
+task(tick(r1)).
+task(jam(r1)).
+""")
+    dom = load_domain(f)
+    assert dom.plan().plan == ["tick(r1)", "jam(r1)"]
+    r = Rae(dom).run()
+    tick, jam = r.tasks
+    assert tick.status is TaskStatus.SUCCEEDED and tick.commands == 1
+    assert jam.status is TaskStatus.FAILED and "failed to accomplish jam(r1)" in jam.message
+    assert ("command_task", "tick(r1)") in kinds(r.trace, "command_task")
