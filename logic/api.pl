@@ -434,12 +434,15 @@ inst_json(inst(H, _, _, Bs), _{method: HT, bindings: BD}) :-
 %! rae_validate(+D, +TaskText, +PlanJSON, +TreesJSON, -Out) is det.
 rae_validate(D, TaskText, PlanJSON, TreesJSON, Out) :-
     reply((validate_(D, TaskText, PlanJSON, TreesJSON)), Out).
-validate_(D, TaskText, PlanJSON, TreesJSON, _{valid: V, errors: Es}) :-
+validate_(D, TaskText, PlanJSON, TreesJSON, Dict) :-
+    json_text_dict(TreesJSON, TreesJ),
+    maplist(flat_tree, TreesJ, Trees),
+    validate_trees(D, TaskText, PlanJSON, Trees, Dict).
+
+validate_trees(D, TaskText, PlanJSON, Trees, _{valid: V, errors: Es}) :-
     parse_tasks(D, TaskText, Tasks),
     json_text_term(PlanJSON, PlanT),
     maplist(parse_text, PlanT, Plan),
-    json_text_dict(TreesJSON, TreesJ),
-    maplist(flat_tree, TreesJ, Trees),
     domain_initial_state(D, S0),
     validate_plan(D, S0, Tasks, Plan, Trees, Es),
     ( Es == [] -> V = true ; V = false ).
@@ -451,17 +454,11 @@ validate_(D, TaskText, PlanJSON, TreesJSON, _{valid: V, errors: Es}) :-
 %  validation).
 rae_validate_ticket(D, TaskText, PlanJSON, G, Out) :-
     reply((validate_ticket_(D, TaskText, PlanJSON, G)), Out).
-validate_ticket_(D, TaskText, PlanJSON, G, _{valid: V, errors: Es}) :-
+validate_ticket_(D, TaskText, PlanJSON, G, Dict) :-
     (   integer(G), trees_key(G, K), nb_current(K, Trees)
-    ->  true
+    ->  validate_trees(D, TaskText, PlanJSON, Trees, Dict)
     ;   throw(bad_input("no refinement trees with that ticket (already read or forgotten)"))
-    ),
-    parse_tasks(D, TaskText, Tasks),
-    json_text_term(PlanJSON, PlanT),
-    maplist(parse_text, PlanT, Plan),
-    domain_initial_state(D, S0),
-    validate_plan(D, S0, Tasks, Plan, Trees, Es),
-    ( Es == [] -> V = true ; V = false ).
+    ).
 
 %! rae_describe(+D, -Out) is det.
 %  A summary of a loaded domain, for `rae check`.

@@ -164,18 +164,19 @@ actor_push(A, Id, Task, Head) :-
     ;   domain_of(A, D),
         candidate(D, Task, db(A, xi), inst(H, _, Body, _)), H =@= Head
     ), !,
-    retractall(A:'$code'(Id, _)),
-    assertz(A:'$code'(Id, [Body])),
-    retractall(A:'$task_of'(Id, _)),
-    assertz(A:'$task_of'(Id, Task)).
+    set_code(A, Id, Task, [Body]).
 
 %! actor_push_command(+A, +Id, +Task) is semidet.
 %  Element Id runs Task, a command given as a task (no method refines a
 %  command): its code is the command alone.
 actor_push_command(A, Id, Task) :-
     domain_of(A, D), top_command(D, Task), !,
+    set_code(A, Id, Task, [[Task]]).
+
+%  set_code(+A, +Id, +Task, +Code): element Id of task Task runs Code.
+set_code(A, Id, Task, Code) :-
     retractall(A:'$code'(Id, _)),
-    assertz(A:'$code'(Id, [[Task]])),
+    assertz(A:'$code'(Id, Code)),
     retractall(A:'$task_of'(Id, _)),
     assertz(A:'$task_of'(Id, Task)).
 
