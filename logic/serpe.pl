@@ -99,6 +99,10 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ->  b_setval(serpe_outcomes, true)
     ;   b_setval(serpe_outcomes, false)
     ),
+    (   HZ == inf, b_getval(serpe_outcomes, false)
+    ->  b_setval(serpe_repeats, true)        % repeated answers: fresh_answer/4
+    ;   b_setval(serpe_repeats, false)
+    ),
     (   D:'$reach_goal'(_, _), maplist(plain_task, Tasks)
     ->  b_setval(serpe_reach, true)
     ;   b_setval(serpe_reach, false)
@@ -248,6 +252,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     set_focus(Class, Task),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
+    answer_slot(Class, D, Slot),
     ordered_candidate(D, Task, S0, Inst),
     \+ noop_cycle(D, Task, S0, Inst),
     \+ ( anc_needs(Anc, Needs), Inst = inst(_, _, Body, _),
@@ -256,6 +261,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     (   Inst = inst(_, _, Body, _),
         progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
         revisit_exit(Mark),
+        fresh_answer(Slot, D, Counters, Task, S),
         new_answer(Seen, D, Task, S, P0, P, node(Task, Inst, Kids))
     ;   count_backtrack(Counters), fail
     ).
@@ -628,6 +634,55 @@ closed_visit(D, N, A, Id, Task, S0) :-
     ;   true
     ).
 
+%  answer_slot(+Class, +D, -Slot): where a call of a recursive task keeps
+%  the answers it has given (fresh_answer/5): slot(I, act(Id)), Id `none`
+%  until the call records its first; `none` for a task that keeps none.
+answer_slot(Class, D, Slot) :-
+    (   Class \== other,
+        b_getval(serpe_repeats, true),
+        arg(1, Class, N), arg(2, Class, A),
+        D:'$closed_slot'(N, A, I)
+    ->  Slot = slot(I, act(none))
+    ;   Slot = none
+    ).
+
+%  fresh_answer(+Slot, +D, +Counters, +Task, +S): fails if this call of
+%  Task has given an answer before that ended in S with the same bindings.
+%  A call gives another answer only when what follows it failed from the
+%  answers before (the search wants one plan, and goes depth first), and
+%  what follows depends on the state it starts in and the bindings alone:
+%  an answer that repeats them would fail the same way (Minecraft-Player:
+%  of 24,696 answers of findway and the other recursive tasks in 100,000
+%  nodes, 13,741 repeated an earlier answer of their call). Not with a
+%  horizon (a longer plan to the same state may reach the horizon where a
+%  shorter one did not) nor with outcomes. Answers are recorded as the
+%  chains' visits are ('$closed'/4, chain ans(Id)): only once the search
+%  has backtracked more than 100 times, and, per task name, no longer once
+%  over 256 more answers were recorded than 64 per repeat caught.
+fresh_answer(none, _, _, _, _) :- !.
+fresh_answer(slot(I, Act), D, Counters, Task, S) :-
+    arg(2, Counters, Backtracks),
+    nb_getval(serpe_answer_use, Use),
+    arg(I, Use, U),
+    U = use(Recorded, Repeats),
+    (   (   Backtracks =< 100
+        ;   Recorded - 64 * Repeats > 256
+        )
+    ->  true
+    ;   S = state(_, H),
+        arg(1, Act, Id0),
+        (   Id0 == none
+        ->  flag(serpe_call, Id, Id + 1), nb_setarg(1, Act, Id)
+        ;   Id = Id0
+        ),
+        (   D:'$closed'(H, ans(Id), T1, S1), T1 =@= Task, same_state(D, S, S1)
+        ->  Repeats1 is Repeats + 1, nb_setarg(2, U, Repeats1),
+            fail
+        ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
+            record_closed(D, ans(Id), H, Task, S)
+        )
+    ).
+
 %  reset_closed(+D): no visits recorded; a slot for each recursive task
 %  name, its counts at 0.
 reset_closed(D) :-
@@ -641,7 +696,8 @@ reset_closed(D) :-
     ),
     findall(use(0, 0), between(1, K, _), Uses),
     Use =.. [use|Uses],
-    nb_setval(serpe_closed_use, Use).     % findall made the use/2 terms distinct
+    nb_setval(serpe_closed_use, Use),     % findall made the use/2 terms distinct
+    nb_setval(serpe_answer_use, Use).     % (a copy: counted apart)
 
 closed_slot(D, N/A, I, I1) :- assertz(D:'$closed_slot'(N, A, I)), I1 is I + 1.
 
