@@ -125,6 +125,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
           )),
     forget_answers(D),
     retractall(D:'$closed'(_, _, _, _)),
+    retractall(D:'$answered'(_, _, _, _)),
     get_time(T1), Secs is T1 - T0,
     Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
     Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
@@ -629,7 +630,7 @@ closed_visit(D, N, A, Id, Task, S0) :-
         ->  Pruned1 is Pruned + 1, nb_setarg(2, U, Pruned1),
             fail
         ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
-            record_closed(D, Id, H, Task, S0)
+            record_closed(D, '$closed'(H, Id, Task, S0), S0)
         )
     ;   true
     ).
@@ -655,10 +656,11 @@ answer_slot(Class, D, Slot) :-
 %  of 24,696 answers of findway and the other recursive tasks in 100,000
 %  nodes, 13,741 repeated an earlier answer of their call). Not with a
 %  horizon (a longer plan to the same state may reach the horizon where a
-%  shorter one did not) nor with outcomes. Answers are recorded as the
-%  chains' visits are ('$closed'/4, chain ans(Id)): only once the search
-%  has backtracked more than 100 times, and, per task name, no longer once
-%  over 256 more answers were recorded than 64 per repeat caught.
+%  shorter one did not) nor with outcomes. Answers are facts
+%  '$answered'(Call, Hash, Task, State), recorded as the chains' visits
+%  are: only once the search has backtracked more than 100 times, and,
+%  per task name, no longer once over 256 more answers were recorded than
+%  64 per repeat caught.
 fresh_answer(none, _, _, _, _) :- !.
 fresh_answer(slot(I, Act), D, Counters, Task, S) :-
     arg(2, Counters, Backtracks),
@@ -675,11 +677,11 @@ fresh_answer(slot(I, Act), D, Counters, Task, S) :-
         ->  flag(serpe_call, Id, Id + 1), nb_setarg(1, Act, Id)
         ;   Id = Id0
         ),
-        (   D:'$closed'(H, ans(Id), T1, S1), T1 =@= Task, same_state(D, S, S1)
+        (   D:'$answered'(Id, H, T1, S1), T1 =@= Task, same_state(D, S, S1)
         ->  Repeats1 is Repeats + 1, nb_setarg(2, U, Repeats1),
             fail
         ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
-            record_closed(D, ans(Id), H, Task, S)
+            record_closed(D, '$answered'(Id, H, Task, S), S)
         )
     ).
 
@@ -687,6 +689,7 @@ fresh_answer(slot(I, Act), D, Counters, Task, S) :-
 %  name, its counts at 0.
 reset_closed(D) :-
     retractall(D:'$closed'(_, _, _, _)),
+    retractall(D:'$answered'(_, _, _, _)),
     (   D:'$closed_slots'(K)                 % the slots, made at the first search
     ->  true
     ;   findall(N/A, D:'$recursive'(N, A), Names),
@@ -712,12 +715,12 @@ new_chain(Ctx, Anc0, Anc) :-
 %  The closed sets and the answers of left-recursive calls keep copies of
 %  states: at most 50 million cells (some 400 MB) in all; past that no more
 %  are recorded (those recorded still prune, and are still consumed).
-record_closed(D, Id, H, Task, S0) :-
+record_closed(D, Fact, S0) :-
     nb_getval(serpe_closed_cells, C0),
     (   C0 < 50000000
     ->  term_size(S0, N),
         C is C0 + N, nb_setval(serpe_closed_cells, C),
-        assertz(D:'$closed'(H, Id, Task, S0))
+        assertz(D:Fact)
     ;   true
     ).
 

@@ -128,3 +128,40 @@ method(m_check, check, [done = t], []).
     # table, so that is a cycle, and the search ends (no plan), not deeper
     r = dom.plan("top2", time_limit=20)
     assert r.status is Status.NO_PLAN and r.stats.nodes < 10
+
+
+def walk_domain(tmp_path, levels):
+    """walk(L): L steps left or right, each step after the walk below it
+    (no tail call, so no chain of closed states), from pos 0: 2^L
+    refinements, and only L + 1 final positions."""
+    lv = ", ".join(f"l{i}" for i in range(levels + 1))
+    nx = " ".join(f"next(l{i + 1}, l{i})." for i in range(levels))
+    f = tmp_path / "walk.pl"
+    f.write_text(f"""
+type(level, [{lv}]).
+{nx}
+state_var(pos, integer).
+init(pos, 0).
+action(left, [], [pos := pos - 1]).
+action(right, [], [pos := pos + 1]).
+method(m_left(L, L1), walk(L), [next(L, L1)], [walk(L1), left]).
+method(m_right(L, L1), walk(L), [next(L, L1)], [walk(L1), right]).
+method(m_end, walk(l0), [], []).
+method(m_far, far, [], [walk(l{levels}), check_far]).
+method(m_check_far, check_far, [pos > 100], []).
+method(m_near, near, [], [walk(l{levels}), check_near]).
+method(m_check_near, check_near, [pos = {levels - 2}], []).
+""")
+    return load_domain(f)
+
+
+def test_an_answer_a_call_gave_before_is_not_tried_again(tmp_path):
+    # a call of walk that ends in a position it ended in before: what came
+    # next failed from there already. Without this: 278,527 nodes to find
+    # that `far` has no plan, 139,265 to plan `near`
+    dom = walk_domain(tmp_path, 14)
+    r = dom.plan("far", time_limit=60)
+    assert r.status is Status.NO_PLAN and r.stats.nodes < 150000
+    r = dom.plan("near", time_limit=60)
+    assert r.status is Status.SOLVED and r.valid and r.stats.nodes < 70000
+    assert r.plan.count("right") == 13 and r.plan.count("left") == 1
