@@ -100,7 +100,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ;   b_setval(serpe_outcomes, false)
     ),
     (   HZ == inf, b_getval(serpe_outcomes, false)
-    ->  b_setval(serpe_repeats, true)        % repeated answers: fresh_answer/4
+    ->  b_setval(serpe_repeats, true)        % repeated answers: fresh_answer/8
     ;   b_setval(serpe_repeats, false)
     ),
     (   D:'$reach_goal'(_, _), maplist(plain_task, Tasks)
@@ -111,6 +111,13 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     b_setval(serpe_reach_dirty, true),
     (   D:'$act_needs'(_, _) -> b_setval(serpe_needs, true) ; b_setval(serpe_needs, false) ),
     (   D:'$link'(_, _) -> b_setval(serpe_focus, none) ; b_setval(serpe_focus, off) ),
+    (   b_getval(serpe_repeats, true), b_getval(serpe_needs, false),
+        b_getval(serpe_reach, false), \+ option(tables(false), Options),
+        Strategy == dfs, DL >= 1000000       % (a table's answers are not cut off)
+    ->  b_setval(serpe_tables, true)         % tables of calls: answer_slot/6
+    ;   b_setval(serpe_tables, false)
+    ),
+    nb_setval(serpe_low, 1000000000),
     Counters = counters(0, 0, false, 0, 0, HZ, []),
     forget_answers(D),
     reset_closed(D),
@@ -125,7 +132,9 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
           )),
     forget_answers(D),
     retractall(D:'$closed'(_, _, _, _)),
-    retractall(D:'$answered'(_, _, _, _)),
+    retractall(D:'$answered'(_, _, _, _, _)),
+    retractall(D:'$table'(_, _, _, _)),
+    forall(recorded(serpe_table, _, Ref), erase(Ref)),
     get_time(T1), Secs is T1 - T0,
     Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
     Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
@@ -247,24 +256,35 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     ),
     task_class(D, Task, Class),
     answers(Class, D, Task, Seen),
-    chain_check(Class, D, Bound, Counters, Task, S0, Anc0, Anc1),
-    revisit_check(Class, D, Task, S0, Seen, Anc1, Anc, Mark),
+    chain_check(Class, D, Bound, Depth, Counters, Task, S0, Anc0, Anc1),
+    revisit_check(Class, D, Depth, Task, S0, Seen, Anc1, Anc, Mark),
     reach_check(Class, D, Task, S0, Anc),
     set_focus(Class, Task),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
-    answer_slot(Class, D, Slot),
-    ordered_candidate(D, Task, S0, Inst),
-    \+ noop_cycle(D, Task, S0, Inst),
-    \+ ( anc_needs(Anc, Needs), Inst = inst(_, _, Body, _),
-         body_deletes_needed(D, Body, Needs) ),
-    count_node(Ctx),
-    (   Inst = inst(_, _, Body, _),
-        progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
+    answer_slot(Class, D, Counters, Task, S0, Slot),
+    (   Slot = tabled(Id)
+    ->  count_node(Ctx),                      % the answers of an earlier call
+        table_answer(D, Id, S, Plan, node(Task, Inst, Kids)),
         revisit_exit(Mark),
-        fresh_answer(Slot, D, Counters, Task, S),
-        new_answer(Seen, D, Task, S, P0, P, node(Task, Inst, Kids))
-    ;   count_backtrack(Counters), fail
+        append(Plan, P, P0)
+    ;   region_enter(Slot),
+        (   ordered_candidate(D, Task, S0, Inst),
+            \+ noop_cycle(D, Task, S0, Inst),
+            \+ ( anc_needs(Anc, Needs), Inst = inst(_, _, Body, _),
+                 body_deletes_needed(D, Body, Needs) ),
+            count_node(Ctx),
+            (   Inst = inst(_, _, Body, _),
+                progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
+                revisit_exit(Mark),
+                fresh_answer(Slot, D, Counters, Task, S, P0, P, node(Task, Inst, Kids)),
+                new_answer(Seen, D, Task, S, P0, P, node(Task, Inst, Kids))
+            ;   count_backtrack(Counters), fail
+            ),
+            region_exit(Slot)
+        ;   region_done(Slot, D, Depth, Task, S0),
+            fail
+        )
     ).
 
 %  classical(+Ctx, +G, +S0, -Acts, -S): a shortest sequence of actions
@@ -386,8 +406,9 @@ consumer(Anc, D, Task, S0, Seen) :-
     S0 = state(_, H),
     Anc = anc(_, _, _, Cons),
     get_assoc(H, Cons, Entries),
-    member(cons(Pat, SA, Seen), Entries), Pat =@= Task,
-    same_state(D, S0, SA), !.
+    member(cons(Pat, SA, Seen, K), Entries), Pat =@= Task,
+    same_state(D, S0, SA), !,
+    taint(K).
 
 %  noop_cycle(+D, +Task, +S0, +Inst): Inst's body is a command that
 %  changes nothing in S0, then Task itself, and nothing more (a method
@@ -591,13 +612,14 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 %  a chain of its own and shared no visits with its siblings).
 chains(ctx(_, Bound, _, _, _)) :- Bound >= 1000000.
 
-chain_check(Class, D, Bound, Counters, Task, S0, Anc0, Anc) :-
+chain_check(Class, D, Bound, Depth, Counters, Task, S0, Anc0, Anc) :-
     (   Class = ground_rec(N, A),
         chains(ctx(D, Bound, _, _, Counters))
     ->  Anc0 = anc(Id0, NotLast, Needs, Cons),
         (   Id0 \== new
         ->  Id = Id0, Anc = Anc0
-        ;   flag(serpe_chain, Id, Id + 1),
+        ;   flag(serpe_chain, C, C + 1),       % the depth where the chain
+            Id is C << 22 \/ Depth,            % starts, in its id: taint/1
             Anc = anc(Id, NotLast, Needs, Cons)
         ),
         (   arg(2, Counters, Backtracks), Backtracks > 100
@@ -628,6 +650,7 @@ closed_visit(D, N, A, Id, Task, S0) :-
         ->  true
         ;   D:'$closed'(H, Id, T1, S1), T1 == Task, same_state(D, S0, S1)
         ->  Pruned1 is Pruned + 1, nb_setarg(2, U, Pruned1),
+            K is Id /\ 0x3fffff, taint(K),
             fail
         ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
             record_closed(D, '$closed'(H, Id, Task, S0), S0)
@@ -635,34 +658,65 @@ closed_visit(D, N, A, Id, Task, S0) :-
     ;   true
     ).
 
-%  answer_slot(+Class, +D, -Slot): where a call of a recursive task keeps
-%  the answers it has given (fresh_answer/5): slot(I, act(Id)), Id `none`
-%  until the call records its first; `none` for a task that keeps none.
-answer_slot(Class, D, Slot) :-
+%  answer_slot(+Class, +D, +Counters, +Task, +S0, -Slot): what a call of
+%  a recursive task keeps of its answers. `none`: nothing. slot(I, act(Id)):
+%  their end states, for fresh_answer/8 (Id `none` until the first is
+%  recorded). table(I, act(Id, Low, Outer, Ok)): a ground call that keeps
+%  its answers whole (end state, plan, tree), so that once it has given
+%  them all, and nothing outside it decided what it could do, a later call
+%  of the same task in the same state takes them instead of searching
+%  again (region_done/5). tabled(Id): that later call.
+answer_slot(Class, D, Counters, Task, S0, Slot) :-
     (   Class \== other,
         b_getval(serpe_repeats, true),
         arg(1, Class, N), arg(2, Class, A),
         D:'$closed_slot'(N, A, I)
-    ->  Slot = slot(I, act(none))
+    ->  (   Class = ground_rec(_, _),
+            b_getval(serpe_tables, true),
+            arg(2, Counters, Backtracks), Backtracks > 100,
+            nb_getval(serpe_table_use, Use), arg(I, Use, U),
+            U = use(Made, Reused), Made - 64 * Reused =< 256
+        ->  S0 = state(_, H),
+            (   D:'$table'(H, T1, S1, Id), T1 == Task, same_state(D, S0, S1)
+            ->  Reused1 is Reused + 1, nb_setarg(2, U, Reused1),
+                Slot = tabled(Id)
+            ;   flag(serpe_call, Id, Id + 1),
+                Slot = table(I, act(Id, 1000000000, 1000000000, ok))
+            )
+        ;   Slot = slot(I, act(none))
+        )
     ;   Slot = none
     ).
 
-%  fresh_answer(+Slot, +D, +Counters, +Task, +S): fails if this call of
-%  Task has given an answer before that ended in S with the same bindings.
-%  A call gives another answer only when what follows it failed from the
-%  answers before (the search wants one plan, and goes depth first), and
-%  what follows depends on the state it starts in and the bindings alone:
-%  an answer that repeats them would fail the same way (Minecraft-Player:
-%  of 24,696 answers of findway and the other recursive tasks in 100,000
-%  nodes, 13,741 repeated an earlier answer of their call). Not with a
-%  horizon (a longer plan to the same state may reach the horizon where a
-%  shorter one did not) nor with outcomes. Answers are facts
-%  '$answered'(Call, Hash, Task, State), recorded as the chains' visits
-%  are: only once the search has backtracked more than 100 times, and,
-%  per task name, no longer once over 256 more answers were recorded than
-%  64 per repeat caught.
-fresh_answer(none, _, _, _, _) :- !.
-fresh_answer(slot(I, Act), D, Counters, Task, S) :-
+%  fresh_answer(+Slot, +D, +Counters, +Task, +S, +P0, +P, +Tree): fails if
+%  this call of Task has given an answer before that ended in S with the
+%  same bindings. A call gives another answer only when what follows it
+%  failed from the answers before (the search wants one plan, and goes
+%  depth first), and what follows depends on the state it starts in and
+%  the bindings alone: an answer that repeats them would fail the same way
+%  (Minecraft-Player: of 24,696 answers of findway and the other recursive
+%  tasks in 100,000 nodes, 13,741 repeated an earlier answer of their
+%  call). Not with a horizon (a longer plan to the same state may reach
+%  the horizon where a shorter one did not) nor with outcomes. Answers are
+%  facts '$answered'(Call, Hash, Task, State, Whole), recorded as the
+%  chains' visits are: only once the search has backtracked more than 100
+%  times, and, per task name, no longer once over 256 more answers were
+%  recorded than 64 per repeat caught; a table's call records each (Whole:
+%  its plan and tree in the recorded database, key serpe_table).
+fresh_answer(none, _, _, _, _, _, _, _) :- !.
+fresh_answer(table(_, Act), D, _, Task, S, P0, P, Tree) :- !,
+    S = state(_, H),
+    arg(1, Act, Id),
+    \+ ( D:'$answered'(Id, H, T1, S1, _), T1 =@= Task, same_state(D, S, S1) ),
+    segment(P0, P, Plan),
+    nb_getval(serpe_closed_cells, C0),
+    (   C0 < 50000000
+    ->  term_size(S-Plan-Tree, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
+        recordz(serpe_table, Plan-Tree, Ref),
+        assertz(D:'$answered'(Id, H, Task, S, Ref))
+    ;   nb_setarg(4, Act, incomplete)      % out of room: no table of this call
+    ).
+fresh_answer(slot(I, Act), D, Counters, Task, S, _, _, _) :-
     arg(2, Counters, Backtracks),
     nb_getval(serpe_answer_use, Use),
     arg(I, Use, U),
@@ -677,19 +731,74 @@ fresh_answer(slot(I, Act), D, Counters, Task, S) :-
         ->  flag(serpe_call, Id, Id + 1), nb_setarg(1, Act, Id)
         ;   Id = Id0
         ),
-        (   D:'$answered'(Id, H, T1, S1), T1 =@= Task, same_state(D, S, S1)
+        (   D:'$answered'(Id, H, T1, S1, _), T1 =@= Task, same_state(D, S, S1)
         ->  Repeats1 is Repeats + 1, nb_setarg(2, U, Repeats1),
             fail
         ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
-            record_closed(D, '$answered'(Id, H, Task, S), S)
+            record_closed(D, '$answered'(Id, H, Task, S, none), S)
         )
     ).
+
+%  A table's call is a region of the search: what its refinement could do
+%  must not depend on anything outside it, else its answers hold for its
+%  own context only. What can: a revisit of a task above it (pruned as a
+%  cycle), a chain of tail calls that began above it (closed sets), the
+%  answers of a left-recursive call above it (with needs and reach checks,
+%  which look at what comes after, no call is tabled). Each of those
+%  prunings marks the depth of what it looked at (taint/1) in the global
+%  serpe_low, the least such depth within the open region; a call whose
+%  region saw none above its own depth, in all the time it was searched,
+%  gets a table. The region opens when the call starts, closes at each
+%  answer (its mark joins the enclosing region's) and opens again when
+%  backtracking comes back into it; region_done/5 closes it when the call
+%  has no more answers.
+taint(K) :-
+    nb_getval(serpe_low, L),
+    (   K < L -> nb_setval(serpe_low, K) ; true ).
+
+region_enter(table(_, Act)) :- !,
+    nb_getval(serpe_low, Outer), nb_setarg(3, Act, Outer),
+    nb_setval(serpe_low, 1000000000).
+region_enter(_).
+
+region_exit(table(_, Act)) :- !,
+    region_close(Act),
+    (   true
+    ;   nb_getval(serpe_low, Outer), nb_setarg(3, Act, Outer),   % back in
+        nb_setval(serpe_low, 1000000000),
+        fail
+    ).
+region_exit(_).
+
+region_close(Act) :-
+    nb_getval(serpe_low, L),
+    arg(2, Act, Low0), ( L < Low0 -> nb_setarg(2, Act, L) ; true ),
+    arg(3, Act, Outer), L1 is min(Outer, L), nb_setval(serpe_low, L1).
+
+region_done(table(I, Act), D, Depth, Task, S0) :- !,
+    region_close(Act),
+    (   arg(2, Act, Low), Low >= Depth, arg(4, Act, ok)
+    ->  S0 = state(_, H), arg(1, Act, Id),
+        record_closed(D, '$table'(H, Task, S0, Id), S0),
+        nb_getval(serpe_table_use, Use), arg(I, Use, U),
+        arg(1, U, Made), Made1 is Made + 1, nb_setarg(1, U, Made1)
+    ;   true
+    ).
+region_done(_, _, _, _, _).
+
+%  table_answer(+D, +Id, -S, -Plan, -Tree): the answers of call Id, in the
+%  order it gave them.
+table_answer(D, Id, S, Plan, Tree) :-
+    D:'$answered'(Id, _, _, S, Ref),
+    recorded(serpe_table, Plan-Tree, Ref).
 
 %  reset_closed(+D): no visits recorded; a slot for each recursive task
 %  name, its counts at 0.
 reset_closed(D) :-
     retractall(D:'$closed'(_, _, _, _)),
-    retractall(D:'$answered'(_, _, _, _)),
+    retractall(D:'$answered'(_, _, _, _, _)),
+    retractall(D:'$table'(_, _, _, _)),
+    forall(recorded(serpe_table, _, Ref), erase(Ref)),
     (   D:'$closed_slots'(K)                 % the slots, made at the first search
     ->  true
     ;   findall(N/A, D:'$recursive'(N, A), Names),
@@ -700,7 +809,8 @@ reset_closed(D) :-
     findall(use(0, 0), between(1, K, _), Uses),
     Use =.. [use|Uses],
     nb_setval(serpe_closed_use, Use),     % findall made the use/2 terms distinct
-    nb_setval(serpe_answer_use, Use).     % (a copy: counted apart)
+    nb_setval(serpe_answer_use, Use),     % (copies: counted apart)
+    nb_setval(serpe_table_use, Use).
 
 closed_slot(D, N/A, I, I1) :- assertz(D:'$closed_slot'(N, A, I)), I1 is I + 1.
 
@@ -734,22 +844,25 @@ record_closed(D, Fact, S0) :-
 %  path of an AVL of all the ancestors: most of the live data, and most
 %  of the garbage collector's work. A task with unbound arguments that
 %  records its answers (Seen) is filed in Anc for its consumers instead.
-revisit_check(Class, D, Task, S0, Seen, Anc0, Anc, Mark) :-
+revisit_check(Class, D, Depth, Task, S0, Seen, Anc0, Anc, Mark) :-
     (   Class = ground_rec(_, _)
     ->  Anc = Anc0,
         S0 = state(_, H),
         b_getval(serpe_revisits, Table),
         I is H /\ 4095 + 1,
         arg(I, Table, Old),
-        \+ ( member(H-T-S1, Old), T == Task, same_state(D, S0, S1) ),
-        setarg(I, Table, [H-Task-S0|Old]),
+        (   member(e(H, T, S1, K), Old), T == Task, same_state(D, S0, S1)
+        ->  taint(K), fail
+        ;   true
+        ),
+        setarg(I, Table, [e(H, Task, S0, Depth)|Old]),
         Mark = left(I, Old)
     ;   Seen \== none                        % unbound arguments may bind
     ->  S0 = state(_, H),                    % differently: not a revisit,
         copy_term(Task, Pat),                % but its answers can be shared
         Anc0 = anc(Chain, NotLast, Needs, Cons0),
         (   get_assoc(H, Cons0, Entries) -> true ; Entries = [] ),
-        put_assoc(H, Cons0, [cons(Pat, S0, Seen)|Entries], Cons),
+        put_assoc(H, Cons0, [cons(Pat, S0, Seen, Depth)|Entries], Cons),
         Anc = anc(Chain, NotLast, Needs, Cons),
         Mark = none
     ;   Anc = Anc0, Mark = none
