@@ -131,9 +131,10 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
           ;   limit_status(Limit, Which), Status = limit(Which), Plan = [], Trees = [], S = S0
           )),
     forget_answers(D),
-    retractall(D:'$closed'(_, _, _, _)),
+    retractall(D:'$closed'(_, _, _, _, _)),
     retractall(D:'$answered'(_, _, _, _, _)),
     retractall(D:'$table'(_, _, _, _)),
+    retractall(D:'$called'(_)),
     forall(recorded(serpe_table, _, Ref), erase(Ref)),
     get_time(T1), Secs is T1 - T0,
     Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
@@ -145,8 +146,8 @@ limit_status(E, _) :- throw(E).
 
 search(dfs, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, S) :-
     Ctx = ctx(D, DL, NL, Deadline, Counters),
-    (   serpe_tasks(Tasks, Ctx, S0, S, Plan, [], Trees)
-    ->  Status = solved, ground_unused(D, Trees)
+    (   serpe_tasks(Tasks, Ctx, S0, S, Plan, [], Trees0)
+    ->  Status = solved, expand_trees(Trees0, Trees), ground_unused(D, Trees)
     ;   arg(3, Counters, true)
     ->  Status = limit(depth), Plan = [], Trees = [], S = S0
     ;   Status = no_plan, Plan = [], Trees = [], S = S0
@@ -184,7 +185,7 @@ id_search(Bound, D, S0, Tasks, DL, NL, Deadline, Counters, Status, Plan, Trees, 
     nb_setarg(3, Counters, false),
     Ctx = ctx(D, Bound, NL, Deadline, Counters),
     (   serpe_tasks(Tasks, Ctx, S0, S1, Plan1, [], Trees1)
-    ->  Status = solved, Plan = Plan1, Trees = Trees1, S = S1, ground_unused(D, Trees)
+    ->  Status = solved, Plan = Plan1, expand_trees(Trees1, Trees), S = S1, ground_unused(D, Trees)
     ;   arg(3, Counters, false)
     ->  Status = no_plan, Plan = [], Trees = [], S = S0
     ;   Bound >= DL
@@ -248,7 +249,7 @@ serpe(Ctx, S0, Task, _, Anc, S, P0, P, Tree) :-
     count_node(Ctx),
     forall(member(A, Plan), horizon_step(Ctx, A)),
     append(Plan, P, P0).
-serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
+serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
     Ctx = ctx(D, Bound, _, _, Counters),
     (   Depth >= Bound
     ->  nb_setarg(3, Counters, true), fail
@@ -256,8 +257,9 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     ),
     task_class(D, Task, Class),
     answers(Class, D, Task, Seen),
-    chain_check(Class, D, Bound, Depth, Counters, Task, S0, Anc0, Anc1),
-    revisit_check(Class, D, Depth, Task, S0, Seen, Anc1, Anc, Mark),
+    arg(1, Counters, Stamp),                 % when: nodes so far (taint/1)
+    chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc1),
+    revisit_check(Class, D, Stamp, Task, S0, Seen, Anc1, Anc, Mark),
     reach_check(Class, D, Task, S0, Anc),
     set_focus(Class, Task),
     Depth1 is Depth + 1,
@@ -265,7 +267,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
     answer_slot(Class, D, Counters, Task, S0, Slot),
     (   Slot = tabled(Id)
     ->  count_node(Ctx),                      % the answers of an earlier call
-        table_answer(D, Id, S, Plan, node(Task, Inst, Kids)),
+        table_answer(D, Id, S, Plan, Tree),
         revisit_exit(Mark),
         append(Plan, P, P0)
     ;   region_enter(Slot),
@@ -277,12 +279,12 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, node(Task, Inst, Kids)) :-
             (   Inst = inst(_, _, Body, _),
                 progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
                 revisit_exit(Mark),
-                fresh_answer(Slot, D, Counters, Task, S, P0, P, node(Task, Inst, Kids)),
-                new_answer(Seen, D, Task, S, P0, P, node(Task, Inst, Kids))
+                fresh_answer(Slot, D, Counters, Task, S, P0, P, node(Task, Inst, Kids), Tree),
+                new_answer(Seen, D, Task, S, P0, P, Tree)
             ;   count_backtrack(Counters), fail
             ),
             region_exit(Slot)
-        ;   region_done(Slot, D, Depth, Task, S0),
+        ;   region_done(Slot, D, Stamp, Task, S0),
             fail
         )
     ).
@@ -598,7 +600,7 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 %  nothing new to offer: whatever it can do from there, with that very
 %  continuation, has been tried (depth-first search exhausts a subtree
 %  before it leaves it) or is being tried. The chain's visits are facts
-%  '$closed'(Hash, Chain, Task, State), removed when the search ends; a
+%  '$closed'(Hash, Chain, Task, State, Stamp), removed when the search ends; a
 %  chain starts at a call that is not a tail call (its first recursive task
 %  gives it an id, the first field of Anc; a call that is not a tail call
 %  marks it `new`). Not with a depth bound (a state cut off deeper may succeed
@@ -612,24 +614,23 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 %  a chain of its own and shared no visits with its siblings).
 chains(ctx(_, Bound, _, _, _)) :- Bound >= 1000000.
 
-chain_check(Class, D, Bound, Depth, Counters, Task, S0, Anc0, Anc) :-
+chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
     (   Class = ground_rec(N, A),
         chains(ctx(D, Bound, _, _, Counters))
     ->  Anc0 = anc(Id0, NotLast, Needs, Cons),
         (   Id0 \== new
         ->  Id = Id0, Anc = Anc0
-        ;   flag(serpe_chain, C, C + 1),       % the depth where the chain
-            Id is C << 22 \/ Depth,            % starts, in its id: taint/1
+        ;   flag(serpe_chain, Id, Id + 1),
             Anc = anc(Id, NotLast, Needs, Cons)
         ),
         (   arg(2, Counters, Backtracks), Backtracks > 100
-        ->  closed_visit(D, N, A, Id, Task, S0)
+        ->  closed_visit(D, N, A, Id, Stamp, Task, S0)
         ;   true
         )
     ;   Anc = Anc0
     ).
 
-%  closed_visit(+D, +N, +A, +Id, +Task, +S0): fails if chain Id has met
+%  closed_visit(+D, +N, +A, +Id, +Stamp, +Task, +S0): fails if chain Id has met
 %  Task in S0 before; else records it. Each recursive task name N/A keeps
 %  a count of the visits it recorded and of those that pruned (use/2 in
 %  the global serpe_closed_use, changed with nb_setarg/3). Once it has
@@ -640,7 +641,7 @@ chain_check(Class, D, Bound, Depth, Counters, Task, S0, Anc0, Anc) :-
 %  Rover-GTOHP p30 7,401 and 30%). Where visits do come back they come
 %  back often: 6-16% in Lamps and Minecraft, more than one per visit in
 %  Logistics, Assembly and Factories.
-closed_visit(D, N, A, Id, Task, S0) :-
+closed_visit(D, N, A, Id, Stamp, Task, S0) :-
     (   D:'$closed_slot'(N, A, I)
     ->  nb_getval(serpe_closed_use, Use),
         arg(I, Use, U),
@@ -648,12 +649,12 @@ closed_visit(D, N, A, Id, Task, S0) :-
         S0 = state(_, H),
         (   Recorded - 64 * Pruned > 256
         ->  true
-        ;   D:'$closed'(H, Id, T1, S1), T1 == Task, same_state(D, S0, S1)
+        ;   D:'$closed'(H, Id, T1, S1, K), T1 == Task, same_state(D, S0, S1)
         ->  Pruned1 is Pruned + 1, nb_setarg(2, U, Pruned1),
-            K is Id /\ 0x3fffff, taint(K),
+            taint(K),
             fail
         ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
-            record_closed(D, '$closed'(H, Id, Task, S0), S0)
+            record_closed(D, '$closed'(H, Id, Task, S0, Stamp), S0)
         )
     ;   true
     ).
@@ -665,7 +666,11 @@ closed_visit(D, N, A, Id, Task, S0) :-
 %  its answers whole (end state, plan, tree), so that once it has given
 %  them all, and nothing outside it decided what it could do, a later call
 %  of the same task in the same state takes them instead of searching
-%  again (region_done/5). tabled(Id): that later call.
+%  again (region_done/5). tabled(Id): that later call. Only a call whose
+%  task and state (by hash: '$called'/1) were met before keeps a table:
+%  keeping one costs copies of every answer's state and plan, and most
+%  calls never come again (Logistics-Learned, held out: 6,850 tables, 1,613
+%  of them used).
 answer_slot(Class, D, Counters, Task, S0, Slot) :-
     (   Class \== other,
         b_getval(serpe_repeats, true),
@@ -676,19 +681,22 @@ answer_slot(Class, D, Counters, Task, S0, Slot) :-
             arg(2, Counters, Backtracks), Backtracks > 100,
             nb_getval(serpe_table_use, Use), arg(I, Use, U),
             U = use(Made, Reused), Made - 64 * Reused =< 256
-        ->  S0 = state(_, H),
-            (   D:'$table'(H, T1, S1, Id), T1 == Task, same_state(D, S0, S1)
+        ->  S0 = state(_, H), term_hash(Task, TH), Key is H xor TH,
+            (   D:'$table'(Key, T1, S1, Id), T1 == Task, same_state(D, S0, S1)
             ->  Reused1 is Reused + 1, nb_setarg(2, U, Reused1),
                 Slot = tabled(Id)
-            ;   flag(serpe_call, Id, Id + 1),
+            ;   D:'$called'(Key)                 % called before: may come again
+            ->  flag(serpe_call, Id, Id + 1),
                 Slot = table(I, act(Id, 1000000000, 1000000000, ok))
+            ;   assertz(D:'$called'(Key)),       % the first call of its kind
+                Slot = slot(I, act(none))
             )
         ;   Slot = slot(I, act(none))
         )
     ;   Slot = none
     ).
 
-%  fresh_answer(+Slot, +D, +Counters, +Task, +S, +P0, +P, +Tree): fails if
+%  fresh_answer(+Slot, +D, +Counters, +Task, +S, +P0, +P, +Node, -Tree): fails if
 %  this call of Task has given an answer before that ended in S with the
 %  same bindings. A call gives another answer only when what follows it
 %  failed from the answers before (the search wants one plan, and goes
@@ -701,22 +709,28 @@ answer_slot(Class, D, Counters, Task, S0, Slot) :-
 %  facts '$answered'(Call, Hash, Task, State, Whole), recorded as the
 %  chains' visits are: only once the search has backtracked more than 100
 %  times, and, per task name, no longer once over 256 more answers were
-%  recorded than 64 per repeat caught; a table's call records each (Whole:
-%  its plan and tree in the recorded database, key serpe_table).
-fresh_answer(none, _, _, _, _, _, _, _) :- !.
-fresh_answer(table(_, Act), D, _, Task, S, P0, P, Tree) :- !,
+%  recorded than 64 per repeat caught; a table's call records each whole
+%  (Whole: a(Plan, Ref), the tree Node in the recorded database under Ref,
+%  key serpe_table), and its caller gets the tree as tref(Ref): each node
+%  of a tree is copied once, not once more by every table above it
+%  (expand_trees/2 puts the trees in place when the search ends).
+fresh_answer(none, _, _, _, _, _, _, Tree, Tree) :- !.
+fresh_answer(table(_, Act), D, _, Task, S, P0, P, Node, Tree) :- !,
     S = state(_, H),
     arg(1, Act, Id),
     \+ ( D:'$answered'(Id, H, T1, S1, _), T1 =@= Task, same_state(D, S, S1) ),
     segment(P0, P, Plan),
     nb_getval(serpe_closed_cells, C0),
-    (   C0 < 50000000
-    ->  term_size(S-Plan-Tree, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
-        recordz(serpe_table, Plan-Tree, Ref),
-        assertz(D:'$answered'(Id, H, Task, S, Ref))
-    ;   nb_setarg(4, Act, incomplete)      % out of room: no table of this call
+    (   C0 < 50000000,
+        ground(Plan)                         % (else the tree's variables are
+    ->  term_size(S-Plan-Node, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
+        recordz(serpe_table, Node, Ref),
+        assertz(D:'$answered'(Id, H, Task, S, a(Plan, Ref))),
+        Tree = tref(Ref)                     % the tree waits in the database
+    ;   nb_setarg(4, Act, incomplete),     % the plan's): no table of this call;
+        Tree = Node                          % nor out of room
     ).
-fresh_answer(slot(I, Act), D, Counters, Task, S, _, _, _) :-
+fresh_answer(slot(I, Act), D, Counters, Task, S, _, _, Tree, Tree) :-
     arg(2, Counters, Backtracks),
     nb_getval(serpe_answer_use, Use),
     arg(I, Use, U),
@@ -742,12 +756,14 @@ fresh_answer(slot(I, Act), D, Counters, Task, S, _, _, _) :-
 %  A table's call is a region of the search: what its refinement could do
 %  must not depend on anything outside it, else its answers hold for its
 %  own context only. What can: a revisit of a task above it (pruned as a
-%  cycle), a chain of tail calls that began above it (closed sets), the
-%  answers of a left-recursive call above it (with needs and reach checks,
-%  which look at what comes after, no call is tabled). Each of those
-%  prunings marks the depth of what it looked at (taint/1) in the global
-%  serpe_low, the least such depth within the open region; a call whose
-%  region saw none above its own depth, in all the time it was searched,
+%  cycle), a visit its chain of tail calls recorded before it began
+%  (closed sets), the answers of a left-recursive call above it (with needs
+%  and reach checks, which look at what comes after, no call is tabled).
+%  Each revisit entry, chain visit and left-recursive call carries the
+%  number of nodes made when it was filed (its stamp); each of those
+%  prunings marks the stamp of what it looked at (taint/1) in the global
+%  serpe_low, the least such stamp within the open region. A call whose
+%  region saw none older than itself, in all the time it was searched,
 %  gets a table. The region opens when the call starts, closes at each
 %  answer (its mark joins the enclosing region's) and opens again when
 %  backtracking comes back into it; region_done/5 closes it when the call
@@ -775,11 +791,12 @@ region_close(Act) :-
     arg(2, Act, Low0), ( L < Low0 -> nb_setarg(2, Act, L) ; true ),
     arg(3, Act, Outer), L1 is min(Outer, L), nb_setval(serpe_low, L1).
 
-region_done(table(I, Act), D, Depth, Task, S0) :- !,
+region_done(table(I, Act), D, Stamp, Task, S0) :- !,
     region_close(Act),
-    (   arg(2, Act, Low), Low >= Depth, arg(4, Act, ok)
+    (   arg(2, Act, Low), Low >= Stamp, arg(4, Act, ok)
     ->  S0 = state(_, H), arg(1, Act, Id),
-        record_closed(D, '$table'(H, Task, S0, Id), S0),
+        term_hash(Task, TH), Key is H xor TH,
+        record_closed(D, '$table'(Key, Task, S0, Id), S0),
         nb_getval(serpe_table_use, Use), arg(I, Use, U),
         arg(1, U, Made), Made1 is Made + 1, nb_setarg(1, U, Made1)
     ;   true
@@ -788,16 +805,32 @@ region_done(_, _, _, _, _).
 
 %  table_answer(+D, +Id, -S, -Plan, -Tree): the answers of call Id, in the
 %  order it gave them.
-table_answer(D, Id, S, Plan, Tree) :-
-    D:'$answered'(Id, _, _, S, Ref),
-    recorded(serpe_table, Plan-Tree, Ref).
+table_answer(D, Id, S, Plan, tref(Ref)) :-
+    D:'$answered'(Id, _, _, S, a(Plan, Ref)).
+
+%  expand_trees(+Trees0, -Trees): Trees0 with each tref(Ref) replaced by
+%  the tree it stands for.
+expand_trees(Trees0, Trees) :- maplist(expand_tree, Trees0, Trees).
+
+expand_tree(T, T) :- var(T), !.
+expand_tree(tref(Ref), T) :- !,
+    recorded(serpe_table, T0, Ref),
+    expand_tree(T0, T).
+expand_tree(node(Task, Inst, Kids0), node(Task, Inst, Kids)) :- !,
+    expand_trees(Kids0, Kids).
+expand_tree(concurrent(Bs0), concurrent(Bs)) :- !,
+    maplist(expand_trees, Bs0, Bs).
+expand_tree(rest(Kids0), rest(Kids)) :- !,
+    expand_trees(Kids0, Kids).
+expand_tree(T, T).
 
 %  reset_closed(+D): no visits recorded; a slot for each recursive task
 %  name, its counts at 0.
 reset_closed(D) :-
-    retractall(D:'$closed'(_, _, _, _)),
+    retractall(D:'$closed'(_, _, _, _, _)),
     retractall(D:'$answered'(_, _, _, _, _)),
     retractall(D:'$table'(_, _, _, _)),
+    retractall(D:'$called'(_)),
     forall(recorded(serpe_table, _, Ref), erase(Ref)),
     (   D:'$closed_slots'(K)                 % the slots, made at the first search
     ->  true
@@ -844,7 +877,7 @@ record_closed(D, Fact, S0) :-
 %  path of an AVL of all the ancestors: most of the live data, and most
 %  of the garbage collector's work. A task with unbound arguments that
 %  records its answers (Seen) is filed in Anc for its consumers instead.
-revisit_check(Class, D, Depth, Task, S0, Seen, Anc0, Anc, Mark) :-
+revisit_check(Class, D, Stamp, Task, S0, Seen, Anc0, Anc, Mark) :-
     (   Class = ground_rec(_, _)
     ->  Anc = Anc0,
         S0 = state(_, H),
@@ -855,14 +888,14 @@ revisit_check(Class, D, Depth, Task, S0, Seen, Anc0, Anc, Mark) :-
         ->  taint(K), fail
         ;   true
         ),
-        setarg(I, Table, [e(H, Task, S0, Depth)|Old]),
+        setarg(I, Table, [e(H, Task, S0, Stamp)|Old]),
         Mark = left(I, Old)
     ;   Seen \== none                        % unbound arguments may bind
     ->  S0 = state(_, H),                    % differently: not a revisit,
         copy_term(Task, Pat),                % but its answers can be shared
         Anc0 = anc(Chain, NotLast, Needs, Cons0),
         (   get_assoc(H, Cons0, Entries) -> true ; Entries = [] ),
-        put_assoc(H, Cons0, [cons(Pat, S0, Seen, Depth)|Entries], Cons),
+        put_assoc(H, Cons0, [cons(Pat, S0, Seen, Stamp)|Entries], Cons),
         Anc = anc(Chain, NotLast, Needs, Cons),
         Mark = none
     ;   Anc = Anc0, Mark = none
