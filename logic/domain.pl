@@ -713,6 +713,12 @@ compile_domain(D) :-
     forall(member(H-B, Ds),
            ( compile_goal(D, B, S, G), assertz(D:('$derived_c'(H, S) :- G)) )),
     retractall(D:'$method'(_, _, _, _, _, _, _)),
+    retractall(D:'$body_assigns'),
+    (   \+ \+ ( member(m(_, _, _, _, Body, _, _), Ms), sub_term(St, Body), nonvar(St),
+                St = (X := _), nonvar(X) )
+    ->  assertz(D:'$body_assigns')          % a state assignment in a body (serpe.pl)
+    ;   true
+    ),
     forall(member(m(K, T, H, P, B, Ty, Bi), Ms),
            ( compile_pre(D, P, H, PC, C1), compile_body(D, B, BC, Cs),
              assert_all([C1|Cs], D),
@@ -794,7 +800,7 @@ ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$init_state'/1, '$world'/2, '$task'/3, '$event'/2,
                       '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$left_recursive'/2, '$ground_actions'/1,
-                      '$test'/3, '$derived_c'/2, '$method_src'/5, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/5, '$answered'/5, '$table'/4, '$called'/1, '$closed_slot'/3, '$closed_slots'/1,
+                      '$test'/3, '$derived_c'/2, '$method_src'/5, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/5, '$answered'/4, '$table'/4, '$called'/1, '$body_assigns'/0, '$closed_slot'/3, '$closed_slots'/1,
                       '$reach_goal'/2, '$reach_sub'/3, '$reach_mono'/2, '$act_needs'/2, '$link'/2, '$near'/2, '$free_method'/2, '$focus_near'/3,
                       '$rigid'/2, '$rigid_set'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).

@@ -118,6 +118,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ;   b_setval(serpe_tables, false)
     ),
     nb_setval(serpe_low, 1000000000),
+    (   D:'$body_assigns' -> b_setval(serpe_replay, false) ; b_setval(serpe_replay, true) ),
     Counters = counters(0, 0, false, 0, 0, HZ, []),
     forget_answers(D),
     reset_closed(D),
@@ -132,7 +133,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
           )),
     forget_answers(D),
     retractall(D:'$closed'(_, _, _, _, _)),
-    retractall(D:'$answered'(_, _, _, _, _)),
+    retractall(D:'$answered'(_, _, _, _)),
     retractall(D:'$table'(_, _, _, _)),
     retractall(D:'$called'(_)),
     forall(recorded(serpe_table, _, Ref), erase(Ref)),
@@ -267,7 +268,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
     answer_slot(Class, D, Counters, Task, S0, Slot),
     (   Slot = tabled(Id)
     ->  count_node(Ctx),                      % the answers of an earlier call
-        table_answer(D, Id, S, Plan, Tree),
+        table_answer(D, Id, S0, S, Plan, Tree),
         revisit_exit(Mark),
         append(Plan, P, P0)
     ;   region_enter(Slot),
@@ -279,7 +280,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
             (   Inst = inst(_, _, Body, _),
                 progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
                 revisit_exit(Mark),
-                fresh_answer(Slot, D, Counters, Task, S, P0, P, node(Task, Inst, Kids), Tree),
+                fresh_answer(Slot, D, Counters, Task, S0, S, P0, P, node(Task, Inst, Kids), Tree),
                 new_answer(Seen, D, Task, S, P0, P, Tree)
             ;   count_backtrack(Counters), fail
             ),
@@ -696,7 +697,8 @@ answer_slot(Class, D, Counters, Task, S0, Slot) :-
     ;   Slot = none
     ).
 
-%  fresh_answer(+Slot, +D, +Counters, +Task, +S, +P0, +P, +Node, -Tree): fails if
+%  fresh_answer(+Slot, +D, +Counters, +Task, +S0, +S, +P0, +P, +Node, -Tree):
+%  fails if
 %  this call of Task has given an answer before that ended in S with the
 %  same bindings. A call gives another answer only when what follows it
 %  failed from the answers before (the search wants one plan, and goes
@@ -706,31 +708,33 @@ answer_slot(Class, D, Counters, Task, S0, Slot) :-
 %  tasks in 100,000 nodes, 13,741 repeated an earlier answer of their
 %  call). Not with a horizon (a longer plan to the same state may reach
 %  the horizon where a shorter one did not) nor with outcomes. Answers are
-%  facts '$answered'(Call, Hash, Task, State, Whole), recorded as the
-%  chains' visits are: only once the search has backtracked more than 100
-%  times, and, per task name, no longer once over 256 more answers were
-%  recorded than 64 per repeat caught; a table's call records each whole
-%  (Whole: a(Plan, Ref), the tree Node in the recorded database under Ref,
-%  key serpe_table), and its caller gets the tree as tref(Ref): each node
+%  facts '$answered'(Call, Hash, Task, ans(Plan, State, Ref)) (State: see
+%  kept_state/3), recorded as the chains' visits are: only once the search
+%  has backtracked more than 100 times, and, per task name, no longer once
+%  over 256 more answers were recorded than 64 per repeat caught; a table's
+%  call records each whole (Ref: the tree Node in the recorded database,
+%  key serpe_table; `none` for the others), and its caller gets the tree
+%  as tref(Ref): each node
 %  of a tree is copied once, not once more by every table above it
 %  (expand_trees/2 puts the trees in place when the search ends).
-fresh_answer(none, _, _, _, _, _, _, Tree, Tree) :- !.
-fresh_answer(table(_, Act), D, _, Task, S, P0, P, Node, Tree) :- !,
+fresh_answer(none, _, _, _, _, _, _, _, Tree, Tree) :- !.
+fresh_answer(table(_, Act), D, _, Task, S0, S, P0, P, Node, Tree) :- !,
     S = state(_, H),
     arg(1, Act, Id),
-    \+ ( D:'$answered'(Id, H, T1, S1, _), T1 =@= Task, same_state(D, S, S1) ),
     segment(P0, P, Plan),
+    \+ repeated(D, Id, H, Task, S0, S),
     nb_getval(serpe_closed_cells, C0),
     (   C0 < 50000000,
         ground(Plan)                         % (else the tree's variables are
-    ->  term_size(S-Plan-Node, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
-        recordz(serpe_table, Node, Ref),
-        assertz(D:'$answered'(Id, H, Task, S, a(Plan, Ref))),
+    ->  kept_state(Plan, S, Kept),           % the plan's): no table of this
+        term_size(Kept-Plan-Node, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
+        recordz(serpe_table, Node, Ref),     % call; nor out of room
+        assertz(D:'$answered'(Id, H, Task, ans(Plan, Kept, Ref))),
         Tree = tref(Ref)                     % the tree waits in the database
-    ;   nb_setarg(4, Act, incomplete),     % the plan's): no table of this call;
-        Tree = Node                          % nor out of room
+    ;   nb_setarg(4, Act, incomplete),
+        Tree = Node
     ).
-fresh_answer(slot(I, Act), D, Counters, Task, S, _, _, Tree, Tree) :-
+fresh_answer(slot(I, Act), D, Counters, Task, S0, S, P0, P, Tree, Tree) :-
     arg(2, Counters, Backtracks),
     nb_getval(serpe_answer_use, Use),
     arg(I, Use, U),
@@ -745,13 +749,35 @@ fresh_answer(slot(I, Act), D, Counters, Task, S, _, _, Tree, Tree) :-
         ->  flag(serpe_call, Id, Id + 1), nb_setarg(1, Act, Id)
         ;   Id = Id0
         ),
-        (   D:'$answered'(Id, H, T1, S1, _), T1 =@= Task, same_state(D, S, S1)
+        segment(P0, P, Plan),
+        (   repeated(D, Id, H, Task, S0, S)
         ->  Repeats1 is Repeats + 1, nb_setarg(2, U, Repeats1),
             fail
         ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
-            record_closed(D, '$answered'(Id, H, Task, S, none), S)
+            kept_state(Plan, S, Kept),
+            record_closed(D, '$answered'(Id, H, Task, ans(Plan, Kept, none)), Kept-Plan)
         )
     ).
+
+%  repeated(+D, +Id, +H, +Task, +S0, +S): call Id (of Task, from S0) has
+%  given an answer before that ended in S (hash H) with the same bindings.
+repeated(D, Id, H, Task, S0, S) :-
+    D:'$answered'(Id, H, T1, ans(Plan, Kept, _)), T1 =@= Task,
+    answer_state(D, S0, Plan, Kept, S1),
+    same_state(D, S, S1), !.
+
+%  kept_state(+Plan, +S, -Kept): what an answer keeps of its end state:
+%  nothing (`none`) where the state follows from the call's own and the
+%  plan (a ground plan, in a domain whose method bodies assign no state
+%  variable: answer_state/5 runs the plan again), else a copy. A state of
+%  a few hundred entries is a thousand cells and more, the plan of a
+%  recursive call's answer often a few actions (Minecraft: the copies
+%  filled the 50 million cells of the budget within 300,000 nodes).
+kept_state(Plan, S, Kept) :-
+    (   b_getval(serpe_replay, true), ground(Plan) -> Kept = none ; Kept = S ).
+
+answer_state(D, S0, Plan, none, S) :- !, foldl(replay(D), Plan, S0, S).
+answer_state(_, _, _, S, S).
 
 %  A table's call is a region of the search: what its refinement could do
 %  must not depend on anything outside it, else its answers hold for its
@@ -803,10 +829,11 @@ region_done(table(I, Act), D, Stamp, Task, S0) :- !,
     ).
 region_done(_, _, _, _, _).
 
-%  table_answer(+D, +Id, -S, -Plan, -Tree): the answers of call Id, in the
-%  order it gave them.
-table_answer(D, Id, S, Plan, tref(Ref)) :-
-    D:'$answered'(Id, _, _, S, a(Plan, Ref)).
+%  table_answer(+D, +Id, +S0, -S, -Plan, -Tree): the answers of call Id (of
+%  the same task, from a state the same as S0), in the order it gave them.
+table_answer(D, Id, S0, S, Plan, tref(Ref)) :-
+    D:'$answered'(Id, _, _, ans(Plan, Kept, Ref)),
+    answer_state(D, S0, Plan, Kept, S).
 
 %  expand_trees(+Trees0, -Trees): Trees0 with each tref(Ref) replaced by
 %  the tree it stands for.
@@ -828,7 +855,7 @@ expand_tree(T, T).
 %  name, its counts at 0.
 reset_closed(D) :-
     retractall(D:'$closed'(_, _, _, _, _)),
-    retractall(D:'$answered'(_, _, _, _, _)),
+    retractall(D:'$answered'(_, _, _, _)),
     retractall(D:'$table'(_, _, _, _)),
     retractall(D:'$called'(_)),
     forall(recorded(serpe_table, _, Ref), erase(Ref)),
