@@ -601,7 +601,10 @@ written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 %  nothing new to offer: whatever it can do from there, with that very
 %  continuation, has been tried (depth-first search exhausts a subtree
 %  before it leaves it) or is being tried. The chain's visits are facts
-%  '$closed'(Hash, Chain, Task, State, Stamp), removed when the search ends; a
+%  '$closed'(Hash, Chain, Task, Diff, Stamp) (Diff: the state's difference
+%  from the chain's first, state_diff/3; the whole state was most of the
+%  budget of copies: 67 of 84 million cells in a Minecraft search), removed
+%  when the search ends; a
 %  chain starts at a call that is not a tail call (its first recursive task
 %  gives it an id, the first field of Anc; a call that is not a tail call
 %  marks it `new`). Not with a depth bound (a state cut off deeper may succeed
@@ -618,20 +621,21 @@ chains(ctx(_, Bound, _, _, _)) :- Bound >= 1000000.
 chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
     (   Class = ground_rec(N, A),
         chains(ctx(D, Bound, _, _, Counters))
-    ->  Anc0 = anc(Id0, NotLast, Needs, Cons),
-        (   Id0 \== new
-        ->  Id = Id0, Anc = Anc0
-        ;   flag(serpe_chain, Id, Id + 1),
-            Anc = anc(Id, NotLast, Needs, Cons)
+    ->  Anc0 = anc(Chain0, NotLast, Needs, Cons),
+        (   Chain0 = chain(Id, Base)
+        ->  Anc = Anc0
+        ;   flag(serpe_chain, Id, Id + 1),     % the chain's first state: its
+            Base = S0,                         % visits keep their difference
+            Anc = anc(chain(Id, Base), NotLast, Needs, Cons)   % from it
         ),
         (   arg(2, Counters, Backtracks), Backtracks > 100
-        ->  closed_visit(D, N, A, Id, Stamp, Task, S0)
+        ->  closed_visit(D, N, A, Id, Base, Stamp, Task, S0)
         ;   true
         )
     ;   Anc = Anc0
     ).
 
-%  closed_visit(+D, +N, +A, +Id, +Stamp, +Task, +S0): fails if chain Id has met
+%  closed_visit(+D, +N, +A, +Id, +Base, +Stamp, +Task, +S0): fails if chain Id has met
 %  Task in S0 before; else records it. Each recursive task name N/A keeps
 %  a count of the visits it recorded and of those that pruned (use/2 in
 %  the global serpe_closed_use, changed with nb_setarg/3). Once it has
@@ -642,7 +646,7 @@ chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
 %  Rover-GTOHP p30 7,401 and 30%). Where visits do come back they come
 %  back often: 6-16% in Lamps and Minecraft, more than one per visit in
 %  Logistics, Assembly and Factories.
-closed_visit(D, N, A, Id, Stamp, Task, S0) :-
+closed_visit(D, N, A, Id, Base, Stamp, Task, S0) :-
     (   D:'$closed_slot'(N, A, I)
     ->  nb_getval(serpe_closed_use, Use),
         arg(I, Use, U),
@@ -650,12 +654,14 @@ closed_visit(D, N, A, Id, Stamp, Task, S0) :-
         S0 = state(_, H),
         (   Recorded - 64 * Pruned > 256
         ->  true
-        ;   D:'$closed'(H, Id, T1, S1, K), T1 == Task, same_state(D, S0, S1)
+        ;   state_diff(Base, S0, Diff),
+            D:'$closed'(H, Id, T1, Diff1, K), T1 == Task, Diff1 == Diff
         ->  Pruned1 is Pruned + 1, nb_setarg(2, U, Pruned1),
             taint(K),
             fail
         ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
-            record_closed(D, '$closed'(H, Id, Task, S0, Stamp), S0)
+            state_diff(Base, S0, Diff),
+            record_closed(D, '$closed'(H, Id, Task, Diff, Stamp), Diff)
         )
     ;   true
     ).
@@ -877,7 +883,7 @@ closed_slot(D, N/A, I, I1) :- assertz(D:'$closed_slot'(N, A, I)), I1 is I + 1.
 %  new_chain(+Ctx, +Anc0, -Anc): a call that is not a tail call starts a
 %  chain of its own.
 new_chain(Ctx, Anc0, Anc) :-
-    (   chains(Ctx), Anc0 = anc(Id, NotLast, Needs, Cons), Id \== new
+    (   chains(Ctx), Anc0 = anc(Chain, NotLast, Needs, Cons), Chain \== new
     ->  Anc = anc(new, NotLast, Needs, Cons)
     ;   Anc = Anc0
     ).
@@ -936,8 +942,9 @@ revisit_check(Class, D, Stamp, Task, S0, Seen, Anc0, Anc, Mark) :-
 
 %  What a task's refinement knows of its ancestors:
 %    anc(Chain, NotLast, Needs, Cons)
-%  Chain: the id of the chain of tail calls it belongs to (chain_check/7),
-%  `new` where a chain starts; NotLast: whether some ancestor is not the
+%  Chain: chain(Id, Base), the chain of tail calls it belongs to and the
+%  state the chain began in (chain_check/9), `new` where a chain starts;
+%  NotLast: whether some ancestor is not the
 %  last step of its method (reach_check/4); Needs: the monotone facts the
 %  commands after it need (with_needs/5); Cons: an AVL from state hash to
 %  the left-recursive calls whose answers it may consume (consumer/5). One

@@ -9,6 +9,7 @@
             apply_effects/5,           % +D, +Effects, +S0, -Assigns, -S
             state_var_term/2,          % +D, @Term
             same_state/3,              % +D, +S1, +S2
+            state_diff/3,              % +S0, +S, -Diff
             eval/4,                    % +D, +S, +Expr, -Value
             holds/3,                   % +D, +S, +Test
             holds_once/3,              % +D, +S, +Test
@@ -159,6 +160,40 @@ same_state(D, state(T1, H), state(T2, H)) :-
 significant(D, T, Entries) :-
     findall(SV-V, ( gen_assoc(SV, T, V), functor(SV, N, A),
                     \+ ( V == f, D:'$sv'(N, A, _, _, default(f)) ) ), Entries).
+
+%! state_diff(+S0, +S, -Diff) is det.
+%  Diff: the entries of S that differ from S0's, in key order, SV-V, and
+%  SV-'$gone' for an entry of S0 that S has not. Equal states give equal
+%  diffs from the same S0 (whatever the shapes of their trees; an entry
+%  `f` and no entry count as different here, so two states that differ
+%  only in that get different diffs). Subtrees the two share are skipped
+%  at once: a state a few steps from S0 costs a few paths.
+state_diff(state(T0, _), state(T1, _), Diff) :-
+    tree_diff(T0, T1, Diff, []).
+
+tree_diff(T0, T1, D, D) :- T0 == T1, !.
+tree_diff(t(K, V0, _, L0, R0), t(K1, V1, _, L1, R1), D0, D) :- K == K1, !,
+    tree_diff(L0, L1, D0, D1),
+    (   V0 == V1 -> D1 = D2 ; D1 = [K-V1|D2] ),
+    tree_diff(R0, R1, D2, D).
+tree_diff(T0, T1, D0, D) :-
+    assoc_to_list(T0, L0), assoc_to_list(T1, L1),
+    list_diff(L0, L1, D0, D).
+
+list_diff([], L1, D0, D) :- !, append(L1, D, D0).
+list_diff(L0, [], D0, D) :- !, gone(L0, D0, D).
+list_diff([K0-V0|L0], [K1-V1|L1], D0, D) :-
+    compare(O, K0, K1),
+    (   O == (=)
+    ->  ( V0 == V1 -> D0 = D1 ; D0 = [K1-V1|D1] ),
+        list_diff(L0, L1, D1, D)
+    ;   O == (<)
+    ->  D0 = [K0-'$gone'|D1], list_diff(L0, [K1-V1|L1], D1, D)
+    ;   D0 = [K1-V1|D1], list_diff([K0-V0|L0], L1, D1, D)
+    ).
+
+gone([], D, D).
+gone([K-_|L], [K-'$gone'|D0], D) :- gone(L, D0, D).
 
 %! state_var_term(+D, @Term) is semidet.
 %  Term is an instance of a state variable declared in D.
