@@ -155,13 +155,51 @@ method(m_check_near, check_near, [pos = {levels - 2}], []).
     return load_domain(f)
 
 
-def test_an_answer_a_call_gave_before_is_not_tried_again(tmp_path):
-    # a call of walk that ends in a position it ended in before: what came
-    # next failed from there already. Without this: 278,527 nodes to find
-    # that `far` has no plan, 139,265 to plan `near`
+def test_a_call_lends_its_answers_to_the_same_call_in_the_same_state(tmp_path):
+    # the two methods of walk(L) both call walk(L1) first, in the same
+    # state: the second call takes the first's answers (its table); and a
+    # call that ends where it ended before fails at once (what came next
+    # failed from there already). Nodes to find that `far` has no plan:
+    # 278,527 with neither, 115,005 with the second alone; to plan `near`:
+    # 139,265, 57,679
     dom = walk_domain(tmp_path, 14)
     r = dom.plan("far", time_limit=60)
-    assert r.status is Status.NO_PLAN and r.stats.nodes < 150000
+    assert r.status is Status.NO_PLAN and r.stats.nodes < 5000
     r = dom.plan("near", time_limit=60)
-    assert r.status is Status.SOLVED and r.valid and r.stats.nodes < 70000
+    assert r.status is Status.SOLVED and r.valid and r.stats.nodes < 5000
     assert r.plan.count("right") == 13 and r.plan.count("left") == 1
+
+
+def test_a_call_whose_search_depended_on_its_ancestors_lends_nothing(tmp_path):
+    # t calls u calls t, in one state. Under ctx_a (twice), t is called
+    # inside u, which is pruned there as a cycle: t has no answer. At the
+    # top, t's own u may do `a`. t's answers under ctx_a depended on its
+    # ancestor u, so they are no table for the t at the top (with one, the
+    # search would say "no plan"). burn makes the 100 backtracks after
+    # which calls keep their answers.
+    bits = [f"b{i}" for i in range(1, 8)]
+    f = tmp_path / "cycle.pl"
+    f.write_text(f"""
+type(bit, [{', '.join(bits)}]).
+state_var(v(bit), boolean, f).
+state_var(done, boolean, f).
+action(set_on(B), [], [v(B) := t]).
+action(set_off(B), [], [v(B) := f]).
+action(a, [], [done := t]).
+method(m_off(B), choose(B), [], [set_off(B)]).
+method(m_on(B), choose(B), [], [set_on(B)]).
+method(m_burn, burn, [], [{', '.join(f'choose({b})' for b in bits)}, never]).
+method(m_never, never, [v(b1) = t, v(b1) = f], []).
+method(m_t, t, [], [u]).
+method(m_u1, u, [], [t]).
+method(m_u2, u, [], [a]).
+method(m_nope, nope, [done = f, done = t], []).
+method(m_ca1, ctx_a, [], [u, nope]).
+method(m_ca2, ctx_a, [], [u, nope]).
+method(m_top1, top, [], [burn]).
+method(m_top2, top, [], [ctx_a]).
+method(m_top3, top, [], [t]).
+""")
+    r = load_domain(f).plan("top", time_limit=30)
+    assert r.status is Status.SOLVED and r.valid and r.plan == ["a"]
+    assert r.stats.backtracks > 100
