@@ -100,7 +100,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ;   b_setval(serpe_outcomes, false)
     ),
     (   HZ == inf, b_getval(serpe_outcomes, false)
-    ->  b_setval(serpe_repeats, true)        % repeated answers: fresh_answer/8
+    ->  b_setval(serpe_repeats, true)        % repeated answers: fresh_answer/10
     ;   b_setval(serpe_repeats, false)
     ),
     (   D:'$reach_goal'(_, _), maplist(plain_task, Tasks)
@@ -211,7 +211,7 @@ serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
 %  Plan0-Plan is a plan for Task from S0 that ends in S. Anc is what the
 %  refinement knows of its ancestors (empty_anc/1). The ground recursive
 %  tasks on the path from the root are in the revisit table with their
-%  states (revisit_check/7): one met again in the same state as an
+%  states (revisit_check/9): one met again in the same state as an
 %  ancestor is a cycle, and is not refined again (a plan through it is a
 %  plan for the ancestor too). A task with unbound
 %  arguments is not checked: the outer occurrence may need bindings that
@@ -343,7 +343,7 @@ replay(D, A, S0, S) :- gamma(D, S0, A, S, _).
 %  when the search ends, which a recursive
 %  call may consume (see consume/4). Only left-recursive tasks (which can
 %  meet themselves before any command) are recorded; a ground task's
-%  cycles are revisits (revisit_check/6).
+%  cycles are revisits (revisit_check/9).
 answers(Class, D, Task, Seen) :-
     (   Class = open(N, A), compound(Task), D:'$left_recursive'(N, A)
     ->  flag(serpe_call, Id, Id + 1),
@@ -418,7 +418,7 @@ consumer(Anc, D, Task, S0, Seen) :-
 %  that marks a block done that is done already, then recurses: the
 %  competition's blocks domains). Refining it would meet Task again in S0,
 %  which the revisit check prunes (Task is a ground recursive task, and
-%  revisit_check/6 filed it with S0): the candidate is dropped before it
+%  revisit_check/9 filed it with S0): the candidate is dropped before it
 %  costs a node.
 noop_cycle(D, Task, S0, inst(_, _, Body, _)) :-
     Body = [_, T1], callable(T1),                 % the shape first: cheap
@@ -591,7 +591,8 @@ greedy_step(_, _, _, _, S0, B, B, V, V, S0).
 written([], V, V).
 written([SV-_|As], V0, V) :- written(As, [SV|V0], V).
 
-%  chain_check(+D, +Bound, +Counters, +Task, +S0, +Anc0, -Anc): tail calls. A subtask
+%  chain_check(+Class, +D, +Bound, +Stamp, +Counters, +Task, +S0, +Anc0, -Anc):
+%  tail calls. A subtask
 %  that is the last step of its method, in a task that is not a goal,
 %  continues exactly as its parent would: a chain of such tail calls
 %  (Logistics' achieve-at0 by load then achieve-at0, Assembly's
@@ -668,7 +669,7 @@ closed_visit(D, N, A, Id, Base, Stamp, Task, S0) :-
 
 %  answer_slot(+Class, +D, +Counters, +Task, +S0, -Slot): what a call of
 %  a recursive task keeps of its answers. `none`: nothing. slot(I, act(Id)):
-%  their end states, for fresh_answer/8 (Id `none` until the first is
+%  their end states, for fresh_answer/10 (Id `none` until the first is
 %  recorded). table(I, act(Id, Low, Outer, Ok)): a ground call that keeps
 %  its answers whole (end state, plan, tree), so that once it has given
 %  them all, and nothing outside it decided what it could do, a later call
@@ -900,9 +901,10 @@ record_closed(D, Fact, S0) :-
     ;   true
     ).
 
-%  revisit_check(+D, +Task, +S0, +Seen, +Anc0, -Anc, -Mark): fails if the
-%  ground recursive Task is an ancestor of itself in the same state;
-%  else files it in the revisit table, a term of 4096 buckets (by state
+%  revisit_check(+Class, +D, +Stamp, +Task, +S0, +Seen, +Anc0, -Anc, -Mark):
+%  fails if the ground recursive Task is an ancestor of itself in the same
+%  state (marking that ancestor's stamp: taint/1); else files it, with its
+%  stamp, in the revisit table, a term of 4096 buckets (by state
 %  hash) in the global variable serpe_revisits, extended with setarg/3,
 %  which backtracking undoes; revisit_exit(Mark) takes the entry out when
 %  Task is refined (and backtracking into its refinement puts it back).
