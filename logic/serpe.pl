@@ -246,7 +246,7 @@ serpe(Ctx, S0, achieve(G), _, _, S, P0, P, node(achieve(G), Inst, Kids)) :-
 serpe(Ctx, S0, Task, _, Anc, S, P0, P, Tree) :-
     Ctx = ctx(D, _, _, _, _),
     consumer(Anc, D, Task, S0, Seen), !,
-    consume(D, Seen, 0, answer(Task, S, Plan, Tree)),
+    consume(D, Seen, S0, 0, answer(Task, S, Plan, Tree)),
     count_node(Ctx),
     forall(member(A, Plan), horizon_step(Ctx, A)),
     append(Plan, P, P0).
@@ -281,7 +281,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
                 progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
                 revisit_exit(Mark),
                 fresh_answer(Slot, D, Counters, Task, S0, S, P0, P, node(Task, Inst, Kids), Tree),
-                new_answer(Seen, D, Task, S, P0, P, Tree)
+                new_answer(Seen, D, Task, S0, S, P0, P, Tree)
             ;   count_backtrack(Counters), fail
             ),
             region_exit(Slot)
@@ -339,9 +339,10 @@ replay(D, A, S0, S) :- gamma(D, S0, A, S, _).
 %  of a truck to the same place). Each call gets an id and a count
 %  (seen(Id, N), N updated with nb_setarg/3, which backtracking does not
 %  undo); its answers are facts '$answer'(Id, K, Hash, Task, S, Plan, Ref)
-%  of the domain module (Ref: Task-Tree in the recorded database), removed
+%  of the domain module (S as kept_state/3 keeps it; Ref: Task-Tree in the
+%  recorded database), removed
 %  when the search ends, which a recursive
-%  call may consume (see consume/4). Only left-recursive tasks (which can
+%  call may consume (see consume/5). Only left-recursive tasks (which can
 %  meet themselves before any command) are recorded; a ground task's
 %  cycles are revisits (revisit_check/9).
 answers(Class, D, Task, Seen) :-
@@ -363,18 +364,20 @@ task_class(D, Task, Class) :-
     ;   Class = other
     ).
 
-new_answer(none, _, _, _, _, _, _) :- !.
-new_answer(Seen, D, Task, S, P0, P, Tree) :-
+new_answer(none, _, _, _, _, _, _, _) :- !.
+new_answer(Seen, D, Task, S0, S, P0, P, Tree) :-
     Seen = seen(Id, K),
     S = state(_, H),
-    \+ ( D:'$answer'(Id, _, H, T1, S1, _, _), T1 =@= Task, same_state(D, S, S1) ),
+    \+ ( D:'$answer'(Id, _, H, T1, Kept1, Plan1, _), T1 =@= Task,
+         answer_state(D, S0, Plan1, Kept1, S1), same_state(D, S, S1) ),
     (   nb_getval(serpe_closed_cells, C0), C0 < 50000000
     ->  segment(P0, P, Plan),
-        term_size(S-Plan-Tree, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
+        kept_state(Plan, S, Kept),           % (the plan gives S back from S0)
+        term_size(Kept-Plan-Tree, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
         % the tree goes to the recorded database: assertz/1 cannot compile
         % one tens of thousands of levels deep
         recordz(serpe_answer, Task-Tree, Ref),
-        assertz(D:'$answer'(Id, K, H, Task, S, Plan, Ref)),
+        assertz(D:'$answer'(Id, K, H, Task, Kept, Plan, Ref)),
         K1 is K + 1,
         nb_setarg(2, Seen, K1)
     ;   true                                   % out of room: not recorded
@@ -396,12 +399,13 @@ segment([A|P0], P, [A|As]) :- segment(P0, P, As).
 %  a refinement of the task from this very state, so the plan stays
 %  valid; an answer the ancestor can only find through this call comes
 %  back here through the list.
-consume(D, Seen, K, Ans) :-
+consume(D, Seen, S0, K, Ans) :-
     Seen = seen(Id, N),
     K < N,
-    (   D:'$answer'(Id, K, _, Task, S, Plan, Ref), recorded(serpe_answer, Task-Tree, Ref),
+    (   D:'$answer'(Id, K, _, Task, Kept, Plan, Ref), recorded(serpe_answer, Task-Tree, Ref),
+        answer_state(D, S0, Plan, Kept, S),  % S0: the same state as the call's
         Ans = answer(Task, S, Plan, Tree)
-    ;   K1 is K + 1, consume(D, Seen, K1, Ans)
+    ;   K1 is K + 1, consume(D, Seen, S0, K1, Ans)
     ).
 
 consumer(Anc, D, Task, S0, Seen) :-
