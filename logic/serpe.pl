@@ -132,11 +132,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
           ;   limit_status(Limit, Which), Status = limit(Which), Plan = [], Trees = [], S = S0
           )),
     forget_answers(D),
-    retractall(D:'$closed'(_, _, _, _, _)),
-    retractall(D:'$answered'(_, _, _, _)),
-    retractall(D:'$table'(_, _, _, _)),
-    retractall(D:'$called'(_)),
-    forall(recorded(serpe_table, _, Ref), erase(Ref)),
+    forget_closed(D),
     get_time(T1), Secs is T1 - T0,
     Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
     Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
@@ -660,13 +656,13 @@ closed_visit(D, N, A, Id, Base, Stamp, Task, S0) :-
         (   Recorded - 64 * Pruned > 256
         ->  true
         ;   state_diff(Base, S0, Diff),
-            D:'$closed'(H, Id, T1, Diff1, K), T1 == Task, Diff1 == Diff
-        ->  Pruned1 is Pruned + 1, nb_setarg(2, U, Pruned1),
-            taint(K),
-            fail
-        ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
-            state_diff(Base, S0, Diff),
-            record_closed(D, '$closed'(H, Id, Task, Diff, Stamp), Diff)
+            (   D:'$closed'(H, Id, T1, Diff1, K), T1 == Task, Diff1 == Diff
+            ->  Pruned1 is Pruned + 1, nb_setarg(2, U, Pruned1),
+                taint(K),
+                fail
+            ;   Recorded1 is Recorded + 1, nb_setarg(1, U, Recorded1),
+                record_closed(D, '$closed'(H, Id, Task, Diff, Stamp), Diff)
+            )
         )
     ;   true
     ).
@@ -675,7 +671,7 @@ closed_visit(D, N, A, Id, Base, Stamp, Task, S0) :-
 %  a recursive task keeps of its answers. `none`: nothing. slot(I, act(Id)):
 %  their end states, for fresh_answer/10 (Id `none` until the first is
 %  recorded). table(I, act(Id, Low, Outer, Ok)): a ground call that keeps
-%  its answers whole (end state, plan, tree), so that once it has given
+%  its answers whole (plan, tree, end state: kept_state/3), so that once it has given
 %  them all, and nothing outside it decided what it could do, a later call
 %  of the same task in the same state takes them instead of searching
 %  again (region_done/5). tabled(Id): that later call. Only a call whose
@@ -709,9 +705,8 @@ answer_slot(Class, D, Counters, Task, S0, Slot) :-
     ).
 
 %  fresh_answer(+Slot, +D, +Counters, +Task, +S0, +S, +P0, +P, +Node, -Tree):
-%  fails if
-%  this call of Task has given an answer before that ended in S with the
-%  same bindings. A call gives another answer only when what follows it
+%  fails if this call of Task has given an answer before that ended in S
+%  with the same bindings. A call gives another answer only when what follows it
 %  failed from the answers before (the search wants one plan, and goes
 %  depth first), and what follows depends on the state it starts in and
 %  the bindings alone: an answer that repeats them would fail the same way
@@ -725,9 +720,9 @@ answer_slot(Class, D, Counters, Task, S0, Slot) :-
 %  over 256 more answers were recorded than 64 per repeat caught; a table's
 %  call records each whole (Ref: the tree Node in the recorded database,
 %  key serpe_table; `none` for the others), and its caller gets the tree
-%  as tref(Ref): each node
-%  of a tree is copied once, not once more by every table above it
-%  (expand_trees/2 puts the trees in place when the search ends).
+%  as tref(Ref): each node of a tree is copied once, not once more by
+%  every table above it (expand_trees/2 puts the trees in place when the
+%  search ends).
 fresh_answer(none, _, _, _, _, _, _, _, Tree, Tree) :- !.
 fresh_answer(table(_, Act), D, _, Task, S0, S, P0, P, Node, Tree) :- !,
     S = state(_, H),
@@ -865,11 +860,7 @@ expand_tree(T, T).
 %  reset_closed(+D): no visits recorded; a slot for each recursive task
 %  name, its counts at 0.
 reset_closed(D) :-
-    retractall(D:'$closed'(_, _, _, _, _)),
-    retractall(D:'$answered'(_, _, _, _)),
-    retractall(D:'$table'(_, _, _, _)),
-    retractall(D:'$called'(_)),
-    forall(recorded(serpe_table, _, Ref), erase(Ref)),
+    forget_closed(D),
     (   D:'$closed_slots'(K)                 % the slots, made at the first search
     ->  true
     ;   findall(N/A, D:'$recursive'(N, A), Names),
@@ -885,6 +876,14 @@ reset_closed(D) :-
 
 closed_slot(D, N/A, I, I1) :- assertz(D:'$closed_slot'(N, A, I)), I1 is I + 1.
 
+%  forget_closed(+D): the chains' visits, the calls' answers and tables.
+forget_closed(D) :-
+    retractall(D:'$closed'(_, _, _, _, _)),
+    retractall(D:'$answered'(_, _, _, _)),
+    retractall(D:'$table'(_, _, _, _)),
+    retractall(D:'$called'(_)),
+    forall(recorded(serpe_table, _, Ref), erase(Ref)).
+
 %  new_chain(+Ctx, +Anc0, -Anc): a call that is not a tail call starts a
 %  chain of its own.
 new_chain(Ctx, Anc0, Anc) :-
@@ -893,13 +892,14 @@ new_chain(Ctx, Anc0, Anc) :-
     ;   Anc = Anc0
     ).
 
-%  The closed sets and the answers of left-recursive calls keep copies of
-%  states: at most 50 million cells (some 400 MB) in all; past that no more
-%  are recorded (those recorded still prune, and are still consumed).
-record_closed(D, Fact, S0) :-
+%  The closed sets, tables and answers keep copies (of states, their
+%  differences, plans and trees): at most 50 million cells (some 400 MB)
+%  in all; past that no more are recorded (those recorded still prune, and
+%  are still consumed). Sized: the part of Fact that counts.
+record_closed(D, Fact, Sized) :-
     nb_getval(serpe_closed_cells, C0),
     (   C0 < 50000000
-    ->  term_size(S0, N),
+    ->  term_size(Sized, N),
         C is C0 + N, nb_setval(serpe_closed_cells, C),
         assertz(D:Fact)
     ;   true
