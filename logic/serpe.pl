@@ -63,7 +63,8 @@ on its first iteration; we do not require a candidate first).
 
 Before a candidate is tried, the look-ahead checks of prune.pl drop
 instances whose later steps are bound to fail (option prune(false) turns
-this off, to measure it).
+this off, to measure it). Likewise tables(false) keeps calls from lending
+their answers (answer_slot/6).
 
 Options: strategy(dfs|id), depth_limit(N), node_limit(N), time_limit(Sec),
 horizon(H) (SeRPE-Lookahead: stop at the first H actions of a plan and
@@ -641,8 +642,9 @@ chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
 %  a count of the visits it recorded and of those that pruned (use/2 in
 %  the global serpe_closed_use, changed with nb_setarg/3). Once it has
 %  recorded over 256 more visits than 64 per pruning, it records and
-%  checks no more in this search: a visit costs a copy of the state (5-50
-%  microseconds), and where none comes back that was most of the time
+%  checks no more in this search: a visit cost a copy of the state (5-50
+%  microseconds; now its difference from the chain's first state), and
+%  where none comes back that was most of the time
 %  (SharpSAT of IPC 2023: 13,201 visits, no pruning, 39% of the search;
 %  Rover-GTOHP p30 7,401 and 30%). Where visits do come back they come
 %  back often: 6-16% in Lamps and Minecraft, more than one per visit in
