@@ -729,6 +729,10 @@ compile_domain(D) :-
            ( compile_test(D, P, PC, C1), assert_all([C1], D),
              compile_effects(D, E, EC),
              assertz(D:'$action'(H, PC, EC, C)) )),
+    retractall(D:'$one_model'(_, _)),
+    forall(( member(a(H, _, _, _), As), functor(H, N, A),
+             \+ ( member(a(H2, _, _, _), As), H2 \== H, functor(H2, N, A) ) ),
+           assertz(D:'$one_model'(N, A))),       % (reach.pl)
     assert_goal_reach(D, As),
     assert_focus_graph(D).
 
@@ -802,7 +806,7 @@ ensure_defined(D) :-
                       '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$left_recursive'/2, '$ground_actions'/1,
                       '$test'/3, '$derived_c'/2, '$method_src'/5, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/5, '$answered'/4, '$table'/4, '$called'/1, '$body_assigns'/0, '$closed_slot'/3, '$closed_slots'/1,
                       '$reach_goal'/2, '$reach_sub'/3, '$reach_mono'/2, '$act_needs'/2, '$link'/2, '$near'/2, '$free_method'/2, '$focus_near'/3,
-                      '$rigid'/2, '$rigid_set'/2]),
+                      '$rigid'/2, '$rigid_set'/2, '$one_model'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

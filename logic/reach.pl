@@ -107,7 +107,8 @@ control(acquire(_)). control(release(_)).
 %! deletes_needed(+D, +Command, +Needs) is semidet.
 %  Ground Command, which has one action model, makes one of Needs false.
 deletes_needed(D, Cmd, Needs) :-
-    findall(E, D:'$action'(Cmd, _, E, _), ['$plain_eff'(Pairs, _, _)]),
+    functor(Cmd, N, A), D:'$one_model'(N, A),        % (domain.pl)
+    D:'$action'(Cmd, _, '$plain_eff'(Pairs, _, _), _), !,
     member(X-f, Pairs), memberchk(X, Needs), !.
 
 %! body_deletes_needed(+D, +Body, +Needs) is semidet.

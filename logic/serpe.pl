@@ -420,11 +420,14 @@ consumer(Anc, D, Task, S0, Seen) :-
 %  competition's blocks domains). Refining it would meet Task again in S0,
 %  which the revisit check prunes (Task is a ground recursive task, and
 %  revisit_check/9 filed it with S0): the candidate is dropped before it
-%  costs a node.
+%  costs a node. A second step with an argument that is its own value
+%  and differs from Task's (move(S, P2, G) under move(S, P, G)) can never
+%  be Task: that is known without running the command.
 noop_cycle(D, Task, S0, inst(_, _, Body, _)) :-
     Body = [_, T1], callable(T1),                 % the shape first: cheap
     callable(Task), functor(Task, N, A), functor(T1, N, A),
     ground(Task), D:'$recursive'(N, A),
+    \+ own_arg_differs(D, T1, Task),
     \+ task_key(Task, goal, _),
     \+ b_getval(serpe_outcomes, true),
     body_step(D, S0, [Body], command(C), Rest),
@@ -432,6 +435,11 @@ noop_cycle(D, Task, S0, inst(_, _, Body, _)) :-
     gamma(D, S0, C, S1, _), S1 == S0,
     body_step(D, S1, Rest, task(T2), Rest2), T2 == Task,
     body_step(D, S1, Rest2, done, _), !.
+
+own_arg_differs(D, T1, Task) :-
+    compound(T1),
+    arg(I, T1, X), nonvar(X), own_value(D, X),
+    arg(I, Task, Y), X \== Y, !.
 
 %  The choice of a candidate. In method order (the book's default), except
 %  in a problem with a goal/1 whose atoms are state variables: there the
@@ -624,21 +632,25 @@ chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
     (   Class = ground_rec(N, A),
         chains(ctx(D, Bound, _, _, Counters))
     ->  Anc0 = anc(Chain0, NotLast, Needs, Cons),
-        (   Chain0 = chain(Id, Base)
-        ->  Anc = Anc0
+        (   Chain0 = chain(Id, Base, Last, LastDiff)
+        ->  true
         ;   flag(serpe_chain, Id, Id + 1),     % the chain's first state: its
-            Base = S0,                         % visits keep their difference
-            Anc = anc(chain(Id, Base), NotLast, Needs, Cons)   % from it
-        ),
+            Base = S0, Last = S0, LastDiff = []    % visits keep their
+        ),                                         % difference from it
         (   arg(2, Counters, Backtracks), Backtracks > 100
-        ->  closed_visit(D, N, A, Id, Base, Stamp, Task, S0)
-        ;   true
+        ->  closed_visit(D, N, A, Id, Base, Last-LastDiff, Stamp, Task, S0, Diff)
+        ;   Diff = none
+        ),
+        (   Diff == none
+        ->  Anc = anc(chain(Id, Base, Last, LastDiff), NotLast, Needs, Cons)
+        ;   Anc = anc(chain(Id, Base, S0, Diff), NotLast, Needs, Cons)
         )
     ;   Anc = Anc0
     ).
 
-%  closed_visit(+D, +N, +A, +Id, +Base, +Stamp, +Task, +S0): fails if chain Id has met
-%  Task in S0 before; else records it. Each recursive task name N/A keeps
+%  closed_visit(+D, +N, +A, +Id, +Base, +Last, +Stamp, +Task, +S0, -Diff):
+%  fails if chain Id has met Task in S0 before; else records it, and Diff
+%  is S0's difference from Base (`none` where nothing is recorded). Each recursive task name N/A keeps
 %  a count of the visits it recorded and of those that pruned (use/2 in
 %  the global serpe_closed_use, changed with nb_setarg/3). Once it has
 %  recorded over 256 more visits than 64 per pruning, it records and
@@ -649,15 +661,15 @@ chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
 %  Rover-GTOHP p30 7,401 and 30%). Where visits do come back they come
 %  back often: 6-16% in Lamps and Minecraft, more than one per visit in
 %  Logistics, Assembly and Factories.
-closed_visit(D, N, A, Id, Base, Stamp, Task, S0) :-
+closed_visit(D, N, A, Id, Base, Last, Stamp, Task, S0, Diff) :-
     (   D:'$closed_slot'(N, A, I)
     ->  nb_getval(serpe_closed_use, Use),
         arg(I, Use, U),
         U = use(Recorded, Pruned),
         S0 = state(_, H),
         (   Recorded - 64 * Pruned > 256
-        ->  true
-        ;   state_diff(Base, S0, Diff),
+        ->  Diff = none
+        ;   chain_diff(Base, Last, S0, Diff),
             (   D:'$closed'(H, Id, T1, Diff1, K), T1 == Task, Diff1 == Diff
             ->  Pruned1 is Pruned + 1, nb_setarg(2, U, Pruned1),
                 taint(K),
@@ -666,7 +678,47 @@ closed_visit(D, N, A, Id, Base, Stamp, Task, S0) :-
                 record_closed(D, '$closed'(H, Id, Task, Diff, Stamp), Diff)
             )
         )
-    ;   true
+    ;   Diff = none
+    ).
+
+%  chain_diff(+Base, +Last-LastDiff, +S, -Diff): Diff is state_diff(Base,
+%  S), from LastDiff, state_diff(Base, Last), where Last is the chain's
+%  state when its last visit was recorded, a few steps before S: only
+%  the entries S changed since Last are looked at again (the difference
+%  from Base grows along a chain, and walking it whole at every visit was a
+%  fifth of a Snake search).
+chain_diff(Base, Last-LastDiff, S, Diff) :-
+    (   Last == Base
+    ->  state_diff(Base, S, Diff)
+    ;   state_diff(Last, S, Changes),
+        Base = state(BT, _),
+        rebase(Changes, LastDiff, BT, Diff)
+    ).
+
+%  rebase(+Changes, +Diff0, +BaseTree, -Diff): Diff0 with the entries of
+%  Changes (key order, as state_diff/3 gives them) said again against
+%  the base: an entry that now has its base value leaves the difference.
+rebase([], Diff, _, Diff) :- !.
+rebase(Cs, [], BT, Diff) :- !, rebased(Cs, BT, Diff).
+rebase([K-V|Cs], [K0-V0|Ds], BT, Diff) :-
+    compare(O, K, K0),
+    (   O == (<)
+    ->  rebased_entry(K, V, BT, Diff, Diff1), rebase(Cs, [K0-V0|Ds], BT, Diff1)
+    ;   O == (=)
+    ->  rebased_entry(K, V, BT, Diff, Diff1), rebase(Cs, Ds, BT, Diff1)
+    ;   Diff = [K0-V0|Diff1], rebase([K-V|Cs], Ds, BT, Diff1)
+    ).
+
+rebased([], _, []).
+rebased([K-V|Cs], BT, Diff) :- rebased_entry(K, V, BT, Diff, Diff1), rebased(Cs, BT, Diff1).
+
+%  rebased_entry(+K, +V, +BaseTree, -D0, ?D): K's entry in the difference
+%  from the base, given that K's value is now V ('$gone': no entry).
+rebased_entry(K, V, BT, D0, D) :-
+    (   get_assoc(K, BT, B)
+    ->  ( V == B -> D0 = D ; D0 = [K-V|D] )
+    ;   V == '$gone' -> D0 = D
+    ;   D0 = [K-V|D]
     ).
 
 %  answer_slot(+Class, +D, +Counters, +Task, +S0, -Slot): what a call of
@@ -950,8 +1002,10 @@ revisit_check(Class, D, Stamp, Task, S0, Seen, Anc0, Anc, Mark) :-
 
 %  What a task's refinement knows of its ancestors:
 %    anc(Chain, NotLast, Needs, Cons)
-%  Chain: chain(Id, Base), the chain of tail calls it belongs to and the
-%  state the chain began in (chain_check/9), `new` where a chain starts;
+%  Chain: chain(Id, Base, Last, LastDiff), the chain of tail calls it
+%  belongs to, the state the chain began in, and the chain's state at its
+%  last recorded visit with that state's difference from Base (chain_check/9,
+%  chain_diff/4), `new` where a chain starts;
 %  NotLast: whether some ancestor is not the
 %  last step of its method (reach_check/4); Needs: the monotone facts the
 %  commands after it need (with_needs/5); Cons: an AVL from state hash to

@@ -167,33 +167,62 @@ significant(D, T, Entries) :-
 %  diffs from the same S0 (whatever the shapes of their trees; an entry
 %  `f` and no entry count as different here, so two states that differ
 %  only in that get different diffs). Subtrees the two share are skipped
-%  at once: a state a few steps from S0 costs a few paths.
+%  at once: a state a few steps from S0 costs a few paths, also where
+%  insertions and deletions rebalanced the tree (a rotation gives a
+%  subtree a new root but keeps its children).
 state_diff(state(T0, _), state(T1, _), Diff) :-
-    tree_diff(T0, T1, Diff, []).
+    stream_diff([T0], [T1], Diff, []).
 
-tree_diff(T0, T1, D, D) :- T0 == T1, !.
-tree_diff(t(K, V0, _, L0, R0), t(K1, V1, _, L1, R1), D0, D) :- K == K1, !,
-    tree_diff(L0, L1, D0, D1),
-    (   V0 == V1 -> D1 = D2 ; D1 = [K-V1|D2] ),
-    tree_diff(R0, R1, D2, D).
-tree_diff(T0, T1, D0, D) :-
-    assoc_to_list(T0, L0), assoc_to_list(T1, L1),
-    list_diff(L0, L1, D0, D).
-
-list_diff([], L1, D0, D) :- !, append(L1, D, D0).
-list_diff(L0, [], D0, D) :- !, gone(L0, D0, D).
-list_diff([K0-V0|L0], [K1-V1|L1], D0, D) :-
-    compare(O, K0, K1),
-    (   O == (=)
-    ->  ( V0 == V1 -> D0 = D1 ; D0 = [K1-V1|D1] ),
-        list_diff(L0, L1, D1, D)
-    ;   O == (<)
-    ->  D0 = [K0-'$gone'|D1], list_diff(L0, [K1-V1|L1], D1, D)
-    ;   D0 = [K1-V1|D1], list_diff([K0-V0|L0], L1, D1, D)
+%  stream_diff(+A, +B, -D0, ?D): A and B are the rest of an in-order walk
+%  of each tree: subtrees not yet opened and entries e(K, V). Two equal
+%  items are skipped whole (a subtree both trees share is one identity
+%  test); otherwise a subtree is opened, of the two the one whose root key
+%  is greater, since the other may be a subtree on its left.
+stream_diff([], B, D0, D) :- !, stream_entries(B, new, D0, D).
+stream_diff(A, [], D0, D) :- !, stream_entries(A, gone, D0, D).
+stream_diff([X|A], [Y|B], D0, D) :-
+    (   X == Y -> stream_diff(A, B, D0, D)
+    ;   X == t -> stream_diff(A, [Y|B], D0, D)
+    ;   Y == t -> stream_diff([X|A], B, D0, D)
+    ;   X = t(KX, VX, _, LX, RX)
+    ->  (   Y = t(KY, VY, _, LY, RY)
+        ->  compare(O, KX, KY),
+            (   O == (=)
+            ->  stream_diff([LX, e(KX, VX), RX|A], [LY, e(KY, VY), RY|B], D0, D)
+            ;   O == (<)
+            ->  stream_diff([X|A], [LY, e(KY, VY), RY|B], D0, D)
+            ;   stream_diff([LX, e(KX, VX), RX|A], [Y|B], D0, D)
+            )
+        ;   stream_diff([LX, e(KX, VX), RX|A], [Y|B], D0, D)
+        )
+    ;   Y = t(KY, VY, _, LY, RY)
+    ->  stream_diff([X|A], [LY, e(KY, VY), RY|B], D0, D)
+    ;   X = e(KX, VX), Y = e(KY, VY),
+        compare(O, KX, KY),
+        (   O == (=)
+        ->  ( VX == VY -> D0 = D1 ; D0 = [KY-VY|D1] ),
+            stream_diff(A, B, D1, D)
+        ;   O == (<)
+        ->  D0 = [KX-'$gone'|D1], stream_diff(A, [Y|B], D1, D)
+        ;   D0 = [KY-VY|D1], stream_diff([X|A], B, D1, D)
+        )
     ).
 
-gone([], D, D).
-gone([K-_|L], [K-'$gone'|D0], D) :- gone(L, D0, D).
+%  stream_entries(+Items, +How, -D0, ?D): the entries of Items in order,
+%  as SV-V (new) or SV-'$gone' (gone).
+stream_entries([], _, D, D).
+stream_entries([X|Xs], How, D0, D) :-
+    (   X == t -> D1 = D0
+    ;   X = e(K, V) -> entry_out(How, K, V, D0, D1)
+    ;   X = t(K, V, _, L, R),
+        stream_entries([L], How, D0, D2),
+        entry_out(How, K, V, D2, D3),
+        stream_entries([R], How, D3, D1)
+    ),
+    stream_entries(Xs, How, D1, D).
+
+entry_out(new, K, V, [K-V|D], D).
+entry_out(gone, K, _, [K-'$gone'|D], D).
 
 %! state_var_term(+D, @Term) is semidet.
 %  Term is an instance of a state variable declared in D.

@@ -2,6 +2,8 @@
 :- use_module(domain).
 :- use_module(state).
 :- use_module(refine).
+:- use_module(serpe).
+:- use_module(library(assoc)).
 
 containers(D, S0) :-
     source_file(state:state_empty(_), F), file_directory_name(F, Dir),
@@ -35,5 +37,43 @@ test(body_step_evaluates_arguments, [Step == command(load(r1, c1, nil, p1, d1))]
 test(instances_in_order, [Hs == [m2_put_in_pile(r1, c1, p1, d1, p2, d2)]]) :-
     containers(D, S), instances(D, put_in_pile(c1, p2), S, Is),
     findall(H, member(inst(H, _, _, _), Is), Hs).
+
+%  state_diff/3 against a reference made from the two entry lists, on
+%  states reached from a common one by random assignments and deletions
+%  (which rebalance the trees, so that their shapes differ); and
+%  serpe:chain_diff/4, which says a difference again from an earlier one.
+reference_diff(state(T0, _), state(T1, _), Diff) :-
+    assoc_to_list(T0, L0), assoc_to_list(T1, L1),
+    findall(K-V, ( member(K-V, L1), \+ ( member(K0-V0, L0), K0 == K, V0 == V ) ), New),
+    findall(K-'$gone', ( member(K-_, L0), \+ ( member(K1-_, L1), K1 == K ) ), Gone),
+    append(New, Gone, D0), msort(D0, Diff).
+
+random_steps(S, 0, S) :- !.
+random_steps(S0, N, S) :-
+    random_between(1, 40, I), random_member(F, [p, q]), K =.. [F, I],
+    random_member(Op, [t, t, f, del, v]),
+    (   Op == del
+    ->  S0 = state(T0, H0), ( del_assoc(K, T0, _, T) -> S1 = state(T, H0) ; S1 = S0 )
+    ;   state_assign(S0, K, Op, S1)
+    ),
+    N1 is N - 1, random_steps(S1, N1, S).
+
+test(state_diff_matches_entry_lists) :-
+    set_random(seed(11)),
+    forall(between(1, 3000, _),
+           ( state_empty(E), random_between(0, 60, N0), random_steps(E, N0, Base),
+             random_between(0, 25, N1), random_steps(Base, N1, S),
+             state_diff(Base, S, Diff), reference_diff(Base, S, Ref),
+             assertion(Diff == Ref) )).
+
+test(chain_diff_from_an_earlier_difference) :-
+    set_random(seed(12)),
+    forall(between(1, 3000, _),
+           ( state_empty(E), random_between(0, 60, N0), random_steps(E, N0, Base),
+             random_between(0, 25, N1), random_steps(Base, N1, Last),
+             random_between(0, 8, N2), random_steps(Last, N2, S),
+             state_diff(Base, Last, LastDiff),
+             serpe:chain_diff(Base, Last-LastDiff, S, Diff), state_diff(Base, S, Ref),
+             assertion(Diff == Ref) )).
 
 :- end_tests(state).
