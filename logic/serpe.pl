@@ -641,9 +641,9 @@ chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
         ->  closed_visit(D, N, A, Id, Base, Last-LastDiff, Stamp, Task, S0, Diff)
         ;   Diff = none
         ),
-        (   Diff == none
-        ->  Anc = anc(chain(Id, Base, Last, LastDiff), NotLast, Needs, Cons)
-        ;   Anc = anc(chain(Id, Base, S0, Diff), NotLast, Needs, Cons)
+        (   Diff \== none, at_most(64, Diff)   % the chain below keeps this
+        ->  Anc = anc(chain(Id, Base, S0, Diff), NotLast, Needs, Cons)
+        ;   Anc = anc(chain(Id, Base, Last, LastDiff), NotLast, Needs, Cons)
         )
     ;   Anc = Anc0
     ).
@@ -694,6 +694,13 @@ chain_diff(Base, Last-LastDiff, S, Diff) :-
         Base = state(BT, _),
         rebase(Changes, LastDiff, BT, Diff)
     ).
+
+%  at_most(+N, +List): List has at most N elements. A difference kept in
+%  Anc stays alive for the whole refinement below it, at every level of a
+%  chain; only short ones are kept (a Snake search's are under 50), so
+%  that a deep chain far from its first state does not hold a long list
+%  at each level (the next visit then starts from an earlier one).
+at_most(N, L) :- ( L == [] -> true ; N > 0, L = [_|T], N1 is N - 1, at_most(N1, T) ).
 
 %  rebase(+Changes, +Diff0, +BaseTree, -Diff): Diff0 with the entries of
 %  Changes (key order, as state_diff/3 gives them) said again against
