@@ -44,7 +44,40 @@ compile_test(D, Test, '$ct'(Id, Vars), ('$test'(Id, S, Vars) :- Goal)) :-
 compile_goal(D, Test, S, Goal) :-
     ct(Test, D, S, Goal0),
     untrue(Goal0, Goal1),
-    shared_reads(Goal1, Goal).
+    shared_reads(Goal1, Goal2),
+    inline_reads(Goal2, Goal).
+
+%! inline_reads(+G0, -G) is det.
+%  G0 with each read of a state variable (state:sv_value/5, and
+%  state:true_f/3 for a boolean whose default is f) written out in the
+%  clause: a ground term in a search state is looked up in its AVL
+%  tree at once (the C search library(assoc) uses, when this SWI-Prolog
+%  has it), its default taken when it has no entry; anything else is
+%  left to state_var_value/4, as sv_value/5 would. Two calls fewer per
+%  read, and reads are most of what a test does.
+inline_reads(G, G) :- var(G), !.
+inline_reads(G0, G) :- sub_goals(G0, Parts0, G, Parts), !, maplist(inline_reads, Parts0, Parts).
+inline_reads(state:sv_value(D, S, Def, X, V),
+             ( S = state(T, _), ground(X) -> Lookup ; state:state_var_value(D, S, X, V) )) :- !,
+    absent_value(Def, V, Absent),
+    tree_lookup(T, X, V, Absent, Lookup).
+inline_reads(state:true_f(S, D, X),          % a boolean whose default is f
+             ( S = state(T, _) -> ( ground(X) -> Lookup ; state:matching(X, T, t) )
+             ; state:holds_state_var(D, S, X) )) :- !,
+    tree_lookup(T, X, t, fail, Lookup).
+inline_reads(G, G).
+
+%  absent_value(+Default, ?V, -Goal): Goal gives V the value of a state
+%  variable with no entry (its default; none: no value).
+absent_value(default(DV), V, V = DV) :- !.
+absent_value(_, _, fail).
+
+:- if(current_predicate(system:'$btree_find_node'/5)).
+tree_lookup(T, X, V, Absent,
+            ( T \== t, '$btree_find_node'(X, T, 0x010405, N, =) -> arg(2, N, V) ; Absent )).
+:- else.
+tree_lookup(T, X, V, Absent, ( get_assoc(X, T, V0) -> V = V0 ; Absent )).
+:- endif.
 
 %! shared_reads(+G0, -G) is det.
 %  A state variable read more than once in one test (is_done(B) reads
@@ -65,8 +98,10 @@ shared_reads(G0, G) :-
 %  and the state a search state (in the ASP grounder's partial states a read
 %  the test would not have made would split its answer on one more state
 %  variable).
-hoist((state:sv_value(D, S, Def, X, _))-P, G0,
-      (( ground(X), S = state(_, _), state:sv_value(D, S, Def, X, V) -> P = V ; true ), G0)).
+hoist((state:sv_value(_, S, Def, X, _))-P, G0,
+      (( S = state(T, _), ground(X), Lookup -> true ; true ), G0)) :-
+    absent_value(Def, P, Absent),
+    tree_lookup(T, X, P, Absent, Lookup).
 
 %  sub_goals(?G, ?Parts, ?G1, ?Parts1): G is a control construct of the
 %  compiled tests with the goals Parts; G1 the same with Parts1.

@@ -108,16 +108,17 @@ def test_concurrent_plans_in_another_process_and_acts_meanwhile():
 
 def test_concurrent_replans_when_the_world_changes(tmp_path):
     """The concurrent actor's clock runs while it waits for the planner (a
-    tick per 10 ms), so the river's times are stretched tenfold here: the
-    bridge still closes while the robot walks to it when the first plan
-    takes up to 100 ms, not 10 (which a busy machine can exceed)."""
+    tick per 10 ms), so the river's times are stretched a hundredfold
+    here: the bridge still closes while the robot walks to it when the
+    first plan takes up to a second, not 10 ms (which a busy machine
+    exceeded; at ten times, 100 ms, it failed once in a full run)."""
     from actor.concurrent import ConcurrentLookaheadActor
     f = tmp_path / "river.pl"
-    f.write_text(RIVER.replace("duration(go(_, _), 2).", "duration(go(_, _), 20).")
-                 .replace("exogenous(1, bridge_open, f).", "exogenous(10, bridge_open, f)."))
+    f.write_text(RIVER.replace("duration(go(_, _), 2).", "duration(go(_, _), 200).")
+                 .replace("exogenous(1, bridge_open, f).", "exogenous(100, bridge_open, f)."))
     r = ConcurrentLookaheadActor(load_domain(f)).run()
     assert r.tasks[0].status is TaskStatus.SUCCEEDED
-    assert any(e["kind"] == "replan" and e["reason"] == "simulate" for e in r.trace)
+    assert any(e["kind"] == "replan" and e["reason"] == "simulate" for e in r.trace), r.trace
     assert [e["command"] for e in r.trace if e["kind"] == "command_triggered"][-1] == "take_ferry(r1)"
 
 
