@@ -48,13 +48,15 @@ compile_goal(D, Test, S, Goal) :-
     inline_reads(Goal2, Goal).
 
 %! inline_reads(+G0, -G) is det.
-%  G0 with each read of a state variable (state:sv_value/5, and
-%  state:true_f/3 for a boolean whose default is f) written out in the
-%  clause: a ground term in a search state is looked up in its AVL
-%  tree at once (the C search library(assoc) uses, when this SWI-Prolog
-%  has it), its default taken when it has no entry; anything else is
-%  left to state_var_value/4, as sv_value/5 would. Two calls fewer per
-%  read, and reads are most of what a test does.
+%  ct/4 marks each read of a state variable with a term of its own,
+%  state:sv_value(D, S, Default, SV, V) (V is SV's value) or, for a
+%  boolean whose default is f, state:true_f(S, D, SV) (SV is true), which
+%  shared_reads/2 finds; here each is written out in the clause: a ground
+%  term in a search state is looked up in its AVL tree at once (the C
+%  search library(assoc) uses, when this SWI-Prolog has it), its default
+%  taken when it has no entry; anything else (a term not ground, a
+%  partial or acting state) is left to state_var_value/4 and
+%  holds_state_var/3. Reads are most of what a test does.
 inline_reads(G, G) :- var(G), !.
 inline_reads(G0, G) :- sub_goals(G0, Parts0, G, Parts), !, maplist(inline_reads, Parts0, Parts).
 inline_reads(state:sv_value(D, S, Def, X, V),

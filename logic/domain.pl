@@ -731,23 +731,10 @@ compile_domain(D) :-
              assertz(D:'$action'(H, PC, EC, C)) )),
     retractall(D:'$one_model'(_, _)),
     findall(N/A, ( member(a(H, _, _, _), As), functor(H, N, A) ), NAs0),
-    msort(NAs0, NAs),
-    one_models(NAs, D),                       % (reach.pl)
+    msort(NAs0, NAs), clumped(NAs, Counts),
+    forall(member((N/A)-1, Counts), assertz(D:'$one_model'(N, A))),   % (reach.pl)
     assert_goal_reach(D, As),
     assert_focus_graph(D).
-
-%  one_models(+SortedNAs, +D): '$one_model'(N, A) for each N/A that occurs
-%  once (an action name with a single action model).
-one_models([], _).
-one_models([NA|NAs], D) :-
-    (   NAs = [NA|_]
-    ->  skip_same(NA, NAs, Rest)
-    ;   NA = N/A, assertz(D:'$one_model'(N, A)), Rest = NAs
-    ),
-    one_models(Rest, D).
-
-skip_same(NA, [X|Xs], Rest) :- X == NA, !, skip_same(NA, Xs, Rest).
-skip_same(_, Rest, Rest).
 
 %  Effects that only assign constants or parameters to state variables
 %  with constant or parameter arguments (all of HDDL's) need no

@@ -641,7 +641,7 @@ chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
         ->  closed_visit(D, N, A, Id, Base, Last-LastDiff, Stamp, Task, S0, Diff)
         ;   Diff = none
         ),
-        (   Diff \== none, at_most(64, Diff)   % the chain below keeps this
+        (   Diff \== none, at_most(64, Diff)   % the refinement below starts
         ->  Anc = anc(chain(Id, Base, S0, Diff), NotLast, Needs, Cons)
         ;   Anc = anc(chain(Id, Base, Last, LastDiff), NotLast, Needs, Cons)
         )
@@ -706,18 +706,12 @@ at_most(N, L) :- ( L == [] -> true ; N > 0, L = [_|T], N1 is N - 1, at_most(N1, 
 %  Changes (key order, as state_diff/3 gives them) said again against
 %  the base: an entry that now has its base value leaves the difference.
 rebase([], Diff, _, Diff) :- !.
-rebase(Cs, [], BT, Diff) :- !, rebased(Cs, BT, Diff).
-rebase([K-V|Cs], [K0-V0|Ds], BT, Diff) :-
-    compare(O, K, K0),
-    (   O == (<)
-    ->  rebased_entry(K, V, BT, Diff, Diff1), rebase(Cs, [K0-V0|Ds], BT, Diff1)
-    ;   O == (=)
-    ->  rebased_entry(K, V, BT, Diff, Diff1), rebase(Cs, Ds, BT, Diff1)
-    ;   Diff = [K0-V0|Diff1], rebase([K-V|Cs], Ds, BT, Diff1)
+rebase([K-V|Cs], Ds, BT, Diff) :-
+    (   Ds = [K0-V0|Ds1], compare(>, K, K0)           % K0 unchanged since Last
+    ->  Diff = [K0-V0|Diff1], rebase([K-V|Cs], Ds1, BT, Diff1)
+    ;   ( Ds = [K0-_|Ds1], K0 == K -> Rest = Ds1 ; Rest = Ds ),
+        rebased_entry(K, V, BT, Diff, Diff1), rebase(Cs, Rest, BT, Diff1)
     ).
-
-rebased([], _, []).
-rebased([K-V|Cs], BT, Diff) :- rebased_entry(K, V, BT, Diff, Diff1), rebased(Cs, BT, Diff1).
 
 %  rebased_entry(+K, +V, +BaseTree, -D0, ?D): K's entry in the difference
 %  from the base, given that K's value is now V ('$gone': no entry).

@@ -420,20 +420,6 @@ compare_values(Op, T, VX, VY) :-
     ;   throw(error(type_error(number, T), _))
     ).
 
-%  sv_value(+D, +S, +Default, ?SV, ?V): state_var_value/4 with the
-%  declared default of SV known when compiling.
-sv_value(D, S, Default, SV, V) :-
-    (   ground(SV), S = state(T, _)
-    ->  (   get_assoc(SV, T, V0) -> V = V0 ; Default = default(V) )
-    ;   state_var_value(D, S, SV, V)
-    ).
-
-%  true_f(+S, +D, ?SV): holds_state_var/3 for a state variable whose
-%  default is f (compile.pl calls it where it knows that).
-true_f(state(T, _), _, SV) :- !,
-    (   ground(SV) -> get_assoc(SV, T, t) ; matching(SV, T, t) ).
-true_f(S, D, SV) :- holds_state_var(D, S, SV).
-
 holds_state_var(D, S, T1) :-
     (   ground(T1) -> state_var_value(D, S, T1, t) ; true_entries(D, S, T1) ).
 
