@@ -293,18 +293,39 @@ class Reader:
         return (self.sym(lst.items[0], f"the name of a {what}"),
                 [self.sym(a, f"an argument of a {what}") for a in lst.items[1:]])
 
-    def keyed(self, items: list[Node], start: int, owner: Node) -> dict[str, Node]:
+    def keyed(self, items: list[Node], start: int, what: str,
+              allowed: tuple[str, ...]) -> dict[str, Node]:
+        """The `:key value` pairs of a definition (`what`: "action move"),
+        each key one of `allowed`, none twice, at most one task network."""
         out: dict[str, Node] = {}
         i = start
         while i < len(items):
             k = items[i]
             if not (isinstance(k, Sym) and k.text.startswith(":")):
-                raise self.err(k, "expected a keyword such as :parameters")
+                raise self.err(k, f"expected a keyword such as {allowed[0]} in {what}")
+            if k.low not in allowed:
+                raise self.err(k, f"unexpected {k.text} in {what}: expected "
+                                  + ", ".join(allowed[:-1]) + f" or {allowed[-1]}")
+            if k.low in out:
+                raise self.err(k, f"{k.text} twice in {what}")
             if i + 1 >= len(items):
                 raise self.err(k, f"{k.text} has no value")
             out[k.low] = items[i + 1]
             i += 2
+        networks = [k for k in out if k in NETWORK_KEYS]
+        if len(networks) > 1:
+            raise self.err(items[start], f"{what} has both {networks[0]} and {networks[1]}")
         return out
+
+    def requirements(self, s: SList) -> None:
+        """A :requirements section: keywords only; one this reader does not
+        know is a warning (the features a file uses are checked where used)."""
+        for r in s.items[1:]:
+            if not (isinstance(r, Sym) and r.text.startswith(":") and len(r.text) > 1):
+                raise self.err(r, "expected a requirement such as :typing in :requirements")
+            if r.low not in KNOWN_REQUIREMENTS:
+                self.warnings.append(Diagnostic("warning", self.file, r.line, r.col,
+                                                f"unknown requirement {r.text}"))
 
     def define(self, nodes: list[Node], kind: str) -> SList:
         if len(nodes) != 1:
@@ -331,6 +352,7 @@ class Reader:
                 raise self.err(s, "empty section")
             key = self.sym(s.items[0], "a section keyword")
             if key == ":requirements":
+                self.requirements(s)
                 continue
             if key == ":types":
                 for name, parent in self.typed_list(s.items[1:], "types"):
@@ -356,7 +378,12 @@ class Reader:
                                           "than total-cost)")
             elif key == ":task":
                 name = self.sym(s.items[1], "a task name")
-                kv = self.keyed(s.items, 2, s)
+                kv = self.keyed(s.items, 2, f"task {name}", (":parameters", ":precondition", ":effect"))
+                for k in (":precondition", ":effect"):
+                    if k in kv:       # hybrid planning's; HDDL's semantics ignore them
+                        self.warnings.append(Diagnostic(
+                            "warning", self.file, kv[k].line, kv[k].col,
+                            f"{k} of the abstract task {name} ignored"))
                 params = self.typed_list(self.lst(kv[":parameters"], "parameters").items,
                                          "parameters") if ":parameters" in kv else []
                 m.tasks[name] = [t for _, t in params]
@@ -376,7 +403,7 @@ class Reader:
 
     def action(self, s: SList) -> Action:
         name = self.sym(s.items[1], "an action name")
-        kv = self.keyed(s.items, 2, s)
+        kv = self.keyed(s.items, 2, f"action {name}", (":parameters", ":precondition", ":effect"))
         return Action(name, self.params(kv, s), kv.get(":precondition"), kv.get(":effect"), s)
 
     def subtask_list(self, node: Node, ordering: Optional[Node], owner: str,
@@ -469,7 +496,9 @@ class Reader:
 
     def method(self, s: SList) -> Method:
         name = self.sym(s.items[1], "a method name")
-        kv = self.keyed(s.items, 2, s)
+        kv = self.keyed(s.items, 2, f"method {name}",
+                        (":parameters", ":task", ":precondition") + NETWORK_KEYS
+                        + (":ordering", ":constraints"))
         if ":task" not in kv:
             raise self.err(s, f"method {name} has no :task")
         task = self.atom(kv[":task"], "task")
@@ -518,7 +547,10 @@ class Reader:
             if not s.items:
                 raise self.err(s, "empty section")
             key = self.sym(s.items[0], "a section keyword")
-            if key in (":domain", ":requirements"):
+            if key == ":requirements":
+                self.requirements(s)
+                continue
+            if key == ":domain":
                 continue
             if key == ":objects":
                 add_typed(p.objects, self.typed_list(s.items[1:], "objects"))
@@ -535,7 +567,8 @@ class Reader:
                     p.init_nodes.append(al)
             elif key == ":htn":
                 p.htn_node = s
-                kv = self.keyed(s.items, 1, s)
+                kv = self.keyed(s.items, 1, "the initial task network (:htn)",
+                                (":parameters",) + NETWORK_KEYS + (":ordering", ":constraints"))
                 if ":parameters" in kv:
                     p.htn_params = self.typed_list(self.lst(kv[":parameters"], "parameters").items,
                                                    "parameters")
@@ -556,6 +589,15 @@ class Reader:
 
 # ------------------------------------------------------------- translating
 
+NETWORK_KEYS = (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks")
+KNOWN_REQUIREMENTS = frozenset(
+    ":strips :typing :negative-preconditions :disjunctive-preconditions :equality "
+    ":existential-preconditions :universal-preconditions :quantified-preconditions "
+    ":conditional-effects :fluents :numeric-fluents :object-fluents :adl :durative-actions "
+    ":duration-inequalities :continuous-effects :derived-predicates :timed-initial-literals "
+    ":preferences :constraints :action-costs :hierarchy :method-preconditions "
+    ":method-precondition :htn-method-preconditions :htn-method-prec :htn :hierarchie "
+    ":partial-order :total-order :universal-effects :negation :typeof-predicate".split())
 ROOT_TASK = "__top"   # the task that binds the variables of an initial task network
 MAX_ORDERS = 24       # the orders of one task network that are planned (4 unordered subtasks)
 

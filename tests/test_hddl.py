@@ -195,6 +195,22 @@ def test_goal_must_hold_at_the_end(tmp_path):
      "a variable, ?b, in the objects"),
     (lambda d, p: (d.replace("(:task go :parameters (?to - place))", "(:task go :parameters (to - place))"), p),
      "domain", "expected a variable (?name) in the parameters, found to"),
+    # a keyword a definition does not have, or one given twice: never ignored
+    (lambda d, p: (d.replace(":effect (and (not (at ?a)) (at ?b))", ":effects (and (not (at ?a)) (at ?b))"), p),
+     "domain", "unexpected :effects in action move: expected :parameters, :precondition or :effect"),
+    (lambda d, p: (d.replace(":precondition (and (at ?a) (link ?a ?b))",
+                             ":requirements (and (at ?a) (link ?a ?b))"), p),
+     "domain", "unexpected :requirements in action move"),
+    (lambda d, p: (d.replace(":precondition (at ?to) :ordered-subtasks ()",
+                             ":precondition (at ?to) :precondition (link ?to ?to) :ordered-subtasks ()"), p),
+     "domain", ":precondition twice in method m_here"),
+    (lambda d, p: (d.replace(":precondition (at ?to) :ordered-subtasks ()",
+                             ":precondition (at ?to) :ordered-subtasks () :subtasks ()"), p),
+     "domain", "method m_here has both :ordered-subtasks and :subtasks"),
+    (lambda d, p: (d, p.replace(":ordered-subtasks (and (t1 (go b)))", ":objects (and (t1 (go b)))")),
+     "problem", "unexpected :objects in the initial task network (:htn)"),
+    (lambda d, p: (d, p.replace("(:init (at a) (link a b))", "(:requirements (at a) (link a b))")),
+     "problem", "expected a requirement such as :typing in :requirements"),
 ])
 def test_malformed_hddl(rae, tmp_path, mutate, where, fragment):
     dt, pt = mutate(GOOD_DOMAIN, GOOD_PROBLEM)
@@ -205,6 +221,13 @@ def test_malformed_hddl(rae, tmp_path, mutate, where, fragment):
     line = err.strip().splitlines()[0]
     target = d if where == "domain" else p
     assert line.startswith(f"{target}:") and ": error: " in line and fragment in line, err
+
+
+def test_an_unknown_requirement_is_a_warning(rae, tmp_path):
+    d, p = write(tmp_path, GOOD_DOMAIN.replace(":typing :hierarchy", ":typing :hierachy"))
+    code, out, err = rae("plan", d, p)
+    assert code == 0, err
+    assert f"{d}:2:26: warning: unknown requirement :hierachy" in err
 
 
 def test_position_of_an_hddl_error(tmp_path):
