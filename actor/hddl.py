@@ -953,6 +953,9 @@ class Translator:
             if pred in self.fluents:
                 sv = f"{n.atom(pred)}({', '.join(ts)})" if ts else n.atom(pred)
                 out.append(f"state_var({sv}, boolean, f).")
+        for types in m.tasks.values():      # an abstract task's parameter types exist too
+            for t in types:
+                self.type_atom(t, self.rd.where_type(t), self.rd)
         out.append("")
         # actions
         for a in m.actions.values():

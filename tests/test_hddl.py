@@ -195,6 +195,8 @@ def test_goal_must_hold_at_the_end(tmp_path):
      "a variable, ?b, in the objects"),
     (lambda d, p: (d.replace("(:task go :parameters (?to - place))", "(:task go :parameters (to - place))"), p),
      "domain", "expected a variable (?name) in the parameters, found to"),
+    (lambda d, p: (d.replace("(:task go :parameters (?to - place))", "(:task go :parameters (?to - plaice))"), p),
+     "domain", "unknown type plaice"),
     # a keyword a definition does not have, or one given twice: never ignored
     (lambda d, p: (d.replace(":effect (and (not (at ?a)) (at ?b))", ":effects (and (not (at ?a)) (at ?b))"), p),
      "domain", "unexpected :effects in action move: expected :parameters, :precondition or :effect"),
