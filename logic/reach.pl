@@ -4,10 +4,15 @@
             deletes_needed/3,        % +D, +Command, +Needs
             body_deletes_needed/3,   % +D, +Body, +Needs
             goal_reach_ok/3,         % +D, +S, +Pending
+            assert_static_reach/1,   % +D
+            static_reach_ok/6,       % +D, +Task, +S, +PendingMiss, +Seen0, -Seen
+            pending_misses/3,        % +D, +Pending, -Miss
+            static_breaks/2,         % +D, +Command
             reach_relevant/2         % +D, +Command
           ]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(library(ordsets)).
 :- use_module(state).
 :- use_module(prune, [conjuncts/2]).
 
@@ -87,6 +92,112 @@ assert_goal_reach(D, As) :-
                assertz(D:'$reach_goal'(G, Hs)))
     ;   true
     ).
+
+%! assert_static_reach(+D) is det.
+%  The same question by names alone, for every task and not only when a
+%  monotone fact guards the way: a false goal atom none of whose
+%  achievers' names can appear below any task still to be refined can
+%  never become true. The graph goes from a task name to the names of
+%  the steps its methods' bodies have anywhere (if/while branches too);
+%  an action name reaches itself. Written into D:
+%
+%      '$sreach_miss'(N/A, Gs)   the goal atoms Gs (those some name cannot
+%                                reach, the others are never asked about)
+%                                whose achievers the task or command N/A
+%                                cannot bring in
+%
+%      '$sreach_breaks'(N, A)    a command N/A may make one of them false
+%
+%  Monroe (IPC 2020, partially observable): the observations are commands
+%  that move an automaton from l1 to l6, the goal; of the ten methods of
+%  the top task `tlt`, one leads to the task whose subtasks can run the
+%  last observation, and the nine others were searched to the end, every
+%  binding of their free parameters, before the goal was found false.
+assert_static_reach(D) :-
+    retractall(D:'$sreach_miss'(_, _)),
+    retractall(D:'$sreach_breaks'(_, _)),
+    (   D:'$goal_atom'(_), \+ unmodelled(D), \+ unknown_effects(D)
+    ->  findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
+                           body_steps(Body, D, Steps), member(S, Steps), functor(S, M, B) ), Es0),
+        sort(Es0, Es),
+        findall(N/A, ( D:'$method'(task, T, _, _, _, _, _), functor(T, N, A) ), Ts0),
+        findall(N/A, ( D:'$action'(H, _, _, _), functor(H, N, A) ), As0),
+        append(Ts0, As0, Ns0), sort(Ns0, Names),
+        findall(N/A-Rs, ( member(N/A, Names), closure(Es, [N/A], [], Rs) ), Reach),
+        findall(G-Hs, ( D:'$goal_atom'(G), functor(G, GN, GA), \+ body_writes(D, GN, GA),
+                        findall(HN/HA, ( achiever(D, G, H), functor(H, HN, HA) ), Hs0),
+                        sort(Hs0, Hs) ), GHs),
+        forall(( member(N/A-Rs, Reach),
+                 findall(G, ( member(G-Hs, GHs), \+ ( member(H, Hs), memberchk(H, Rs) ) ), Gs0),
+                 sort(Gs0, Gs), Gs \== [] ),
+               assertz(D:'$sreach_miss'(N/A, Gs))),
+        (   D:'$sreach_miss'(_, _)
+        ->  forall(( D:'$action'(H, _, E, _), \+ ( functor(H, N, A), D:'$sreach_breaks'(N, A) ),
+                     effect_sets(E, X, f), nonvar(X),
+                     \+ \+ ( D:'$sreach_miss'(_, Gs), member(G, Gs), G = X ) ),
+                   ( functor(H, N, A), assertz(D:'$sreach_breaks'(N, A)) ))
+        ;   true
+        )
+    ;   true
+    ).
+
+%  An action whose effects may set a state variable named only when it
+%  runs: its achievements are unknown, so nothing is asked.
+unknown_effects(D) :-
+    D:'$action'(_, _, E, _), effect_sets(E, X, _), var(X), !.
+
+%  closure(+Edges, +Todo, +Seen, -Reached): the names reachable from Todo.
+closure(_, [], Seen, Seen).
+closure(Es, [X|Xs], Seen, R) :-
+    (   memberchk(X, Seen)
+    ->  closure(Es, Xs, Seen, R)
+    ;   findall(Y, member(X-Y, Es), Ys),
+        append(Ys, Xs, Todo),
+        closure(Es, Todo, [X|Seen], R)
+    ).
+
+%! pending_misses(+D, +Tasks, -Misses) is det.
+%  For each of the top-level Tasks, the watched goal atoms none of the
+%  tasks after it can bring in an achiever of (`all` for the last one):
+%  one pass from the end.
+pending_misses(_, [], []).
+pending_misses(D, [_|Ts], [M|Ms]) :-
+    pending_misses(D, Ts, Ms),
+    (   Ts = [T|_], Ms = [M1|_]
+    ->  ( compound(T) -> functor(T, N, A) ; N = T, A = 0 ),
+        name_misses(D, N/A, M1, M)
+    ;   M = all
+    ).
+
+name_misses(_, _, [], []) :- !.
+name_misses(D, N/A, Miss0, Miss) :-
+    (   D:'$sreach_miss'(N/A, Gs)
+    ->  ( Miss0 == all -> Miss = Gs ; ord_intersection(Miss0, Gs, Miss) )
+    ;   Miss = []
+    ).
+
+%! static_reach_ok(+D, +Task, +S, +PendingMiss, +Seen0, -Seen) is semidet.
+%  Task is all that is left to refine but the pending tasks, which miss
+%  PendingMiss (pending_misses/3): no goal atom false in S has achievers
+%  that neither Task nor a pending task can bring in. Seen0: the goal
+%  atoms already found true or covered since the last command that may
+%  have made one false; they are not looked at again (a chain of tail
+%  calls of one task asks once), and Seen adds Task's.
+static_reach_ok(D, Task, S, PMiss, Seen0, Seen) :-
+    (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
+    (   D:'$sreach_miss'(N/A, Gs), \+ ord_subset(Gs, Seen0)
+    ->  ord_subtract(Gs, Seen0, New),
+        (   PMiss == all -> Ask = New ; ord_intersection(New, PMiss, Ask) ),
+        \+ ( member(G, Ask), \+ state_var_value(D, S, G, t) ),
+        ord_union(Seen0, Gs, Seen)
+    ;   Seen = Seen0
+    ).
+
+%! static_breaks(+D, +Command) is semidet.
+%  Command (by name) may make a watched goal atom false.
+static_breaks(D, Cmd) :-
+    (   compound(Cmd) -> functor(Cmd, N, A) ; N = Cmd, A = 0 ),
+    D:'$sreach_breaks'(N, A).
 
 %! pending_needs(+D, +Code, -Needs) is det.
 %  The monotone facts that the commands Code will certainly run need (its

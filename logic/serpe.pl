@@ -108,6 +108,12 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ->  b_setval(serpe_reach, true)
     ;   b_setval(serpe_reach, false)
     ),
+    (   D:'$sreach_miss'(_, _), maplist(plain_task, Tasks)
+    ->  b_setval(serpe_sreach, true),
+        pending_misses(D, Tasks, PMs),
+        b_setval(serpe_pending_misses, PMs)
+    ;   b_setval(serpe_sreach, false)
+    ),
     b_setval(serpe_pending, []),
     b_setval(serpe_reach_dirty, true),
     (   D:'$act_needs'(_, _) -> b_setval(serpe_needs, true) ; b_setval(serpe_needs, false) ),
@@ -198,6 +204,13 @@ serpe_tasks([T|Ts], Ctx, S0, S, P0, P, [Tree|Trees]) :-
     empty_anc(Anc),
     b_setval(serpe_pending, Ts),
     Ctx = ctx(D, _, _, _, _),
+    (   b_getval(serpe_sreach, true)
+    ->  b_getval(serpe_pending_misses, [PMiss|PMs]),   % (made by search/12)
+        b_setval(serpe_pending_misses, PMs),
+        b_setval(serpe_pending_miss, PMiss),
+        b_setval(serpe_sreach_seen, [])
+    ;   true
+    ),
     (   top_command(D, T)       % a command among the tasks (an HDDL initial task
     ->  progress_to_finish([T], T, Ctx, S0, 0, Anc, S1, P0, P1, [Tree])  % network
     ;   serpe(Ctx, S0, T, 0, Anc, S1, P0, P1, Tree)   % may hold one): its tree
@@ -259,6 +272,7 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
     chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc1),
     revisit_check(Class, D, Stamp, Task, S0, Seen, Anc1, Anc, Mark),
     reach_check(Class, D, Task, S0, Anc),
+    static_reach_check(D, Task, S0, Anc),
     set_focus(Class, Task),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
@@ -1041,6 +1055,31 @@ reach_check(Class, D, Task, S0, Anc) :-
     ;   true                                % may have changed the answer)
     ).
 
+%  static_reach_check(+D, +Task, +S0, +Anc): the same by task names, at
+%  every task that is a last step (reach.pl, static_reach_ok/4). What it
+%  prunes depends on what comes after the call, so a pruning taints the
+%  open regions (no table is made of a call it pruned inside).
+static_reach_check(D, Task, S0, Anc) :-
+    (   b_getval(serpe_sreach, true),
+        Anc = anc(_, false, _, _),
+        b_getval(serpe_pending_miss, PMiss),
+        PMiss \== []                        % (else the tasks after cover all)
+    ->  b_getval(serpe_sreach_seen, Seen0),
+        (   static_reach_ok(D, Task, S0, PMiss, Seen0, Seen)
+        ->  b_setval(serpe_sreach_seen, Seen)
+        ;   taint(0), fail
+        )
+    ;   true
+    ).
+
+%  static_reach_note(+D, +Command): Command may make a watched goal atom
+%  false, so static_reach_check/4 looks at all of them again.
+static_reach_note(D, A) :-
+    (   b_getval(serpe_sreach, true), static_breaks(D, A)
+    ->  b_setval(serpe_sreach_seen, [])
+    ;   true
+    ).
+
 %  reach_note(+D, +Command): Command may change reach_check/4's answer.
 reach_note(D, A) :-
     (   b_getval(serpe_reach, true), reach_relevant(D, A)
@@ -1066,7 +1105,8 @@ with_needs(ctx(D, _, _, _, _), Code, S0, Anc0, Anc) :-
 %  not_last(+Anc0, -Anc): the subtask is not the last step of its method
 %  (something waits for it), so reach_check/4 does not apply below it.
 not_last(Anc0, Anc) :-
-    (   b_getval(serpe_reach, true), Anc0 = anc(Chain, false, Needs, Cons)
+    (   ( b_getval(serpe_reach, true) -> true ; b_getval(serpe_sreach, true) ),
+        Anc0 = anc(Chain, false, Needs, Cons)
     ->  Anc = anc(Chain, true, Needs, Cons)
     ;   Anc = Anc0
     ).
@@ -1100,6 +1140,7 @@ ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|K
     assumed_outcome(D, A, S1a, S1),
     \+ ( anc_needs(Anc, Needs), deletes_needed(D, A, Needs) ),
     reach_note(D, A),
+    static_reach_note(D, A),
     count_node(Ctx),
     horizon_step(Ctx, A),
     progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).

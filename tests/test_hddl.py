@@ -793,6 +793,57 @@ def test_a_step_still_waiting_keeps_its_goal_atom_reachable(tmp_path):
                       "spend(i2)", "put(i2)", "mark(i2)"], r.plan
 
 
+OBSERVED_DOMAIN = """(define (domain observed)
+  (:requirements :typing :hierarchy :negative-preconditions)
+  (:types spot - object)
+  (:predicates (seen) (done) (visited ?s - spot))
+  (:task explain :parameters ())
+  (:task wander :parameters (?a - spot ?b - spot ?c - spot))
+  (:task work :parameters ())
+  (:method by_wandering :parameters (?a - spot ?b - spot ?c - spot) :task (explain)
+     :ordered-subtasks (and (wander ?a ?b ?c)))
+  (:method by_working :parameters () :task (explain) :ordered-subtasks (and (work)))
+  (:method walk :parameters (?a - spot ?b - spot ?c - spot) :task (wander ?a ?b ?c)
+     :ordered-subtasks (and (visit ?a) (visit ?b) (visit ?c)))
+  (:method finish :parameters () :task (work) :ordered-subtasks (and (observe) (conclude)))
+  (:action visit :parameters (?s - spot) :effect (visited ?s))
+  (:action observe :parameters () :effect (seen))
+  (:action conclude :parameters () :precondition (seen) :effect (done)))
+"""
+
+
+def test_a_task_whose_subtasks_cannot_achieve_a_false_goal_atom_is_not_searched(tmp_path):
+    """Monroe's shape (IPC 2020, partially observable): the top task's
+    methods each lead to one task, and only one of those can ever run the
+    command that makes the goal true. Depth-first search tried every
+    binding of by_wandering's free spots (6^3 here) before finding the goal
+    false each time; seen by task names alone, `wander` can bring in no
+    achiever of (done), and it is the last thing left to refine."""
+    spots = " ".join(f"s{k}" for k in range(6))
+    prob = (f"(define (problem p) (:domain observed) (:objects {spots} - spot)"
+            " (:htn :parameters () :ordered-subtasks (and (t1 (explain))))"
+            " (:init) (:goal (and (done))))")
+    d, p = write(tmp_path, OBSERVED_DOMAIN, prob)
+    # without the check: 264 nodes (the 216 bindings tried)
+    r = load_domain(d, p).plan(time_limit=20)
+    assert r.solved and r.valid, r.status
+    assert r.plan == ["observe", "conclude"]
+    assert r.stats.nodes <= 10, r.stats
+
+
+def test_a_task_that_cannot_achieve_the_goal_is_fine_when_a_later_task_can(tmp_path):
+    """The same `wander` followed by a top-level `work`: what comes after
+    can still make (done) true, so wandering is not pruned."""
+    spots = " ".join(f"s{k}" for k in range(2))
+    prob = (f"(define (problem p) (:domain observed) (:objects {spots} - spot)"
+            " (:htn :parameters () :ordered-subtasks (and (t1 (wander s0 s1 s0)) (t2 (work))))"
+            " (:init) (:goal (and (done))))")
+    d, p = write(tmp_path, OBSERVED_DOMAIN, prob)
+    r = load_domain(d, p).plan(time_limit=20)
+    assert r.solved and r.valid, r.status
+    assert r.plan == ["visit(s0)", "visit(s1)", "visit(s0)", "observe", "conclude"]
+
+
 HOPS_DOMAIN = """(define (domain hops)
   (:requirements :typing :hierarchy :negative-preconditions)
   (:types place item - object)
