@@ -114,6 +114,10 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
         b_setval(serpe_pending_misses, PMs)
     ;   b_setval(serpe_sreach, false)
     ),
+    (   ( b_getval(serpe_reach, true) ; b_getval(serpe_sreach, true) )
+    ->  b_setval(serpe_lastness, true)      % (not_last/2 keeps track)
+    ;   b_setval(serpe_lastness, false)
+    ),
     b_setval(serpe_pending, []),
     b_setval(serpe_reach_dirty, true),
     (   D:'$act_needs'(_, _) -> b_setval(serpe_needs, true) ; b_setval(serpe_needs, false) ),
@@ -271,8 +275,11 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
     arg(1, Counters, Stamp),                 % when: nodes so far (taint/1)
     chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc1),
     revisit_check(Class, D, Stamp, Task, S0, Seen, Anc1, Anc, Mark),
-    reach_check(Class, D, Task, S0, Anc),
-    static_reach_check(D, Task, S0, Anc),
+    (   b_getval(serpe_lastness, true)      % (either check is on)
+    ->  reach_check(Class, D, Task, S0, Anc),
+        static_reach_check(D, Task, S0, Anc)
+    ;   true
+    ),
     set_focus(Class, Task),
     Depth1 is Depth + 1,
     max_depth(Counters, Depth1),
@@ -1105,8 +1112,7 @@ with_needs(ctx(D, _, _, _, _), Code, S0, Anc0, Anc) :-
 %  not_last(+Anc0, -Anc): the subtask is not the last step of its method
 %  (something waits for it), so reach_check/4 does not apply below it.
 not_last(Anc0, Anc) :-
-    (   ( b_getval(serpe_reach, true) -> true ; b_getval(serpe_sreach, true) ),
-        Anc0 = anc(Chain, false, Needs, Cons)
+    (   b_getval(serpe_lastness, true), Anc0 = anc(Chain, false, Needs, Cons)
     ->  Anc = anc(Chain, true, Needs, Cons)
     ;   Anc = Anc0
     ).
@@ -1139,8 +1145,11 @@ ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|K
     ),
     assumed_outcome(D, A, S1a, S1),
     \+ ( anc_needs(Anc, Needs), deletes_needed(D, A, Needs) ),
-    reach_note(D, A),
-    static_reach_note(D, A),
+    (   b_getval(serpe_lastness, true)
+    ->  reach_note(D, A),
+        static_reach_note(D, A)
+    ;   true
+    ),
     count_node(Ctx),
     horizon_step(Ctx, A),
     progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
