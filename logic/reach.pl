@@ -5,7 +5,8 @@
             body_deletes_needed/3,   % +D, +Body, +Needs
             goal_reach_ok/3,         % +D, +S, +Pending
             assert_static_reach/1,   % +D
-            static_reach_ok/6,       % +D, +Task, +S, +PendingMiss, +Seen0, -Seen
+            static_reach_ok/6,       % +D, +Task, +S, +Miss, +Seen0, -Seen
+            code_misses/4,           % +D, +Code, +Miss0, -Miss
             pending_misses/3,        % +D, +Pending, -Miss
             static_breaks/2,         % +D, +Command
             reach_relevant/2         % +D, +Command
@@ -176,22 +177,39 @@ name_misses(D, N/A, Miss0, Miss) :-
     ;   Miss = []
     ).
 
-%! static_reach_ok(+D, +Task, +S, +PendingMiss, +Seen0, -Seen) is semidet.
-%  Task is all that is left to refine but the pending tasks, which miss
-%  PendingMiss (pending_misses/3): no goal atom false in S has achievers
-%  that neither Task nor a pending task can bring in. Seen0: the goal
-%  atoms already found true or covered since the last command that may
-%  have made one false; they are not looked at again (a chain of tail
-%  calls of one task asks once), and Seen adds Task's.
-static_reach_ok(D, Task, S, PMiss, Seen0, Seen) :-
+%! static_reach_ok(+D, +Task, +S, +Miss, +Seen0, -Seen) is semidet.
+%  Nothing is left to refine but Task and what follows it, which misses
+%  the goal atoms Miss (`all`, or an ordered set): no goal atom false in
+%  S is missed by both. Seen0: the goal atoms found true since the last
+%  command that may have made one false; they are not looked at again (a
+%  chain of tail calls of one task asks once), and Seen adds those found
+%  true now.
+static_reach_ok(D, Task, S, Miss, Seen0, Seen) :-
     (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
-    (   D:'$sreach_miss'(N/A, Gs), \+ ord_subset(Gs, Seen0)
-    ->  ord_subtract(Gs, Seen0, New),
-        (   PMiss == all -> Ask = New ; ord_intersection(New, PMiss, Ask) ),
-        \+ ( member(G, Ask), \+ state_var_value(D, S, G, t) ),
-        ord_union(Seen0, Gs, Seen)
+    (   D:'$sreach_miss'(N/A, Gs)
+    ->  ( Miss == all -> Ask0 = Gs ; ord_intersection(Gs, Miss, Ask0) ),
+        ord_subtract(Ask0, Seen0, Ask),
+        (   Ask == []
+        ->  Seen = Seen0
+        ;   \+ ( member(G, Ask), \+ state_var_value(D, S, G, t) ),
+            ord_union(Seen0, Ask, Seen)
+        )
     ;   Seen = Seen0
     ).
+
+%! code_misses(+D, +Code, +Miss0, -Miss) is det.
+%  The goal atoms of Miss0 (`all`, or an ordered set) that no step of
+%  Code, anywhere in it (both branches of an if, a loop's body), can bring
+%  in an achiever of.
+code_misses(D, Code, Miss0, Miss) :-
+    body_steps(Code, D, Steps),
+    foldl(step_misses(D), Steps, Miss0, Miss1),
+    ( Miss1 == all -> Miss = [] ; Miss = Miss1 ).   % (no step: nothing is known)
+
+step_misses(_, _, [], []) :- !.
+step_misses(D, S, Miss0, Miss) :-
+    (   compound(S) -> functor(S, N, A) ; N = S, A = 0 ),
+    name_misses(D, N/A, Miss0, Miss).
 
 %! static_breaks(+D, +Command) is semidet.
 %  Command (by name) may make a watched goal atom false.

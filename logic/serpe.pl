@@ -1063,16 +1063,21 @@ reach_check(Class, D, Task, S0, Anc) :-
     ).
 
 %  static_reach_check(+D, +Task, +S0, +Anc): the same by task names, at
-%  every task that is a last step (reach.pl, static_reach_ok/4). What it
-%  prunes depends on what comes after the call, so a pruning taints the
-%  open regions (no table is made of a call it pruned inside).
+%  every task (reach.pl, static_reach_ok/6): what still follows it is in
+%  Anc's second field, `false` (nothing but the top-level tasks after),
+%  after(Miss) (the steps still to come in the bodies above miss the goal
+%  atoms Miss, with the top-level tasks after) or `true` (not known: the
+%  check is off). What it prunes depends on what comes after the call, so
+%  a pruning taints the open regions (no table is made of a call it
+%  pruned inside).
 static_reach_check(D, Task, S0, Anc) :-
     (   b_getval(serpe_sreach, true),
-        Anc = anc(_, false, _, _),
+        Anc = anc(_, After, _, _), After \== true,
         b_getval(serpe_pending_miss, PMiss),
         PMiss \== []                        % (else the tasks after cover all)
-    ->  b_getval(serpe_sreach_seen, Seen0),
-        (   static_reach_ok(D, Task, S0, PMiss, Seen0, Seen)
+    ->  ( After == false -> Miss = PMiss ; After = after(Miss) ),
+        b_getval(serpe_sreach_seen, Seen0),
+        (   static_reach_ok(D, Task, S0, Miss, Seen0, Seen)
         ->  b_setval(serpe_sreach_seen, Seen)
         ;   taint(0), fail
         )
@@ -1109,11 +1114,31 @@ with_needs(ctx(D, _, _, _, _), Code, S0, Anc0, Anc) :-
     ;   Anc = Anc0
     ).
 
-%  not_last(+Anc0, -Anc): the subtask is not the last step of its method
-%  (something waits for it), so reach_check/4 does not apply below it.
+%  not_last(+D, +Code, +Anc0, -Anc): the subtask is not the last step of
+%  its method, Code follows it (something waits for it), so reach_check/4
+%  does not apply below it; static_reach_check/4 does, knowing what Code
+%  and what followed before can bring in (after(Miss), or `true` when that
+%  is everything or the checks are off). not_last(+Anc0, -Anc): what
+%  follows is not known (a branch of `concurrent`).
+not_last(D, Code, Anc0, Anc) :-
+    (   b_getval(serpe_lastness, true)
+    ->  Anc0 = anc(Chain, After0, Needs, Cons),
+        (   After0 \== true,
+            b_getval(serpe_sreach, true),
+            b_getval(serpe_pending_miss, PMiss), PMiss \== []
+        ->  ( After0 == false -> Miss0 = PMiss ; After0 = after(Miss0) ),
+            code_misses(D, Code, Miss0, Miss),
+            ( Miss == [] -> After = true ; After = after(Miss) )
+        ;   After = true
+        ),
+        Anc = anc(Chain, After, Needs, Cons)
+    ;   Anc = Anc0
+    ).
+
 not_last(Anc0, Anc) :-
-    (   b_getval(serpe_lastness, true), Anc0 = anc(Chain, false, Needs, Cons)
-    ->  Anc = anc(Chain, true, Needs, Cons)
+    (   b_getval(serpe_lastness, true)
+    ->  Anc0 = anc(Chain, _, Needs, Cons),
+        Anc = anc(Chain, true, Needs, Cons)
     ;   Anc = Anc0
     ).
 
@@ -1157,7 +1182,8 @@ ptf_step(task(T), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [Tree|Kids]) :-
     (   Code == [], \+ goal_of(Task, _)     % T's continuation is Task's
     ->  AncT = Anc
     ;   new_chain(Ctx, Anc, AncT0),
-        not_last(AncT0, AncT1),
+        Ctx = ctx(D, _, _, _, _),
+        not_last(D, Code, AncT0, AncT1),
         with_needs(Ctx, Code, S0, AncT1, AncT)
     ),
     serpe(Ctx, S0, T, Depth, AncT, S1, P0, P1, Tree),

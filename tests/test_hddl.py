@@ -831,6 +831,29 @@ def test_a_task_whose_subtasks_cannot_achieve_a_false_goal_atom_is_not_searched(
     assert r.stats.nodes <= 10, r.stats
 
 
+def test_steps_that_follow_count_with_the_task_that_cannot_achieve_the_goal(tmp_path):
+    """by_wandering now rests after wandering: `wander` is not the last
+    step, but neither it nor `rest` after it (nor anything after the
+    top task) can make (done) true, so the branch is dead as `wander`
+    begins, before its free spots are bound."""
+    dom = OBSERVED_DOMAIN.replace(
+        ":ordered-subtasks (and (wander ?a ?b ?c)))",
+        ":ordered-subtasks (and (wander ?a ?b ?c) (rest)))").replace(
+        "(:task work :parameters ())",
+        "(:task work :parameters ()) (:task rest :parameters ())"
+        " (:method lie_down :parameters (?x - spot) :task (rest) :ordered-subtasks (and (visit ?x)))")
+    spots = " ".join(f"s{k}" for k in range(6))
+    prob = (f"(define (problem p) (:domain observed) (:objects {spots} - spot)"
+            " (:htn :parameters () :ordered-subtasks (and (t1 (explain))))"
+            " (:init) (:goal (and (done))))")
+    d, p = write(tmp_path, dom, prob)
+    # with only last steps asked: 264 nodes (every binding tried)
+    r = load_domain(d, p).plan(time_limit=20)
+    assert r.solved and r.valid, r.status
+    assert r.plan == ["observe", "conclude"]
+    assert r.stats.nodes <= 10, r.stats
+
+
 def test_a_task_that_cannot_achieve_the_goal_is_fine_when_a_later_task_can(tmp_path):
     """The same `wander` followed by a top-level `work`: what comes after
     can still make (done) true, so wandering is not pruned."""
