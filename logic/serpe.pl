@@ -111,7 +111,11 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     (   D:'$sreach_miss'(_, _), maplist(plain_task, Tasks)
     ->  b_setval(serpe_sreach, true),
         pending_misses(D, Tasks, PMs),
-        b_setval(serpe_pending_misses, PMs)
+        b_setval(serpe_pending_misses, PMs),
+        (   aggregate_all(count, D:'$goal_atom'(_), NG), NG =< 32
+        ->  b_setval(serpe_sreach_few, true)
+        ;   b_setval(serpe_sreach_few, false)
+        )
     ;   b_setval(serpe_sreach, false)
     ),
     (   ( b_getval(serpe_reach, true) ; b_getval(serpe_sreach, true) )
@@ -1125,9 +1129,11 @@ not_last(D, Code, Anc0, Anc) :-
     ->  Anc0 = anc(Chain, After0, Needs, Cons),
         (   After0 \== true,
             b_getval(serpe_sreach, true),
-            b_getval(serpe_pending_miss, PMiss), PMiss \== []
-        ->  ( After0 == false -> Miss0 = PMiss ; After0 = after(Miss0) ),
-            code_misses(D, Code, Miss0, Miss),
+            b_getval(serpe_pending_miss, PMiss), PMiss \== [],
+            ( After0 == false -> Miss0 = PMiss ; After0 = after(Miss0) ),
+            ( Miss0 == all -> b_getval(serpe_sreach_few, true) ; at_most(32, Miss0) )
+        ->  code_misses(D, Code, Miss0, Miss),      % (at most 32 goal atoms: a
+                                                   % few lookups per subtask)
             ( Miss == [] -> After = true ; After = after(Miss) )
         ;   After = true
         ),
