@@ -8,6 +8,7 @@ Exit codes (see the README):
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import sys
@@ -17,7 +18,7 @@ from typing import Annotated, Optional
 import typer
 
 from . import jsonout
-from .domain import load_domain
+from .domain import check_limits, load_domain
 from .errors import DomainError, EngineError, RaeError
 from .render import result_text, tree_dot, tree_lines
 from .results import Status
@@ -59,6 +60,26 @@ def _load(domain: Path, problem: Optional[Path]):
     for w in dom.warnings:
         typer.echo(str(w), err=True)
     return dom
+
+
+def _writable(path: Optional[Path], what: str) -> None:
+    """Refuse, before any work, an output file that cannot be written."""
+    if path is None:
+        return
+    parent = path.resolve().parent
+    if path.is_dir():
+        _fail(f"error: {what} {path} is a folder, not a file", 2)
+    if not parent.is_dir():
+        _fail(f"error: cannot write {what} {path}: no folder {parent}", 2)
+    if not os.access(parent, os.W_OK) or (path.exists() and not os.access(path, os.W_OK)):
+        _fail(f"error: cannot write {what} {path}: permission denied", 2)
+
+
+def _write(path: Path, text: str, what: str) -> None:
+    try:
+        path.write_text(text)
+    except OSError as e:
+        _fail(f"error: cannot write {what} {path}: {e.strerror or e}", 2)
 
 
 def _engine_error(e: RaeError) -> None:
@@ -128,8 +149,12 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
         _fail(f"error: unknown format {fmt!r}: use text, json or ipc", 2)
     if backend not in ("prolog", "asp", "portfolio"):
         _fail(f"error: unknown backend {backend!r}: use prolog, asp or portfolio", 2)
-    if horizon is not None and horizon < 0:
-        _fail("error: --horizon must be at least 0", 2)
+    try:
+        check_limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit,
+                     horizon=horizon)
+    except RaeError as e:
+        _fail(f"error: {e}", 2)
+    _writable(dot, "the dot file")
     json_out = json_out or fmt == "json"
     dom = _load(domain, problem)
     try:
@@ -148,7 +173,7 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
     except RaeError as e:
         _engine_error(e)
     if dot and result.trees:
-        dot.write_text(tree_dot(result.trees))
+        _write(dot, tree_dot(result.trees), "the dot file")
     if json_out:
         typer.echo(jsonout.dumps(result.to_json()))
     elif fmt == "ipc":
@@ -177,6 +202,7 @@ def import_(domain: Annotated[Path, typer.Argument(help="HDDL domain file.")],
     """
     from .hddl import translate_files
 
+    _writable(out, "the output file")
     warnings: list = []
     try:
         text = translate_files(domain, problem, warnings)
@@ -185,7 +211,7 @@ def import_(domain: Annotated[Path, typer.Argument(help="HDDL domain file.")],
     for w in warnings:
         typer.echo(str(w), err=True)
     if out:
-        out.write_text(text)
+        _write(out, text, "the output file")
     else:
         typer.echo(text, nl=False)
 
@@ -275,6 +301,15 @@ def bench_ipc(root: Annotated[Path, typer.Argument(help="A folder of domain fold
 
     if not root.is_dir():
         _fail(f"error: {root} is not a folder", EXIT_BAD_INPUT)
+    try:
+        check_limits(time_limit=time_limit)
+    except RaeError as e:
+        _fail(f"error: {e}", 2)
+    if jobs < 1:
+        _fail("error: --jobs must be at least 1", 2)
+    if not (memory > 0 and math.isfinite(memory)):
+        _fail("error: --memory must be a positive number of GiB", 2)
+    _writable(out, "the CSV file")
     rows = run(root, time_limit, out, jobs, memory, domain, lambda s: typer.echo(s, err=True))
     typer.echo(summary(rows))
 
@@ -295,9 +330,10 @@ def generate(kind: Annotated[str, typer.Argument(help="blocks, containers, deliv
         _fail(f"error: unknown generator {kind!r}; known: {', '.join(GENERATORS)}", 2)
     if size < 1:
         _fail("error: the size must be at least 1", 2)
+    _writable(out, "the output file")
     text = GENERATORS[kind](size, seed, out.resolve().parent if out else None)
     if out:
-        out.write_text(text)
+        _write(out, text, "the output file")
     else:
         typer.echo(text, nl=False)
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Optional, Union
 
@@ -84,6 +85,25 @@ class Domain:
         return out["errors"]
 
 
+def check_limits(**limits) -> None:
+    """Search limits are positive numbers (None: no limit): a time limit in
+    seconds, finite; node and depth limits whole numbers, a horizon a
+    whole number from 0. A zero, negative, NaN or infinite one is refused
+    by name, not searched with."""
+    for name, v in limits.items():
+        if v is None:
+            continue
+        flag = "--" + name.replace("_", "-")
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise RaeError(f"{flag} must be a number, not {v!r}")
+        least = 0 if name == "horizon" else 1
+        if name == "time_limit":
+            if not math.isfinite(v) or v <= 0:
+                raise RaeError(f"{flag} must be a positive number of seconds, not {v}")
+        elif not math.isfinite(v) or v != int(v) or v < least:
+            raise RaeError(f"{flag} must be a whole number of at least {least}, not {v}")
+
+
 def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=None, *,
                  outcomes: bool = False, stack: Optional[list[int]] = None,
                  prune: bool = True, classical: str = "asp") -> str:
@@ -93,6 +113,8 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
     rest the plan must also finish (REAP)."""
     if strategy not in ("dfs", "id"):
         raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
+    check_limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit,
+                 horizon=horizon)
     if classical not in ("asp", "prolog"):
         raise RaeError(f"unknown classical planner {classical!r}: use asp or prolog")
     return json.dumps({"strategy": strategy, "time_limit": time_limit,

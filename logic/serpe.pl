@@ -1032,8 +1032,10 @@ revisit_check(Class, D, Stamp, Task, S0, Seen, Anc0, Anc, Mark) :-
 %  belongs to, the state the chain began in, and the chain's state at its
 %  last recorded visit with that state's difference from Base (chain_check/9,
 %  chain_diff/4), `new` where a chain starts;
-%  NotLast: whether some ancestor is not the
-%  last step of its method (reach_check/4); Needs: the monotone facts the
+%  NotLast: `false` when every ancestor is the last step of its method
+%  (reach_check/4 applies), else `true`, or after(Miss) when the steps
+%  still to come above it are known to miss the goal atoms Miss
+%  (static_reach_check/4, not_last/4); Needs: the monotone facts the
 %  commands after it need (with_needs/5); Cons: an AVL from state hash to
 %  the left-recursive calls whose answers it may consume (consumer/5). One
 %  term, so that setting a field costs one small term, not a path of a

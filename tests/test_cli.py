@@ -160,6 +160,37 @@ def test_bad_strategy_is_a_usage_error(rae):
     assert code == 2 and "unknown strategy" in err
 
 
+@pytest.mark.parametrize("option,value,message", [
+    ("--time-limit", "0", "--time-limit must be a positive number of seconds, not 0.0"),
+    ("--time-limit", "-5", "--time-limit must be a positive number of seconds"),
+    ("--time-limit", "nan", "--time-limit must be a positive number of seconds, not nan"),
+    ("--time-limit", "inf", "--time-limit must be a positive number of seconds, not inf"),
+    ("--node-limit", "0", "--node-limit must be a whole number of at least 1, not 0"),
+    ("--depth-limit", "-2", "--depth-limit must be a whole number of at least 1, not -2"),
+    ("--horizon", "-1", "--horizon must be a whole number of at least 0, not -1"),
+])
+def test_a_limit_that_is_not_a_limit_is_refused_by_name(rae, option, value, message):
+    code, out, err = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)",
+                         option, value)
+    assert code == 2 and message in err and "status" not in out, (code, out, err)
+
+
+def test_an_output_file_that_cannot_be_written_is_refused_before_the_work(rae, tmp_path):
+    hddl = ROOT / "domains" / "hddl"
+    missing = tmp_path / "no" / "such" / "folder"
+    code, _, err = rae("import", hddl / "tiny_domain.hddl", hddl / "tiny_problem.hddl",
+                       "-o", missing / "x.pl")
+    assert code == 2 and f"cannot write the output file {missing / 'x.pl'}: no folder" in err, err
+    code, _, err = rae("import", hddl / "tiny_domain.hddl", hddl / "tiny_problem.hddl", "-o", tmp_path)
+    assert code == 2 and "is a folder, not a file" in err, err
+    code, _, err = rae("bench", "ipc", hddl, "--out", missing / "r.csv")
+    assert code == 2 and "cannot write the CSV file" in err, err
+    code, out, err = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)",
+                         "--dot", missing / "t.dot")
+    assert code == 2 and "cannot write the dot file" in err and "status" not in out, err
+    assert "Traceback" not in err
+
+
 def help_examples():
     from actor import cli
     for cmd in cli.app.registered_commands:
