@@ -303,6 +303,8 @@ class Reader:
             k = items[i]
             if not (isinstance(k, Sym) and k.text.startswith(":")):
                 raise self.err(k, f"expected a keyword such as {allowed[0]} in {what}")
+            if k.low in (":causal-links", ":causallinks"):
+                raise self.err(k, f"unsupported feature: causal links ({k.text}) in {what}")
             if k.low not in allowed:
                 raise self.err(k, f"unexpected {k.text} in {what}: expected "
                                   + ", ".join(allowed[:-1]) + f" or {allowed[-1]}")
