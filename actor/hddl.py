@@ -343,6 +343,10 @@ class Reader:
         head = self.lst(d.items[1], f"({kind} NAME)")
         if not head.items or self.sym(head.items[0], kind) != kind:
             raise self.err(head, f"expected ({kind} NAME): is this a {kind} file?")
+        if len(head.items) != 2:
+            raise self.err(head.items[2] if len(head.items) > 2 else head,
+                           f"expected ({kind} NAME), one name")
+        self.sym(head.items[1], f"the {kind}'s name")
         return d
 
     def domain(self, text: str) -> Model:
@@ -560,6 +564,9 @@ class Reader:
                 for a in s.items[1:]:
                     al = self.lst(a, "an initial fact")
                     if al.items and isinstance(al.items[0], Sym) and al.items[0].low == "not":
+                        if len(al.items) != 2:
+                            raise self.err(al, "(not ...) takes one initial fact")
+                        self.atom(al.items[1], "initial fact")
                         continue   # closed world: a negative initial fact says nothing
                     if al.items and isinstance(al.items[0], Sym) and al.items[0].low == "=":
                         if is_total_cost(al, 1):
