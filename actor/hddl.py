@@ -668,6 +668,8 @@ class Translator:
         self.objects: dict[str, list[str]] = {
             o: [t for t in ts if not any(u != t and self.below(u, t) for u in ts)]
             for o, ts in declared.items()}
+        self.var_types: dict[str, str] = {}
+        self.type_warned: set = set()
 
     def below(self, t: str, u: str) -> bool:
         """Type t is u or below it."""
@@ -715,6 +717,7 @@ class Translator:
         name = self.n.atom(pred)
         if not args:
             return name
+        self.check_var_types(pred, args, vars_, node, reader)
         return f"{name}({', '.join(self.arg(a, vars_, node, reader) for a in args)})"
 
     # formulas -> (positives, negatives): lists of test texts
@@ -765,6 +768,7 @@ class Translator:
             binds = []
             for v, t in qvars:
                 inner_vars[v] = Names.var(v) + f"_{len(inner_vars)}"
+                self.var_types[inner_vars[v]] = t
                 binds.append(f"isa({inner_vars[v]}, {self.type_atom(t, args[0], reader)})")
             p2, n2 = [], []
             self.formula(args[1], inner_vars, reader, owner, p2, n2)
@@ -844,6 +848,7 @@ class Translator:
                 binds = []
                 for v, t in qvars:
                     inner[v] = Names.var(v) + f"_{len(inner)}"
+                    self.var_types[inner[v]] = t
                     binds.append(f"isa({inner[v]}, {self.type_atom(t, lst, rd)})")
                 body, _ = self.effects(lst.items[2], inner, a)
                 nested.append(f"forall([{', '.join(binds)}], [{', '.join(body)}])")
@@ -875,12 +880,37 @@ class Translator:
 
     def params(self, params, node, reader) -> tuple[dict, list[tuple[str, str]]]:
         vars_, typed = {}, []
+        self.var_types = {}            # the definition's variables' types (pred_term)
         for v, t in params:
             if v in vars_:
                 raise reader.err(node, f"parameter {v} is declared twice")
             vars_[v] = Names.var(v)
+            self.var_types[vars_[v]] = t
             typed.append((vars_[v], self.type_atom(t, node, reader)))
         return vars_, typed
+
+    def overlap(self, t: str, u: str) -> bool:
+        """Some object could have both types: one is below the other, or an
+        object or constant has both."""
+        return (self.below(t, u) or self.below(u, t) or t in self.m.either or u in self.m.either
+                or any(self.fits(o, t) and self.fits(o, u) for o in self.objects))
+
+    def check_var_types(self, pred: str, args: list[str], vars_: dict, node: Node,
+                        reader: Reader) -> None:
+        """A variable whose type no object shares with the predicate's
+        argument type there is most likely a slip: a warning, once per
+        place (the literal can never hold of it, or never be made to)."""
+        for k, (x, t) in enumerate(zip(args, self.m.predicates[pred]), 1):
+            tv = self.var_types.get(vars_.get(x, ""))
+            if tv is None or tv == t or self.overlap(tv, t):
+                continue
+            key = (reader.file, node.line, node.col, x, pred, k)
+            if key in self.type_warned:
+                continue
+            self.type_warned.add(key)
+            reader.warnings.append(Diagnostic(
+                "warning", reader.file, node.line, node.col,
+                f"{x} is a {tv}, but argument {k} of {pred} is a {t}: no object is both"))
 
     def call(self, name: str, args: list[str], vars_, node, reader, what: str) -> str:
         if name in self.m.tasks:

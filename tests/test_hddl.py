@@ -239,6 +239,17 @@ def test_an_unknown_requirement_is_a_warning(rae, tmp_path):
     assert f"{d}:2:26: warning: unknown requirement :hierachy" in err
 
 
+def test_a_variable_of_a_type_no_argument_place_shares_is_a_warning(rae, tmp_path):
+    dom = GOOD_DOMAIN.replace("(:types place - object)", "(:types place thing - object)").replace(
+        ":effect (and (not (at ?a)) (at ?b))", ":effect (and (not (at ?a)) (at ?b) (holds ?b))").replace(
+        "(link ?a - place ?b - place))", "(link ?a - place ?b - place) (holds ?t - thing))")
+    d, p = write(tmp_path, dom)
+    code, _, err = rae("plan", d, p)
+    assert code == 0, err
+    assert "warning: ?b is a place, but argument 1 of holds is a thing: no object is both" in err, err
+    assert err.count("argument 1 of holds") == 1
+
+
 def test_position_of_an_hddl_error(tmp_path):
     bad = GOOD_DOMAIN.replace("(link ?a ?b)", "(lnk ?a ?b)")
     d, p = write(tmp_path, bad)
