@@ -370,9 +370,20 @@ def act(domain: DomainArg, problem: ProblemArg = None,
     if rollouts < 1:
         _fail("error: --rollouts must be at least 1", 2)
 
+    if max_ticks < 1:
+        _fail("error: --max-ticks must be at least 1", 2)
+    if horizon is not None and horizon < 1:
+        _fail("error: --horizon must be at least 1", 2)
+    _writable(trace, "the trace file")
+
     def actor(run_seed, on_trace):
         return make_actor(dom, mode, run_seed, horizon, on_trace=on_trace, rollouts=rollouts)
     dom = _load(domain, problem)
+    info = dom.describe()
+    if info["problem_tasks"] == 0 and info["events"] == 0:
+        _fail(f"error: nothing to act on: {problem or domain} declares no task(...) and no "
+              "event(...) (rae plan takes a --task; rae act acts on the problem's own)",
+              EXIT_BAD_INPUT)
     results = []
     sink = trace.open("w") if trace else None
     try:

@@ -322,6 +322,16 @@ def test_reap_chooses_the_candidate_that_planning_says_can_finish(tmp_path):
     assert reap.planning_seconds > 0 and chooser.calls == 2
 
 
+def test_act_with_nothing_to_act_on_says_so(rae, tmp_path):
+    code, out, err = rae("act", DOMAINS / "containers.pl")
+    assert code == 20 and "nothing to act on" in err and out == "", (code, out, err)
+    code, _, err = rae("act", DOMAINS / "fetch.pl", DOMAINS / "fetch_unknown.pl", "--max-ticks", "0")
+    assert code == 2 and "--max-ticks must be at least 1" in err
+    code, _, err = rae("act", DOMAINS / "fetch.pl", DOMAINS / "fetch_unknown.pl",
+                       "--trace", tmp_path / "no" / "t.jsonl")
+    assert code == 2 and "cannot write the trace file" in err
+
+
 def test_act_cli_reap_mode(rae, tmp_path):
     f = tmp_path / "river.pl"
     f.write_text(RIVER)
