@@ -487,7 +487,7 @@ class Reader:
         total order: `:ordered-subtasks`/`:ordered-tasks`, or `:subtasks`/
         `:tasks` with an `:ordering`."""
         node, ordered = None, False
-        for k in (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks"):
+        for k in NETWORK_KEYS:
             if k in kv:
                 node, ordered = kv[k], k.startswith(":ordered")
         if node is None:
@@ -503,8 +503,7 @@ class Reader:
     def method(self, s: SList) -> Method:
         name = self.sym(s.items[1], "a method name")
         kv = self.keyed(s.items, 2, f"method {name}",
-                        (":parameters", ":task", ":precondition") + NETWORK_KEYS
-                        + (":ordering", ":constraints"))
+                        (":parameters", ":task", ":precondition") + NETWORK_PARTS)
         if ":task" not in kv:
             raise self.err(s, f"method {name} has no :task")
         task = self.atom(kv[":task"], "task")
@@ -577,7 +576,7 @@ class Reader:
             elif key == ":htn":
                 p.htn_node = s
                 kv = self.keyed(s.items, 1, "the initial task network (:htn)",
-                                (":parameters",) + NETWORK_KEYS + (":ordering", ":constraints"))
+                                (":parameters",) + NETWORK_PARTS)
                 if ":parameters" in kv:
                     p.htn_params = self.typed_list(self.lst(kv[":parameters"], "parameters").items,
                                                    "parameters")
@@ -599,6 +598,7 @@ class Reader:
 # ------------------------------------------------------------- translating
 
 NETWORK_KEYS = (":ordered-subtasks", ":ordered-tasks", ":subtasks", ":tasks")
+NETWORK_PARTS = NETWORK_KEYS + (":ordering", ":constraints")   # a method's or :htn's
 KNOWN_REQUIREMENTS = frozenset(
     ":strips :typing :negative-preconditions :disjunctive-preconditions :equality "
     ":existential-preconditions :universal-preconditions :quantified-preconditions "

@@ -830,42 +830,36 @@ OBSERVED_DOMAIN = """(define (domain observed)
 """
 
 
-def test_a_task_whose_subtasks_cannot_achieve_a_false_goal_atom_is_not_searched(tmp_path):
+# by_wandering rests after wandering: `wander` is no longer the last step
+RESTING_DOMAIN = OBSERVED_DOMAIN.replace(
+    ":ordered-subtasks (and (wander ?a ?b ?c)))",
+    ":ordered-subtasks (and (wander ?a ?b ?c) (rest)))").replace(
+    "(:task work :parameters ())",
+    "(:task work :parameters ()) (:task rest :parameters ())"
+    " (:method lie_down :parameters (?x - spot) :task (rest) :ordered-subtasks (and (visit ?x)))")
+
+
+def observed_problem(spots: int, tasks: str = "(t1 (explain))") -> str:
+    names = " ".join(f"s{k}" for k in range(spots))
+    return (f"(define (problem p) (:domain observed) (:objects {names} - spot)"
+            f" (:htn :parameters () :ordered-subtasks (and {tasks}))"
+            " (:init) (:goal (and (done))))")
+
+
+@pytest.mark.parametrize("domain", [OBSERVED_DOMAIN, RESTING_DOMAIN],
+                         ids=["wander-last", "rest-follows"])
+def test_a_task_whose_subtasks_cannot_achieve_a_false_goal_atom_is_not_searched(tmp_path, domain):
     """Monroe's shape (IPC 2020, partially observable): the top task's
     methods each lead to one task, and only one of those can ever run the
     command that makes the goal true. Depth-first search tried every
     binding of by_wandering's free spots (6^3 here) before finding the goal
     false each time; seen by task names alone, `wander` can bring in no
-    achiever of (done), and it is the last thing left to refine."""
-    spots = " ".join(f"s{k}" for k in range(6))
-    prob = (f"(define (problem p) (:domain observed) (:objects {spots} - spot)"
-            " (:htn :parameters () :ordered-subtasks (and (t1 (explain))))"
-            " (:init) (:goal (and (done))))")
-    d, p = write(tmp_path, OBSERVED_DOMAIN, prob)
-    # without the check: 264 nodes (the 216 bindings tried)
-    r = load_domain(d, p).plan(time_limit=20)
-    assert r.solved and r.valid, r.status
-    assert r.plan == ["observe", "conclude"]
-    assert r.stats.nodes <= 10, r.stats
-
-
-def test_steps_that_follow_count_with_the_task_that_cannot_achieve_the_goal(tmp_path):
-    """by_wandering now rests after wandering: `wander` is not the last
-    step, but neither it nor `rest` after it (nor anything after the
-    top task) can make (done) true, so the branch is dead as `wander`
-    begins, before its free spots are bound."""
-    dom = OBSERVED_DOMAIN.replace(
-        ":ordered-subtasks (and (wander ?a ?b ?c)))",
-        ":ordered-subtasks (and (wander ?a ?b ?c) (rest)))").replace(
-        "(:task work :parameters ())",
-        "(:task work :parameters ()) (:task rest :parameters ())"
-        " (:method lie_down :parameters (?x - spot) :task (rest) :ordered-subtasks (and (visit ?x)))")
-    spots = " ".join(f"s{k}" for k in range(6))
-    prob = (f"(define (problem p) (:domain observed) (:objects {spots} - spot)"
-            " (:htn :parameters () :ordered-subtasks (and (t1 (explain))))"
-            " (:init) (:goal (and (done))))")
-    d, p = write(tmp_path, dom, prob)
-    # with only last steps asked: 264 nodes (every binding tried)
+    achiever of (done), and it is the last thing left to refine. When
+    `rest` follows it, neither can, nor anything after the top task, so
+    the branch is dead as `wander` begins, before its spots are bound."""
+    d, p = write(tmp_path, domain, observed_problem(6))
+    # without the check: 264 nodes (the 216 bindings tried); the same with
+    # RESTING_DOMAIN when only last steps are asked
     r = load_domain(d, p).plan(time_limit=20)
     assert r.solved and r.valid, r.status
     assert r.plan == ["observe", "conclude"]
@@ -875,11 +869,7 @@ def test_steps_that_follow_count_with_the_task_that_cannot_achieve_the_goal(tmp_
 def test_a_task_that_cannot_achieve_the_goal_is_fine_when_a_later_task_can(tmp_path):
     """The same `wander` followed by a top-level `work`: what comes after
     can still make (done) true, so wandering is not pruned."""
-    spots = " ".join(f"s{k}" for k in range(2))
-    prob = (f"(define (problem p) (:domain observed) (:objects {spots} - spot)"
-            " (:htn :parameters () :ordered-subtasks (and (t1 (wander s0 s1 s0)) (t2 (work))))"
-            " (:init) (:goal (and (done))))")
-    d, p = write(tmp_path, OBSERVED_DOMAIN, prob)
+    d, p = write(tmp_path, OBSERVED_DOMAIN, observed_problem(2, "(t1 (wander s0 s1 s0)) (t2 (work))"))
     r = load_domain(d, p).plan(time_limit=20)
     assert r.solved and r.valid, r.status
     assert r.plan == ["visit(s0)", "visit(s1)", "visit(s0)", "observe", "conclude"]
