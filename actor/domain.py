@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import math
+import numbers
 from pathlib import Path
 from typing import Optional, Union
 
@@ -94,7 +95,7 @@ def check_limits(**limits) -> None:
         if v is None:
             continue
         flag = "--" + name.replace("_", "-")
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
+        if isinstance(v, bool) or not isinstance(v, numbers.Real):
             raise RaeError(f"{flag} must be a number, not {v!r}")
         least = 0 if name == "horizon" else 1
         if name == "time_limit":
@@ -115,6 +116,9 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
         raise RaeError(f"unknown strategy {strategy!r}: use dfs or id")
     check_limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit,
                  horizon=horizon)
+    time_limit = None if time_limit is None else float(time_limit)
+    node_limit, depth_limit, horizon = (None if v is None else int(v)
+                                        for v in (node_limit, depth_limit, horizon))
     if classical not in ("asp", "prolog"):
         raise RaeError(f"unknown classical planner {classical!r}: use asp or prolog")
     return json.dumps({"strategy": strategy, "time_limit": time_limit,
