@@ -117,7 +117,7 @@ assert_goal_reach(D, As) :-
 assert_static_reach(D) :-
     retractall(D:'$sreach_miss'(_, _)),
     retractall(D:'$sreach_breaks'(_, _)),
-    (   D:'$goal_atom'(_), \+ unmodelled(D), \+ unknown_effects(D)
+    (   D:'$goal_atom'(_), \+ unmodelled(D), \+ unknown_effects(D), \+ unknown_body_writes(D)
     ->  findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
                            body_steps(Body, D, Steps), member(S, Steps), functor(S, M, B) ), Es0),
         sort(Es0, Es),
@@ -146,6 +146,13 @@ assert_static_reach(D) :-
 %  runs: its achievements are unknown, so nothing is asked.
 unknown_effects(D) :-
     D:'$action'(_, _, E, _), effect_sets(E, X, _), var(X), !.
+
+%  A method body with `X := V`, X a variable when compiled: a local
+%  variable, or a state variable named only when it runs (X bound by an
+%  earlier step), which may be any goal atom; such a domain is not asked
+%  (HDDL's have no assignments in bodies).
+unknown_body_writes(D) :-
+    D:'$method'(_, _, _, _, B, _, _), sub_term(S, B), nonvar(S), S = (X := _), var(X), !.
 
 %  closure(+Edges, +Todo, +Seen, -Reached): the names reachable from Todo.
 closure(_, [], Seen, Seen).
