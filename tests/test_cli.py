@@ -175,6 +175,13 @@ def test_a_limit_that_is_not_a_limit_is_refused_by_name(rae, option, value, mess
     assert code == 2 and message in err and "status" not in out, (code, out, err)
 
 
+def test_a_task_with_text_after_it_is_refused(rae):
+    code, out, err = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2). halt")
+    assert code == 20 and "more than one term" in err and "status" not in out, (code, out, err)
+    code, out, err = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2).")
+    assert code == 0, err
+
+
 def test_an_output_file_that_cannot_be_written_is_refused_before_the_work(rae, tmp_path):
     hddl = ROOT / "domains" / "hddl"
     missing = tmp_path / "no" / "such" / "folder"
