@@ -14,6 +14,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(ordsets)).
+:- use_module(library(ugraphs), [vertices_edges_to_ugraph/3, reachable/3]).
 :- use_module(state).
 :- use_module(prune, [conjuncts/2]).
 
@@ -124,12 +125,13 @@ assert_static_reach(D) :-
         findall(N/A, ( D:'$method'(task, T, _, _, _, _, _), functor(T, N, A) ), Ts0),
         findall(N/A, ( D:'$action'(H, _, _, _), functor(H, N, A) ), As0),
         append(Ts0, As0, Ns0), sort(Ns0, Names),
-        findall(N/A-Rs, ( member(N/A, Names), closure(Es, [N/A], [], Rs) ), Reach),
+        vertices_edges_to_ugraph(Names, Es, Graph),
+        findall(N/A-Rs, ( member(N/A, Names), reachable(N/A, Graph, Rs) ), Reach),
         findall(G-Hs, ( D:'$goal_atom'(G), functor(G, GN, GA), \+ body_writes(D, GN, GA),
                         findall(HN/HA, ( achiever(D, G, H), functor(H, HN, HA) ), Hs0),
                         sort(Hs0, Hs) ), GHs),
         forall(( member(N/A-Rs, Reach),
-                 findall(G, ( member(G-Hs, GHs), \+ ( member(H, Hs), memberchk(H, Rs) ) ), Gs0),
+                 findall(G, ( member(G-Hs, GHs), \+ ( member(H, Hs), ord_memberchk(H, Rs) ) ), Gs0),
                  sort(Gs0, Gs), Gs \== [] ),
                assertz(D:'$sreach_miss'(N/A, Gs))),
         (   D:'$sreach_miss'(_, _)
@@ -153,16 +155,6 @@ unknown_effects(D) :-
 %  (HDDL's have no assignments in bodies).
 unknown_body_writes(D) :-
     D:'$method'(_, _, _, _, B, _, _), sub_term(S, B), nonvar(S), S = (X := _), var(X), !.
-
-%  closure(+Edges, +Todo, +Seen, -Reached): the names reachable from Todo.
-closure(_, [], Seen, Seen).
-closure(Es, [X|Xs], Seen, R) :-
-    (   memberchk(X, Seen)
-    ->  closure(Es, Xs, Seen, R)
-    ;   findall(Y, member(X-Y, Es), Ys),
-        append(Ys, Xs, Todo),
-        closure(Es, Todo, [X|Seen], R)
-    ).
 
 %! pending_misses(+D, +Tasks, -Misses) is det.
 %  For each of the top-level Tasks, the watched goal atoms none of the

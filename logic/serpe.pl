@@ -1081,7 +1081,7 @@ static_reach_check(D, Task, S0, Anc) :-
         Anc = anc(_, After, _, _), After \== true,
         b_getval(serpe_pending_miss, PMiss),
         PMiss \== []                        % (else the tasks after cover all)
-    ->  ( After == false -> Miss = PMiss ; After = after(Miss) ),
+    ->  followers_miss(After, PMiss, Miss),
         b_getval(serpe_sreach_seen, Seen0),
         (   static_reach_ok(D, Task, S0, Miss, Seen0, Seen)
         ->  b_setval(serpe_sreach_seen, Seen)
@@ -1089,6 +1089,12 @@ static_reach_check(D, Task, S0, Anc) :-
         )
     ;   true
     ).
+
+%  followers_miss(+After, +PendingMiss, -Miss): the goal atoms that
+%  nothing after the task can bring in, from Anc's second field (not
+%  `true`) and what the top-level tasks after miss.
+followers_miss(false, PMiss, PMiss).
+followers_miss(after(Miss), _, Miss).
 
 %  static_reach_note(+D, +Command): Command may make a watched goal atom
 %  false, so static_reach_check/4 looks at all of them again.
@@ -1132,10 +1138,9 @@ not_last(D, Code, Anc0, Anc) :-
         (   After0 \== true,
             b_getval(serpe_sreach, true),
             b_getval(serpe_pending_miss, PMiss), PMiss \== [],
-            ( After0 == false -> Miss0 = PMiss ; After0 = after(Miss0) ),
+            followers_miss(After0, PMiss, Miss0),  % at most 32 goal atoms, so that
             ( Miss0 == all -> b_getval(serpe_sreach_few, true) ; at_most(32, Miss0) )
-        ->  code_misses(D, Code, Miss0, Miss),      % (at most 32 goal atoms: a
-                                                   % few lookups per subtask)
+        ->  code_misses(D, Code, Miss0, Miss),     % a subtask costs a few lookups
             ( Miss == [] -> After = true ; After = after(Miss) )
         ;   After = true
         ),
