@@ -23,16 +23,19 @@ from typing import Callable, Optional
 from .hddl import hddl_kind
 
 #  The time counted is reading, translating and planning; the validation
-#  that follows is not (the competition validates outside the planner).
+#  that follows is not (the competition validates outside the planner). What
+#  is validated is the plan as the competition's format prints it, read
+#  back (`rae verify`): the text another verifier would be given.
 CHILD = r"""
 import json, sys, time
 t0 = time.perf_counter()
 from actor import load_domain
+from actor.ipc import ipc_plan
 dom = load_domain(sys.argv[1], sys.argv[2])
 r = dom.plan(time_limit=float(sys.argv[3]), validate=False)
 r.flat_trees()   # the decomposition is part of the answer: its text is timed too
 seconds = time.perf_counter() - t0
-errors = dom.validate_result(r) if r.solved else []
+errors = dom.validate_ipc(ipc_plan(r, dom.symbols()))[2] if r.solved else []
 print(json.dumps({"status": r.status.value, "length": len(r.plan),
                   "valid": (not errors) if r.solved else None, "errors": errors[:3],
                   "seconds": seconds, "search": r.stats.seconds, "nodes": r.stats.nodes}))

@@ -217,6 +217,51 @@ def import_(domain: Annotated[Path, typer.Argument(help="HDDL domain file.")],
 
 
 @app.command()
+def verify(domain: DomainArg,
+           files: Annotated[list[Path], typer.Argument(
+               help="[PROBLEM] PLAN: the problem file (optional) and the plan in the competition's "
+                    "format; PLAN - reads standard input.", show_default=False)],
+           task: TaskOpt = None, json_out: JsonOpt = False) -> None:
+    """Check a plan in the competition's format (ours or another planner's): actions,
+    decomposition, method preconditions, goal. Exit 0 valid, 1 invalid.
+
+    Example: rae verify domains/hddl/tiny_domain.hddl domains/hddl/tiny_problem.hddl domains/hddl/tiny_plan.txt
+    """
+    from .ipc import PlanFormatError
+
+    if len(files) > 2:
+        _fail("error: verify takes DOMAIN [PROBLEM] PLAN", 2)
+    problem, plan_file = (files[0], files[1]) if len(files) == 2 else (None, files[0])
+    if str(plan_file) == "-":
+        text, name = sys.stdin.read(), "<stdin>"
+    else:
+        try:
+            text, name = plan_file.read_text(), str(plan_file)
+        except (OSError, UnicodeDecodeError) as e:
+            _fail(f"error: cannot read the plan {plan_file}: {getattr(e, 'strerror', None) or e}",
+                  EXIT_BAD_INPUT)
+    dom = _load(domain, problem)
+    try:
+        plan, trees, errors = dom.validate_ipc(text, task)
+    except PlanFormatError as e:
+        _fail(f"{name}:{e.line}: error: {e}", EXIT_BAD_INPUT)
+    except RaeError as e:
+        _engine_error(e)
+    steps = sum(1 for t in trees for n in t.walk()        # not the root task of an
+                if n.kind == "method" and n.method != "'$named'(any)")   # HDDL :htn's variables
+    if json_out:
+        typer.echo(json.dumps({"valid": not errors, "errors": errors, "actions": len(plan),
+                               "abstract_steps": steps}))
+    elif errors:
+        typer.echo(f"{name}: plan invalid", err=True)
+        for e in errors:
+            typer.echo(f"  {e}", err=True)
+    else:
+        typer.echo(f"{name}: plan valid ({len(plan)} actions, {steps} refined tasks)")
+    raise typer.Exit(1 if errors else 0)
+
+
+@app.command()
 def instances(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
               json_out: JsonOpt = False,
               backend: Annotated[str, typer.Option(help="prolog or asp.")] = "prolog") -> None:

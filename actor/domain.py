@@ -80,6 +80,23 @@ class Domain:
                                      json.dumps(result.plan), f.ticket)["errors"]
         return self._validate_flat(result.plan, result.flat_trees(), task)
 
+    def validate_ipc(self, text: str,
+                     task: Optional[str] = None) -> tuple[list[str], list[TreeNode], list[str]]:
+        """A plan in the competition's format (another planner's, or ours)
+        checked against this domain and problem as the competition's
+        verifier checks it: the actions replay, every abstract step is
+        refined by the method it names (some applicable instance of it, its
+        parameters found from the task, the subtasks and the state) into
+        the subtasks it lists in execution order, and the goal holds.
+        `task`: the tasks the plan is for (default: the problem's). Returns
+        the plan, its trees and the validator's findings ([] if valid);
+        raises ipc.PlanFormatError for a malformed plan text."""
+        from .ipc import ipc_trees
+
+        symbols = self.symbols()
+        plan, trees = ipc_trees(text, symbols, "__top" in symbols.values())
+        return plan, trees, self.validate(plan, trees, task)
+
     def _validate_flat(self, plan: list[str], flat: list[list[dict]], task: Optional[str]) -> list[str]:
         out = self._bridge.call("rae_validate", self._atom(), task or "",
                                 json.dumps(plan), json.dumps(flat))

@@ -16,6 +16,7 @@ the HDDL originals (from the imported domain's hddl_symbol/2 facts).
 from __future__ import annotations
 
 import re
+from typing import Optional
 
 from .results import PlanResult, TreeNode
 
@@ -75,28 +76,182 @@ def ipc_plan(result: PlanResult, symbols: dict[str, str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+class PlanFormatError(ValueError):
+    """A plan text that is not in the competition's format, at `line`."""
+
+    def __init__(self, line: int, message: str):
+        self.line = line
+        super().__init__(message)
+
+
 def read_ipc(text: str) -> dict:
     """The parts of a plan in the competition's format: primitive steps
-    {id: words} in order, root ids, and abstract steps
-    {id: (task words, method, subtask ids)}. Raises ValueError when a line
-    is malformed."""
-    if "==>" not in text or "<==" not in text:
-        raise ValueError("a plan is written between ==> and <==")
-    body = text.split("==>", 1)[1].split("<==", 1)[0]
+    {id: words} in order, root ids, abstract steps {id: (task words,
+    method, subtask ids)} and the line of every id ("lines"; the root line
+    under -1). Text before `==>` and after `<==` is ignored, as the
+    competition's verifier does; `<==` may be missing at the end. Raises
+    PlanFormatError naming the line of a malformed one."""
+    lines = text.splitlines()
+    try:
+        first = next(k for k, ln in enumerate(lines) if ln.strip() == "==>")
+    except StopIteration:
+        raise PlanFormatError(1, "no line ==> starts the plan") from None
     prims: dict[int, list[str]] = {}
-    roots: list[int] = []
+    roots: Optional[list[int]] = None
     abstract: dict[int, tuple[list[str], str, list[int]]] = {}
-    for raw in body.strip().splitlines():
+    where: dict[int, int] = {}
+
+    def number(word: str, no: int, what: str) -> int:
+        if not re.fullmatch(r"\d+", word):
+            raise PlanFormatError(no, f"{what} must be a whole number from 0, not {word!r}")
+        return int(word)
+
+    def new_id(word: str, no: int) -> int:
+        i = number(word, no, "a step's id")
+        if i in where:
+            raise PlanFormatError(no, f"id {i} is given twice (first on line {where[i]})")
+        where[i] = no
+        return i
+
+    for no, raw in enumerate(lines[first + 1:], start=first + 2):
         line = raw.strip()
+        if line == "<==":
+            break
         if not line:
             continue
-        if line.startswith("root"):
-            roots = [int(x) for x in line.split()[1:]]
-        elif "->" in line:
-            left, right = line.split("->", 1)
-            lw, rw = left.split(), right.split()
-            abstract[int(lw[0])] = (lw[1:], rw[0], [int(x) for x in rw[1:]])
+        words = line.split()
+        if words[0] == "root":
+            if roots is not None:
+                raise PlanFormatError(no, f"a second root line (the first is line {where[-1]})")
+            roots = [number(w, no, "a root id") for w in words[1:]]
+            where[-1] = no
+        elif "->" in words:
+            if roots is None:
+                raise PlanFormatError(no, "an abstract step before the root line")
+            arrow = words.index("->")
+            if arrow < 2:
+                raise PlanFormatError(no, "an abstract step is written <id> <task> <args...> -> "
+                                          "<method> <subtask ids...>")
+            if arrow == len(words) - 1:
+                raise PlanFormatError(no, "no method after ->")
+            i = new_id(words[0], no)
+            abstract[i] = (words[1:arrow], words[arrow + 1],
+                           [number(w, no, "a subtask id") for w in words[arrow + 2:]])
         else:
-            w = line.split()
-            prims[int(w[0])] = w[1:]
-    return {"primitive": prims, "root": roots, "abstract": abstract}
+            if roots is not None:
+                raise PlanFormatError(no, "a primitive step after the root line, or an abstract "
+                                          "step without ->")
+            if len(words) < 2:
+                raise PlanFormatError(no, "a primitive step is written <id> <action> <args...>")
+            prims[new_id(words[0], no)] = words[1:]
+    if roots is None:
+        raise PlanFormatError(len(lines), "no root line")
+    return {"primitive": prims, "root": roots, "abstract": abstract, "lines": where}
+
+
+def ipc_trees(text: str, symbols: dict[str, str],
+              rooted: bool) -> tuple[list[str], list[TreeNode]]:
+    """A plan in the competition's format as our plan and refinement trees,
+    for the validator: names mapped back to the domain's atoms (`symbols`:
+    original name by atom), every abstract step a tree node whose method is
+    named only (`'$named'([Atom, ...])`: the validator finds its
+    parameters). `rooted`: the problem's initial task network was imported
+    as one root task (hddl.ROOT_TASK), whose method may be any. Raises
+    PlanFormatError for a malformed plan or one whose ids do not form
+    trees whose leaves are the primitive steps in order."""
+    parts = read_ipc(text)
+    prims, roots, abstract, where = parts["primitive"], parts["root"], parts["abstract"], parts["lines"]
+    atoms: dict[str, list[str]] = {}
+    for a, orig in sorted(symbols.items()):
+        for key in {orig, orig.lower()}:
+            atoms.setdefault(key, []).append(a)
+
+    def atom(name: str, no: int, what: str) -> str:
+        if name in atoms:
+            return atoms[name][0]
+        if name.lower() in atoms:
+            return atoms[name.lower()][0]
+        if not symbols and re.fullmatch(r"[a-z][A-Za-z0-9_]*|-?\d+", name):
+            return name                     # a domain of ours: its own names
+        raise PlanFormatError(no, f"{what} {name!r} is not a name of the domain or problem")
+
+    def term(words: list[str], no: int, what: str) -> str:
+        name = atom(words[0], no, what)
+        args = [atom(w, no, "argument") for w in words[1:]]
+        return f"{name}({','.join(args)})" if args else name
+
+    def method(name: str, no: int) -> str:
+        names = atoms.get(name) or atoms.get(name.lower())
+        if not names:
+            if symbols or not re.fullmatch(r"[a-z][A-Za-z0-9_]*", name):
+                raise PlanFormatError(no, f"method {name!r} is not a method of the domain")
+            names = [name]
+        return "'$named'([" + ",".join(names) + "])"
+
+    parent: dict[int, int] = {}
+    for i, (_, _, kids) in abstract.items():
+        for k in kids:
+            if k not in prims and k not in abstract:
+                raise PlanFormatError(where[i], f"step {i} has the subtask {k}, which no line gives")
+            if k == i:
+                raise PlanFormatError(where[i], f"step {i} has itself as a subtask")
+            if k in parent:
+                raise PlanFormatError(where[i], f"step {k} is a subtask of both {parent[k]} and {i}")
+            parent[k] = i
+    for r in roots:
+        if r not in prims and r not in abstract:
+            raise PlanFormatError(where[-1], f"root {r} is not a step of the plan")
+        if r in parent:
+            raise PlanFormatError(where[-1], f"root {r} is also a subtask of step {parent[r]}")
+        if roots.count(r) > 1:
+            raise PlanFormatError(where[-1], f"root {r} is given twice")
+
+    # build the trees without recursion (they can be thousands deep); a
+    # step met twice is a cycle, one never met an orphan
+    nodes: dict[int, TreeNode] = {}
+    leaves: list[int] = []
+    for r in roots:
+        stack = [r]
+        while stack:
+            i = stack.pop()
+            if i in nodes:
+                raise PlanFormatError(where[i], f"step {i} is part of a cycle of subtasks")
+            if i in prims:
+                nodes[i] = TreeNode(kind="action", action=term(prims[i], where[i], "action"))
+                leaves.append(i)
+                continue
+            words, m, kids = abstract[i]
+            nodes[i] = TreeNode(kind="method", task=term(words, where[i], "task"),
+                                method=method(m, where[i]))
+            stack.extend(reversed(kids))
+    lost = sorted((i for i in list(prims) + list(abstract) if i not in nodes and i not in parent),
+                  key=where.get)
+    if lost:       # the top of a subtree that no root reaches
+        raise PlanFormatError(where[lost[0]], f"step {lost[0]} is neither a root nor a subtask "
+                              "of any step")
+    for i, (_, _, kids) in abstract.items():
+        nodes[i].children = [nodes[k] for k in kids]
+    order = list(prims)
+    if leaves != order:
+        # the step whose subtasks are listed out of order: the lowest one
+        # above both the leaf met and the one the plan has there
+        k = next(j for j, (a, b) in enumerate(zip(leaves, order)) if a != b)
+        met, due = leaves[k], order[k]
+        above = set()
+        while met in parent:
+            met = parent[met]
+            above.add(met)
+        while due in parent and due not in above:
+            due = parent[due]
+        if due in above:
+            raise PlanFormatError(where[due], f"the subtasks of step {due} are not in execution "
+                                  f"order: step {leaves[k]} is listed before step {order[k]}, "
+                                  "which the plan runs first")
+        raise PlanFormatError(where[-1], f"the roots are not in execution order: step {leaves[k]} "
+                              f"is refined before step {order[k]}, which the plan runs first")
+    plan = [nodes[i].action for i in order]
+    trees = [nodes[r] for r in roots]
+    if rooted:
+        top = atoms["__top"][0]
+        trees = [TreeNode(kind="method", task=top, method="'$named'(any)", children=trees)]
+    return plan, trees

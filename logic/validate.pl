@@ -52,7 +52,10 @@ validate_sequential(D, S0, Tasks, Plan, Trees, Errors) :-
         ->  E3 = ["the actions of the refinement trees are not the plan"]
         ;   E3 = []
         )
-    ;   E2 = ["there is not one refinement tree per task"], E3 = []
+    ;   length(Tasks, NT), length(Trees, NR),
+        format(string(M2), "~w refinement trees (roots) for ~w tasks: there must be one per task",
+               [NR, NT]),
+        E2 = [M2], E3 = []
     ),
     (   E1 == [], replay_final(Plan, D, S0, SF),
         D:'$goal'(G), \+ holds_once(D, SF, G)
@@ -99,15 +102,18 @@ tree(node(T, M, Kids), Task, D, S0, S, L0, L) :-
     ;   invalid("the goal ~q does not hold after its classical plan", [G])
     ).
 tree(node(T, M, Kids), Task, D, S0, S, L0, L) :- !,
-    (   T =@= Task -> true ; invalid("a tree node refines ~q where ~q is expected", [T, Task]) ),
+    (   matches(T, Task) -> true ; invalid("a tree node refines ~q where ~q is expected", [T, Task]) ),
     (   M = inst(Head, _, _, _) -> true ; Head = M ),
-    (   ground(Head), candidate(D, Task, S0, inst(Head, _, Body, _))
-    ->  true
-    ;   invalid("~q is not an applicable method instance for ~q in its state", [Head, Task])
-    ),
-    run(Body, Task, Kids, D, S0, S, L0, L, Head).
+    (   nonvar(Head), Head = '$named'(Names)
+    ->  named_tree(Names, Task, Kids, D, S0, S, L0, L)
+    ;   (   ground(Head), candidate(D, Task, S0, inst(Head, _, Body, _))
+        ->  true
+        ;   invalid("~q is not an applicable method instance for ~q in its state", [Head, Task])
+        ),
+        run(Body, Task, Kids, D, S0, S, L0, L, Head)
+    ).
 tree(action(A), Task, D, S0, S, [A|L], L) :-     % a command among the tasks
-    A =@= Task, top_command(D, Task), !,
+    matches(A, Task), top_command(D, Task), !,
     (   gamma(D, S0, A, S, _) -> true
     ;   invalid("~q is not applicable", [A])
     ).
@@ -122,6 +128,44 @@ classical_kids([action(A)|Ks], D, S0, S, [A|L0], L) :- !,
     classical_kids(Ks, D, S1, S, L0, L).
 classical_kids([K|_], _, _, _, _, _) :-
     invalid("a classical plan holds actions only, not ~q", [K]).
+
+%  matches(+Given, ?Expected): a step of the tree is the step the body
+%  expects. A method named only by its name (below) leaves the parameters
+%  that its task does not bind open, and a later step binds them, as
+%  HDDL's free method parameters are bound; their types are checked as
+%  they are bound (candidate/4's frozen type tests).
+matches(Given, Expected) :-
+    (   Given =@= Expected -> true
+    ;   \+ ground(Expected), subsumes_term(Expected, Given), Expected = Given
+    ).
+
+%  named_tree(+Names, +Task, +Kids, ...): a tree node that names its
+%  method only (a plan in the competition's format gives the method's
+%  name, not its parameters): some applicable instance of a method of one
+%  of Names (any method: `any`) must refine Task into Kids. Instances
+%  whose bodies are the same (they differ in parameters the precondition
+%  alone mentions) are tried once; when none fits, the first one's error
+%  is reported.
+named_tree(Names, Task, Kids, D, S0, S, L0, L) :-
+    Tried = tried([], none),
+    (   candidate(D, Task, S0, inst(Head, _, Body, _)),
+        named_head(Names, Head),
+        arg(1, Tried, Seen),
+        \+ ( member(B, Seen), B =@= Body ),
+        copy_term(Body, Copy, _),
+        nb_setarg(1, Tried, [Copy|Seen]),
+        catch(run(Body, Task, Kids, D, S0, S, L0, L, Head), invalid(Msg),
+              ( ( arg(2, Tried, none) -> nb_setarg(2, Tried, Msg) ; true ), fail ))
+    ->  true
+    ;   arg(2, Tried, Msg), Msg \== none
+    ->  throw(invalid(Msg))
+    ;   Names = [N|_]
+    ->  invalid("no method ~w for ~q applies in its state", [N, Task])
+    ;   invalid("no method for ~q applies in its state", [Task])
+    ).
+
+named_head(any, _) :- !.
+named_head(Names, Head) :- functor(Head, N, _), memberchk(N, Names).
 
 %  run(+Code, +Task, +Kids, ...): the body meets the children in order.
 run(Code0, Task, Kids, D, S0, S, L0, L, Head) :-
@@ -144,7 +188,7 @@ run_step(assign(X, V), Code, Task, Kids, D, S0, S, L0, L, Head) :- !,
     state_assign(S0, X, V, S1),
     run(Code, Task, Kids, D, S1, S, L0, L, Head).
 run_step(command(A), Code, Task, Kids, D, S0, S, [A|L1], L, Head) :- !,
-    (   Kids = [action(A1)|Rest], A1 =@= A -> true
+    (   Kids = [action(A1)|Rest], matches(A1, A) -> true
     ;   invalid("~q: the body runs ~q where the tree has ~q", [Head, A, Kids])
     ),
     (   gamma(D, S0, A, S1, _) -> true
