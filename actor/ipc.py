@@ -161,6 +161,10 @@ def ipc_trees(text: str, symbols: dict[str, str],
     trees whose leaves are the primitive steps in order."""
     parts = read_ipc(text)
     prims, roots, abstract, where = parts["primitive"], parts["root"], parts["abstract"], parts["lines"]
+    if len(roots) == 1 and roots[0] in abstract and abstract[roots[0]][0] == ["__top"]:
+        # some planners print the initial task network as one root task,
+        # `__top`, decomposed by `__top_method`: its subtasks are the roots
+        roots = abstract.pop(roots[0])[2]
     atoms: dict[str, list[str]] = {}
     for a, orig in sorted(symbols.items()):
         for key in {orig, orig.lower()}:

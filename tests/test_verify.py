@@ -83,6 +83,13 @@ def test_malformed_plan_texts_are_reported_by_line(two, old, new, line, fragment
     assert fragment in str(e.value) and e.value.line == line
 
 
+def test_a_root_task_named_top_stands_for_the_initial_task_network(two):
+    text = TWO_PLAN.replace("root 2 3", "root 4\n4 __top -> __top_method 2 3")
+    assert two.validate_ipc(text)[2] == []
+    with pytest.raises(PlanFormatError, match="step 3 is neither a root nor a subtask"):
+        two.validate_ipc(text.replace("__top_method 2 3", "__top_method 2"))
+
+
 HOP_DOMAIN = GOOD_DOMAIN.replace(
     "(:task go :parameters (?to - place))",
     "(:task go :parameters (?to - place)) (:task tour :parameters ())\n"
