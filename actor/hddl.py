@@ -427,7 +427,13 @@ class Reader:
         for it in items:
             il = self.lst(it, "a subtask")
             if len(il.items) == 2 and isinstance(il.items[0], Sym) and isinstance(il.items[1], SList):
-                subs.append((il.items[0].low, self.atom(il.items[1], "subtask"), il))
+                label = il.items[0]
+                if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_\-]*", label.text):
+                    raise self.err(label, f"bad subtask id {label.text!r} in {owner}: an id is a "
+                                          "name (a letter, then letters, digits, - or _)")
+                if any(s[0] == label.low for s in subs):
+                    raise self.err(label, f"subtask id {label.text} twice in {owner}")
+                subs.append((label.low, self.atom(il.items[1], "subtask"), il))
             else:
                 subs.append((None, self.atom(il, "subtask"), il))
         if ordered:

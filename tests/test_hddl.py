@@ -220,6 +220,10 @@ def test_goal_must_hold_at_the_end(tmp_path):
      "problem", "unexpected :objects in the initial task network (:htn)"),
     (lambda d, p: (d, p.replace("(:init (at a) (link a b))", "(:requirements (at a) (link a b))")),
      "problem", "expected a requirement such as :typing in :requirements"),
+    (lambda d, p: (d.replace("(and (t1 (move ?from ?to)))", "(and (- (move ?from ?to)))"), p),
+     "domain", "bad subtask id '-' in m_step: an id is a name"),
+    (lambda d, p: (d, p.replace("(and (t1 (go b)))", "(and (t1 (go b)) (t1 (go a)))")),
+     "problem", "subtask id t1 twice in"),
 ])
 def test_malformed_hddl(rae, tmp_path, mutate, where, fragment):
     dt, pt = mutate(GOOD_DOMAIN, GOOD_PROBLEM)
