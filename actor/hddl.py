@@ -196,6 +196,7 @@ def add_typed(objects: dict[str, list[str]], pairs: list[tuple[str, str]]) -> No
 @dataclass
 class Model:
     file: str
+    name: str = ""
     types: dict[str, str] = field(default_factory=dict)           # type -> parent
     constants: dict[str, list[str]] = field(default_factory=dict)  # object -> its declared types
     predicates: dict[str, list[str]] = field(default_factory=dict)
@@ -208,6 +209,7 @@ class Model:
 @dataclass
 class Problem:
     file: str
+    domain_name: Optional[Sym] = None                              # its (:domain NAME)
     objects: dict[str, list[str]] = field(default_factory=dict)   # object -> its declared types
     init: list[tuple[str, list[str]]] = field(default_factory=list)
     htn_orders: list[list[tuple[str, list[str]]]] = field(default_factory=lambda: [[]])
@@ -351,7 +353,7 @@ class Reader:
 
     def domain(self, text: str) -> Model:
         d = self.define(read_sexprs(text, self.file), "domain")
-        m = Model(self.file)
+        m = Model(self.file, d.items[1].items[1].text)
         for sec in d.items[2:]:
             s = self.lst(sec, "a section such as (:types ...)")
             if not s.items:
@@ -562,6 +564,9 @@ class Reader:
                 self.requirements(s)
                 continue
             if key == ":domain":
+                if len(s.items) != 2 or not isinstance(s.items[1], Sym):
+                    raise self.err(s, "expected (:domain NAME)")
+                p.domain_name = s.items[1]
                 continue
             if key == ":objects":
                 add_typed(p.objects, self.typed_list(s.items[1:], "objects"))
@@ -1189,6 +1194,11 @@ def translate_files(domain: Union[str, Path], problem: Union[str, Path],
             model.either[name] = members
             model.types.setdefault(name, "object")
         text = Translator(model, prob, dr, pr).translate()
+        named = prob.domain_name
+        if named is not None and named.low != model.name.lower():
+            pr.warnings.append(Diagnostic("warning", pr.file, named.line, named.col,
+                                          f"the problem is for domain {named.text}, but "
+                                          f"{Path(dr.file).name} defines domain {model.name}"))
         if warnings is not None:
             warnings.extend(dr.warnings + pr.warnings)
         return text

@@ -236,6 +236,18 @@ def test_malformed_hddl(rae, tmp_path, mutate, where, fragment):
     assert line.startswith(f"{target}:") and ": error: " in line and fragment in line, err
 
 
+def test_a_problem_for_another_domain_is_a_warning(tmp_path):
+    d, p = write(tmp_path, problem=GOOD_PROBLEM.replace("(:domain tiny)", "(:domain tiny2)"))
+    dom = load_domain(d, p)
+    assert [str(w) for w in dom.warnings] == [
+        f"{p}:1:30: warning: the problem is for domain tiny2, but domain.hddl defines domain tiny"]
+    d, p = write(tmp_path, problem=GOOD_PROBLEM.replace("(:domain tiny)", "(:domain TINY)"))
+    assert load_domain(d, p).warnings == []          # HDDL names are not case-sensitive
+    d, p = write(tmp_path, problem=GOOD_PROBLEM.replace("(:domain tiny)", "(:domain)"))
+    with pytest.raises(DomainError, match="expected \\(:domain NAME\\)"):
+        load_domain(d, p)
+
+
 def test_an_unknown_requirement_is_a_warning(rae, tmp_path):
     d, p = write(tmp_path, GOOD_DOMAIN.replace(":typing :hierarchy", ":typing :hierachy"))
     code, out, err = rae("plan", d, p)
