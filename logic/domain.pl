@@ -6,6 +6,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(pairs)).
+:- use_module(library(assoc)).
 :- use_module(library(occurs)).
 :- use_module(library(readutil)).
 :- use_module(state).
@@ -255,11 +256,14 @@ clause_pos(c(_, P, _, _), off(Off)) :- pos_from(P, Off).
 %  env(Types, Objects, SVs, Commands, Tasks, Rigid, Derived, Events, Subtypes, CmdTypes)
 %    Types: list of type names; Objects: Obj-Type; SVs: sv(N, A, ArgTypes, Range, Default)
 %    Commands, Tasks, Rigid, Derived, Events: lists of N/A.
-build_env(Decls, env(Types, Objs, SVs, Cmds, Tasks, Rigid, Derived, Events, Subs, CmdTypes)) :-
+build_env(Decls, env(Types, objs(Objs, ObjTypes), SVs, Cmds, Tasks, Rigid, Derived, Events, Subs, CmdTypes)) :-
     findall(T, member(d(type/_, [T|_], _), Decls), Ts0),
     sort([object|Ts0], Types),
     findall(S-P, member(d(subtype/2, [S, P], _), Decls), Subs),
     findall(O-T, ( member(d(type/2, [T, L], _), Decls), is_list(L), member(O, L), atom(O) ), Objs),
+    keysort(Objs, ByObj),                     % stable: each object's types in the
+    group_pairs_by_key(ByObj, Grouped),       % order declared
+    list_to_assoc(Grouped, ObjTypes),
     findall(sv(N, A, ATs, R, Def),
             ( member(d(state_var/Ar, [SV, R|Rest], _), Decls), callable(SV),
               SV =.. [N|ATs], length(ATs, A),
@@ -276,7 +280,7 @@ build_env(Decls, env(Types, Objs, SVs, Cmds, Tasks, Rigid, Derived, Events, Subs
     sort(R0, Rigid),
     findall(N/A, ( member(d(derived/2, [H, _], _), Decls), callable(H), functor(H, N, A) ), Dr0),
     sort(Dr0, Derived),
-    Env0 = env(Types, Objs, SVs, Cmds, Tasks, Rigid, Derived, Events, Subs, []),
+    Env0 = env(Types, objs(Objs, ObjTypes), SVs, Cmds, Tasks, Rigid, Derived, Events, Subs, []),
     findall(N/K-Ty, command_arg_type(Decls, Env0, N, K, Ty), CT0),
     sort(1, @<, CT0, CmdTypes).
 
@@ -295,7 +299,23 @@ check_decls(Decls, Diags) :-
     build_env(Decls, Env),
     findall(D, ( member(Decl, Decls), check_decl(Decl, Decls, Env, D) ), Ds1),
     findall(D, global_check(Decls, Env, D), Ds2),
-    append(Ds1, Ds2, Diags).
+    twice_given(Decls, Ds3),
+    append([Ds1, Ds2, Ds3], Diags).
+
+%  twice_given(+Decls, -Diags): an init/2 or world/2 value given again for
+%  a state variable, the second and later ones (one pass: a problem has
+%  tens of thousands of them).
+twice_given(Decls, Diags) :-
+    empty_assoc(Seen),
+    foldl(twice_given_, Decls, Seen-Diags, _-[]).
+
+twice_given_(d(Kw/2, [SV, _], C), Seen0-Ds0, Seen-Ds) :-
+    memberchk(Kw, [init, world]), ground(SV), !,
+    (   get_assoc(Kw-SV, Seen0, _)
+    ->  err(C, SV, "~q is given a value twice by ~w/2", [SV, Kw], D), Ds0 = [D|Ds], Seen = Seen0
+    ;   put_assoc(Kw-SV, Seen0, true, Seen), Ds0 = Ds
+    ).
+twice_given_(_, S-Ds, S-Ds).
 
 err(C, Sub, Fmt, Args, diag(error, F, Off, 0, Msg)) :-
     C = c(T, P, F, _),
@@ -371,7 +391,7 @@ check_decl(d(derived/2, [H, T], C), _, Env, D) :-
     (   \+ callable(H) -> err(C, H, "a derived predicate must be an atom or compound term", [], D)
     ;   check_test(C, T, Env, D)
     ).
-check_decl(d(Kw/2, [SV, V], C), Decls, Env, D) :-
+check_decl(d(Kw/2, [SV, V], C), _, Env, D) :-
     memberchk(Kw, [init, world]),
     (   \+ ground(SV-V) -> err(C, SV, "~w/2 needs a ground state variable and value", [Kw], D)
     ;   \+ sv_decl(Env, SV, _) -> undeclared_sv(C, SV, Env, D)
@@ -380,8 +400,6 @@ check_decl(d(Kw/2, [SV, V], C), Decls, Env, D) :-
         err(C, O, "~q is not an object of type ~w (argument ~w of ~q)", [O, AT, K, SV], D)
     ;   sv_decl(Env, SV, sv(_, _, _, R, _)), \+ in_range(Env, V, R),
         err(C, V, "value ~q of ~q is outside its range ~q", [V, SV, R], D)
-    ;   earlier_decl_same(Decls, C, Kw, SV),
-        err(C, SV, "~q is given a value twice by ~w/2", [SV, Kw], D)
     ).
 check_decl(d(task/_, [T|Time], C), _, Env, D) :-
     (   \+ ground(T) -> err(C, T, "a task of the problem must be ground: ~q", [T], D)
@@ -462,9 +480,9 @@ acting_effects(C, Rel, Effs, Env, D) :-
     ).
 
 global_check(Decls, Env, D) :-
-    Env = env(_, Objs, _, _, _, _, _, _, _, _),
+    Env = env(_, objs(_, ObjTypes), _, _, _, _, _, _, _, _),
     member(d(type/2, [T, L], C), Decls), is_list(L), member(O, L), atom(O),
-    memberchk(O-T2, Objs), T2 \== T,
+    get_assoc(O, ObjTypes, [T2|_]), T2 \== T,
     \+ subtype_of(Env, T, T2), \+ subtype_of(Env, T2, T),
     warn(C, O, "object ~w is declared with types ~w and ~w", [O, T2, T], D).
 
@@ -472,10 +490,6 @@ earlier_decl(Decls, C, Kw, N/A) :-
     C = c(T, _, _, _),
     append(Before, [d(_, _, C1)|_], Decls), C1 = c(T1, _, _, _), T1 == T, !,
     member(d(Kw/_, [H|_], _), Before), callable(H), functor(H, N, A), !.
-earlier_decl_same(Decls, C, Kw, SV) :-
-    C = c(T, _, _, _),
-    append(Before, [d(_, _, C1)|_], Decls), C1 = c(T1, _, _, _), T1 == T, !,
-    memberchk(d(Kw/2, [SV, _], _), Before).
 
 forall_bound(Eff, V) :-
     sub_term(forall(Cond, _), Eff), term_variables(Cond, Vs),
@@ -518,8 +532,8 @@ subtype_of(Env, S, T) :-
 obj_isa(_, _, object) :- !.
 obj_isa(_, _, any) :- !.
 obj_isa(Env, O, T) :-
-    Env = env(_, Objs, _, _, _, _, _, _, _, _),
-    member(O-T0, Objs), subtype_of(Env, T0, T), !.
+    Env = env(_, objs(_, ObjTypes), _, _, _, _, _, _, _, _),
+    get_assoc(O, ObjTypes, Ts), member(T0, Ts), subtype_of(Env, T0, T), !.
 
 valid_range(_, R) :- var(R), !, fail.
 valid_range(_, R) :- memberchk(R, [number, integer, boolean, any]), !.
@@ -679,7 +693,7 @@ check_body(C, S, Env, D) :-
 
 assert_decls(Decls, D) :-
     build_env(Decls, Env),
-    Env = env(Types, Objs, SVs, Cmds, _, _, _, _, _, _),
+    Env = env(Types, objs(Objs, _), SVs, Cmds, _, _, _, _, _, _),
     forall(member(T, Types), assertz(D:'$type'(T))),
     findall(O-T, ( member(O-T0, Objs), subtype_of(Env, T0, T) ), IsA0),
     findall(O-object, member(O-_, Objs), IsA1),

@@ -40,6 +40,8 @@ CASES = [
     ("failure-probability", "failure_probability(move(_, _), 2).\n", 8,
      "a probability between 0 and 1, not 2"),
     ("init-type", "init(loc(l1), l2).\n", 8, "l1 is not an object of type robot"),
+    ("init-twice", "init(busy(r1), t).\ninit(loc(r1), l2).\n", 9,
+     "loc(r1) is given a value twice by init/2"),
     ("init-undeclared", "init(color(r1), red).\n", 8, "undeclared state variable color(r1)"),
     ("unbound-effect", "action(teleport(R), [], [loc(R) := L]).\n", 8,
      "unbound variable L in the effects of teleport"),
@@ -76,6 +78,14 @@ def test_bad_domain(rae, tmp_path, name, extra, line, fragment):
     assert any(l.startswith(f"{f}:{line}:") and fragment in l for l in lines), err
     for l in lines:
         assert re.match(rf"^{re.escape(str(f))}:\d+:\d+: error: .+", l), l
+
+
+def test_an_object_of_two_unrelated_types_is_a_warning(rae, tmp_path):
+    f = tmp_path / "two.pl"
+    f.write_text(BASE + "type(location, [r1]).\n")
+    code, out, err = rae("check", f)
+    assert code == 0, err
+    assert f"{f}:8:" in err and "warning: object r1 is declared with types robot and location" in err
 
 
 def test_good_base_is_clean(rae, tmp_path):
