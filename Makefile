@@ -10,7 +10,7 @@ STAMP   := $(VENV)/.installed
 
 .PHONY: setup demo test bench bench-rae bench-ipc bench-gtpyhop bench-asp clean
 
-setup: $(STAMP)
+setup: $(STAMP) logic/api.qlf
 
 # SWI-Prolog comes from Debian (no Python wheel bundles it).
 /usr/bin/swipl:
@@ -28,6 +28,15 @@ $(STAMP): pyproject.toml | /usr/bin/swipl
 	@$(BIN)/pip install -q --upgrade pip >/dev/null
 	@$(BIN)/pip install -q -e '.[test]'
 	@touch $(STAMP)
+
+# The engine's modules as quick-load files: a process starts the engine in
+# half the time (0.45 -> 0.25 s). A .qlf older than its .pl is ignored, so
+# an edited module is read from its source until the next `make`; one that
+# does not compile is left to the source too.
+logic/api.qlf: $(wildcard logic/*.pl) | /usr/bin/swipl
+	@cd logic && swipl -q -g "set_prolog_flag(optimise, true), expand_file_name('*.pl', Fs), \
+	  forall(member(F, Fs), qcompile(F)), halt" -t 'halt(1)' || \
+	  { rm -f *.qlf; echo "note: the engine's modules will be read from source"; }
 
 demo: setup
 	$(BIN)/rae check domains/containers.pl
@@ -53,4 +62,4 @@ bench-gtpyhop: setup
 	$(BIN)/python bench/vs_gtpyhop.py
 
 clean:
-	rm -rf $(VENV) *.egg-info .pytest_cache
+	rm -rf $(VENV) *.egg-info .pytest_cache logic/*.qlf

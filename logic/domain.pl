@@ -8,7 +8,6 @@
 :- use_module(library(pairs)).
 :- use_module(library(assoc)).
 :- use_module(library(occurs)).
-:- use_module(library(readutil)).
 :- use_module(state).
 :- use_module(syntax).
 :- use_module(compile).
@@ -88,7 +87,8 @@ read_files([File|Files], Seen, Clauses, Texts, Diags) :-
 
 read_file(File, Seen, Clauses, [File-Text|Texts], Diags) :-
     (   exists_file(File)
-    ->  read_file_to_string(File, Text, [encoding(utf8)]),
+    ->  setup_call_cleanup(open(File, read, S, [encoding(utf8)]),
+                           read_string(S, _, Text), close(S)),
         setup_call_cleanup(
             open_string(Text, In),
             read_terms(In, File, Cs0, Ds0),
