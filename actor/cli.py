@@ -232,14 +232,12 @@ def verify(domain: DomainArg,
     if len(files) > 2:
         _fail("error: verify takes DOMAIN [PROBLEM] PLAN", 2)
     problem, plan_file = (files[0], files[1]) if len(files) == 2 else (None, files[0])
-    if str(plan_file) == "-":
-        text, name = sys.stdin.read(), "<stdin>"
-    else:
-        try:
-            text, name = plan_file.read_text(), str(plan_file)
-        except (OSError, UnicodeDecodeError) as e:
-            _fail(f"error: cannot read the plan {plan_file}: {getattr(e, 'strerror', None) or e}",
-                  EXIT_BAD_INPUT)
+    name = "<stdin>" if str(plan_file) == "-" else str(plan_file)
+    try:
+        text = sys.stdin.read() if name == "<stdin>" else plan_file.read_text()
+    except (OSError, UnicodeDecodeError) as e:
+        _fail(f"error: cannot read the plan {name}: {getattr(e, 'strerror', None) or e}",
+              EXIT_BAD_INPUT)
     dom = _load(domain, problem)
     try:
         plan, trees, errors = dom.validate_ipc(text, task)

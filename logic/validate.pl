@@ -21,7 +21,11 @@ Checks a plan and its refinement trees without the search code:
   4. the problem's goal/1, if any, holds at the end.
 
 Trees use the form SeRPE produces (node/3, action/1, reached/1,
-concurrent/1); the method of a node may be an inst/4 or just its head.
+concurrent/1); the method of a node may be an inst/4, just its head, or
+'$named'(Names) for a plan that names its methods only (the competition's
+format, `rae verify`): then some applicable instance of a method of one of
+Names (`any`: of any method) must fit, its parameters found from the task,
+the children and the state (named_tree/8).
 Errors is a list of strings, empty when the plan is valid.
 */
 
