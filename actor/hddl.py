@@ -681,6 +681,7 @@ class Translator:
             for o, ts in declared.items()}
         self.var_types: dict[str, str] = {}
         self.type_warned: set = set()
+        self._left: Optional[set[str]] = None        # left_recursive()
 
     def below(self, t: str, u: str) -> bool:
         """Type t is u or below it."""
@@ -938,21 +939,62 @@ class Translator:
         return f"{a}({', '.join(self.arg(x, vars_, node, reader) for x in args)})" if args else a
 
     def hoisted(self, me, vars_: dict) -> tuple[list[str], list[str]]:
-        """The precondition of a method's first subtask, when that is an
-        action, in the method's variables: it is tested in the same state as
-        the method's own precondition (nothing runs in between), so adding
-        it changes no plan; it only rejects the method, and binds its free
-        parameters, before the search commits to it."""
-        if not me.subtasks:
-            return [], []
-        name, args = me.subtasks[0]
-        a = self.m.actions.get(name)
-        if a is None or a.pre is None or len(args) != len(a.params):
-            return [], []
-        mapping = {p: self.arg(x, vars_, me.node, self.rd) for (p, _), x in zip(a.params, args)}
-        pos, neg = [], []
-        self.formula(a.pre, mapping, self.rd, f"action {a.name}", pos, neg)
+        """What a method's own precondition can test of its subtasks'
+        actions, in the method's variables, so that a wrong binding of its
+        free parameters is rejected before the search commits to it:
+        - the whole precondition of its first subtask, when that is an
+          action: it is tested in the same state (nothing runs in between);
+        - the rigid literals (of predicates no action changes) of every
+          other subtask that is an action: they hold when the action runs
+          if and only if they hold when the method starts. Satellite's
+          m0_do_mission leaves the instrument free for do_prepare to bind;
+          take_image, last, needs (supports ?i ?m): tested at the start,
+          an instrument that cannot take the image is never switched on,
+          calibrated and turned before the search finds out.
+        A literal is not moved before an earlier subtask that is a
+        left-recursive task and shares one of the literal's variables:
+        that call is open on purpose, and its answers (the places
+        Transport's get_to(?v, ?l2) can reach) come from one table, where
+        the literal, tested first, would make a ground call of it for every
+        road that leads to the goal."""
+        pos: list[str] = []
+        neg: list[str] = []
+        rigid = {self.n.atom(p) for p in self.m.predicates if p not in self.fluents}
+        for k, (name, args) in enumerate(me.subtasks):
+            a = self.m.actions.get(name)
+            if a is None or a.pre is None or len(args) != len(a.params):
+                continue
+            mapping = {p: self.arg(x, vars_, me.node, self.rd) for (p, _), x in zip(a.params, args)}
+            p2, n2 = [], []
+            self.formula(a.pre, mapping, self.rd, f"action {a.name}", p2, n2)
+            if k == 0:
+                pos, neg = p2, n2
+                continue
+            open_vars = {vars_[x] for s, xs in me.subtasks[:k] if s in self.left_recursive()
+                         for x in xs if x in vars_}
+            pos += [t for t in p2 if t.split("(", 1)[0] in rigid and t not in pos
+                    and not set(_VAR.findall(t)) & open_vars]
         return pos, neg
+
+    def left_recursive(self) -> set[str]:
+        """The tasks that can be their own first step, through first steps."""
+        if self._left is None:
+            first: dict[str, set[str]] = {}
+            for me in self.m.methods:
+                if me.subtasks and me.subtasks[0][0] in self.m.tasks:
+                    first.setdefault(me.task[0], set()).add(me.subtasks[0][0])
+            left = set()
+            for t in first:
+                seen, todo = set(), list(first[t])
+                while todo:
+                    u = todo.pop()
+                    if u not in seen:
+                        seen.add(u)
+                        todo.extend(first.get(u, ()))
+                if t in seen:
+                    left.add(t)
+            self._left = left
+        return self._left
 
     @staticmethod
     def delayed_inequalities(neg: list[str], pos_vars: set[str],

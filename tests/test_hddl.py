@@ -1044,3 +1044,50 @@ def test_what_only_the_loader_refuses_is_named_against_the_hddl_files(rae, tmp_p
     first = err.strip().splitlines()[0]
     assert first.startswith(f"{d}:") and "both a command and a task" in first
     assert "problem.hddl" in first and "tmp" not in first.split(":")[0][len(str(tmp_path)):]
+
+
+SHOOT_DOMAIN = """(define (domain shoot)
+  (:requirements :typing :negative-preconditions)
+  (:types instrument mode place - object)
+  (:predicates (supports ?i - instrument ?m - mode) (on ?i - instrument) (done ?m - mode)
+               (road ?a - place ?b - place) (at ?p - place))
+  (:task take :parameters (?m - mode))
+  (:task prepare :parameters (?i - instrument))
+  (:task reach :parameters (?p - place))
+  (:method m_take :parameters (?m - mode ?i - instrument) :task (take ?m)
+     :ordered-subtasks (and (t1 (prepare ?i)) (t2 (shoot ?i ?m))))
+  (:method m_prepare :parameters (?i - instrument) :task (prepare ?i)
+     :ordered-subtasks (and (t1 (switch_on ?i))))
+  (:method m_via :parameters (?a - place ?b - place) :task (reach ?b)
+     :ordered-subtasks (and (t1 (reach ?a)) (t2 (go ?a ?b))))
+  (:method m_here :parameters (?a - place) :task (reach ?a) :precondition (at ?a)
+     :ordered-subtasks ())
+  (:action switch_on :parameters (?i - instrument) :precondition (not (on ?i)) :effect (on ?i))
+  (:action shoot :parameters (?i - instrument ?m - mode)
+     :precondition (and (on ?i) (supports ?i ?m)) :effect (done ?m))
+  (:action go :parameters (?a - place ?b - place)
+     :precondition (and (at ?a) (road ?a ?b)) :effect (and (not (at ?a)) (at ?b))))
+"""
+SHOOT_PROBLEM = """(define (problem p) (:domain shoot)
+  (:objects i1 i2 i3 i4 i5 i6 - instrument m - mode x y - place)
+  (:htn :parameters () :ordered-subtasks (and (t1 (take m))))
+  (:init (supports i6 m) (at x) (road x y)))
+"""
+
+
+def test_rigid_literals_of_later_actions_are_tested_with_the_method(tmp_path):
+    """m_take leaves the instrument to prepare; shoot, its last step, needs
+    (supports ?i ?m), which no action changes: tested when m_take starts, the
+    instrument that supports the mode is the only one switched on (Satellite's
+    m0_do_mission has this shape)."""
+    d, p = write(tmp_path, SHOOT_DOMAIN, SHOOT_PROBLEM)
+    text = translate_files(d, p)
+    take = text[text.index("method(m_take"):].split(").\n")[0]
+    assert "supports(V_i, V_m)" in take
+    r = load_domain(d, p).plan()
+    assert r.plan == ["switch_on(i6)", "shoot(i6,m)"] and r.valid
+    assert r.stats.backtracks == 0
+    # not before an open left-recursive call: reach(?a) enumerates where it
+    # can get, from one table; (road ?a ?b) first would make a call per road
+    via = text[text.index("method(m_via"):].split(").\n")[0]
+    assert "road(" not in via
