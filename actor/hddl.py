@@ -682,6 +682,7 @@ class Translator:
         self.var_types: dict[str, str] = {}
         self.type_warned: set = set()
         self._left: Optional[set[str]] = None        # left_recursive()
+        self._rigid: Optional[set[str]] = None       # rigid_atoms()
 
     def below(self, t: str, u: str) -> bool:
         """Type t is u or below it."""
@@ -959,7 +960,7 @@ class Translator:
         road that leads to the goal."""
         pos: list[str] = []
         neg: list[str] = []
-        rigid = {self.n.atom(p) for p in self.m.predicates if p not in self.fluents}
+        rigid = self.rigid_atoms()
         for k, (name, args) in enumerate(me.subtasks):
             a = self.m.actions.get(name)
             if a is None or a.pre is None or len(args) != len(a.params):
@@ -975,6 +976,12 @@ class Translator:
             pos += [t for t in p2 if t.split("(", 1)[0] in rigid and t not in pos
                     and not set(_VAR.findall(t)) & open_vars]
         return pos, neg
+
+    def rigid_atoms(self) -> set[str]:
+        """The names (as atoms) of the predicates no action changes."""
+        if self._rigid is None:
+            self._rigid = {self.n.atom(p) for p in self.m.predicates if p not in self.fluents}
+        return self._rigid
 
     def left_recursive(self) -> set[str]:
         """The tasks that can be their own first step, through first steps."""
