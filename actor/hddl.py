@@ -281,6 +281,8 @@ class Reader:
             name = self.sym(it, f"a name in the {what}")
             if name.startswith("?") and what in ("types", "constants", "objects"):
                 raise self.err(it, f"a variable, {name}, in the {what}: names there have no '?'")
+            if name.startswith(":"):
+                raise self.err(it, f"a keyword, {it.text}, in the {what}: expected a name")
             if not name.startswith("?") and what in ("parameters", "predicate", "exists", "forall"):
                 raise self.err(it, f"expected a variable (?name) in the {what}, found {name}")
             pending.append(name)
@@ -499,6 +501,10 @@ class Reader:
             if k in kv:
                 node, ordered = kv[k], k.startswith(":ordered")
         if node is None:
+            o = kv.get(":ordering")
+            if isinstance(o, SList) and [x for x in o.items
+                                         if not (isinstance(x, Sym) and x.low == "and")]:
+                raise self.err(o, f"an :ordering but no :subtasks in {what}")
             return [[]]
         orders = self.subtask_list(node, None if ordered else kv.get(":ordering"), owner, ordered)
         if len(orders) > 1:

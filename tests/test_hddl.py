@@ -224,6 +224,10 @@ def test_goal_must_hold_at_the_end(tmp_path):
      "domain", "bad subtask id '-' in m_step: an id is a name"),
     (lambda d, p: (d, p.replace("(and (t1 (go b)))", "(and (t1 (go b)) (t1 (go a)))")),
      "problem", "subtask id t1 twice in"),
+    (lambda d, p: (d.replace("(:types place - object)", "(:types :typing place - object)"), p),
+     "domain", "a keyword, :typing, in the types: expected a name"),
+    (lambda d, p: (d, p.replace(":ordered-subtasks (and (t1 (go b)))", ":ordering (and (t1 (go b)))")),
+     "problem", "an :ordering but no :subtasks in the initial task network"),
 ])
 def test_malformed_hddl(rae, tmp_path, mutate, where, fragment):
     dt, pt = mutate(GOOD_DOMAIN, GOOD_PROBLEM)
