@@ -227,7 +227,7 @@ def verify(domain: DomainArg,
 
     Example: rae verify domains/hddl/tiny_domain.hddl domains/hddl/tiny_problem.hddl domains/hddl/tiny_plan.txt
     """
-    from .ipc import PlanFormatError
+    from .ipc import ANY_METHOD, PlanFormatError
 
     if len(files) > 2:
         _fail("error: verify takes DOMAIN [PROBLEM] PLAN", 2)
@@ -245,8 +245,7 @@ def verify(domain: DomainArg,
         _fail(f"{name}:{e.line}: error: {e}", EXIT_BAD_INPUT)
     except RaeError as e:
         _engine_error(e)
-    steps = sum(1 for t in trees for n in t.walk()        # not the root task of an
-                if n.kind == "method" and n.method != "'$named'(any)")   # HDDL :htn's variables
+    steps = sum(1 for t in trees for n in t.walk() if n.kind == "method" and n.method != ANY_METHOD)
     if json_out:
         typer.echo(json.dumps({"valid": not errors, "errors": errors, "actions": len(plan),
                                "abstract_steps": steps}))

@@ -76,6 +76,11 @@ def ipc_plan(result: PlanResult, symbols: dict[str, str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+# the method of the root task an initial task network with variables was
+# imported as (hddl.ROOT_TASK): any of its methods (validate.pl, named_tree/8)
+ANY_METHOD = "'$named'(any)"
+
+
 class PlanFormatError(ValueError):
     """A plan text that is not in the competition's format, at `line`."""
 
@@ -257,5 +262,5 @@ def ipc_trees(text: str, symbols: dict[str, str],
     trees = [nodes[r] for r in roots]
     if rooted:
         top = atoms["__top"][0]
-        trees = [TreeNode(kind="method", task=top, method="'$named'(any)", children=trees)]
+        trees = [TreeNode(kind="method", task=top, method=ANY_METHOD, children=trees)]
     return plan, trees
