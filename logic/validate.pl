@@ -38,7 +38,7 @@ validate_plan(D, S0, Tasks, Plan, Trees, Errors) :-
     validate_sequential(D, S0, Tasks, Plan, Trees, Errors0),
     (   Errors0 == [] -> Errors = []
     ;   length(Tasks, N), length(Trees, N),
-        replay(Plan, 1, D, S0, []),
+        replay(Plan, 1, D, S0, [], _),
         catch(interleaving(D, S0, Tasks, Plan, Trees, SF), validate_gave_up, fail)
     ->  (   D:'$goal'(G), \+ holds_once(D, SF, G)
         ->  format(string(GM), "the goal ~q does not hold at the end of the plan", [G]), Errors = [GM]
@@ -48,7 +48,7 @@ validate_plan(D, S0, Tasks, Plan, Trees, Errors) :-
     ).
 
 validate_sequential(D, S0, Tasks, Plan, Trees, Errors) :-
-    replay(Plan, 1, D, S0, E1),
+    replay(Plan, 1, D, S0, E1, SF),
     (   length(Tasks, N), length(Trees, N)
     ->  catch(( trees(Tasks, Trees, D, S0, Leaves, []), E2 = [] ),
               invalid(Msg), E2 = [Msg]),
@@ -61,22 +61,20 @@ validate_sequential(D, S0, Tasks, Plan, Trees, Errors) :-
                [NR, NT]),
         E2 = [M2], E3 = []
     ),
-    (   E1 == [], replay_final(Plan, D, S0, SF),
-        D:'$goal'(G), \+ holds_once(D, SF, G)
+    (   E1 == [], D:'$goal'(G), \+ holds_once(D, SF, G)
     ->  format(string(GM), "the goal ~q does not hold at the end of the plan", [G]), E4 = [GM]
     ;   E4 = []
     ),
     append([E1, E2, E3, E4], Errors).
 
-replay_final([], _, S, S).
-replay_final([A|As], D, S0, S) :- gamma(D, S0, A, S1, _), replay_final(As, D, S1, S).
-
-replay([], _, _, _, []).
-replay([A|As], K, D, S0, Errors) :-
+%  replay(+Plan, +K, +D, +S0, -Errors, -S): the plan's steps from the K-th
+%  applied from S0; S is the state after the last one when Errors is [].
+replay([], _, _, S, [], S).
+replay([A|As], K, D, S0, Errors, S) :-
     (   \+ action_model(D, A, _, _, _)
     ->  format(string(M), "step ~w: ~q has no action model", [K, A]), Errors = [M]
     ;   gamma(D, S0, A, S1, _)
-    ->  K1 is K + 1, replay(As, K1, D, S1, Errors)
+    ->  K1 is K + 1, replay(As, K1, D, S1, Errors, S)
     ;   format(string(M), "step ~w: ~q is not applicable: its precondition does not hold", [K, A]),
         Errors = [M]
     ).
