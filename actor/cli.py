@@ -1,9 +1,10 @@
 """The `rae` command line.
 
 Exit codes (see the README):
-  0 solved / no errors;  10 no plan exists in the search space;
+  0 solved / no errors / a valid plan;  10 no plan exists in the search space;
   11 time limit, 12 node limit, 13 depth limit, 14 memory limit reached;
-  2 usage error;  20 bad input (domain, problem or task);  30 internal error.
+  1 a task of `act` failed, or `verify`'s plan is invalid;
+  2 usage error;  20 bad input (domain, problem, task or plan);  30 internal error.
 """
 from __future__ import annotations
 
