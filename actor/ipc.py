@@ -215,16 +215,15 @@ def ipc_trees(text: str, symbols: dict[str, str],
         if roots.count(r) > 1:
             raise PlanFormatError(where[-1], f"root {r} is given twice")
 
-    # build the trees without recursion (they can be thousands deep); a
-    # step met twice is a cycle, one never met an orphan
+    # build the trees without recursion (they can be thousands deep): each
+    # step has at most one parent and no root has one, so from the roots
+    # every step is met once; a step never met is an orphan, or in a cycle
     nodes: dict[int, TreeNode] = {}
     leaves: list[int] = []
     for r in roots:
         stack = [r]
         while stack:
             i = stack.pop()
-            if i in nodes:
-                raise PlanFormatError(where[i], f"step {i} is part of a cycle of subtasks")
             if i in prims:
                 nodes[i] = TreeNode(kind="action", action=term(prims[i], where[i], "action"))
                 leaves.append(i)
@@ -233,11 +232,14 @@ def ipc_trees(text: str, symbols: dict[str, str],
             nodes[i] = TreeNode(kind="method", task=term(words, where[i], "task"),
                                 method=method(m, where[i]))
             stack.extend(reversed(kids))
-    lost = sorted((i for i in list(prims) + list(abstract) if i not in nodes and i not in parent),
-                  key=where.get)
-    if lost:       # the top of a subtree that no root reaches
-        raise PlanFormatError(where[lost[0]], f"step {lost[0]} is neither a root nor a subtask "
+    lost = sorted((i for i in list(prims) + list(abstract) if i not in nodes), key=where.get)
+    tops = [i for i in lost if i not in parent]
+    if tops:       # the top of a subtree that no root reaches
+        raise PlanFormatError(where[tops[0]], f"step {tops[0]} is neither a root nor a subtask "
                               "of any step")
+    if lost:       # every one has a parent: they are subtasks of each other
+        raise PlanFormatError(where[lost[0]], f"step {lost[0]} is part of a cycle of subtasks "
+                              "that no root reaches")
     for i, (_, _, kids) in abstract.items():
         nodes[i].children = [nodes[k] for k in kids]
     order = list(prims)

@@ -74,6 +74,8 @@ def test_wrong_plans_are_rejected(two, old, new, fragment):
     ("root 2 3", "root 3 2", 5, "the roots are not in execution order"),
     ("-> m_step 0", "-> m_step 0 2", 6, "step 2 has itself as a subtask"),
     ("-> m_step 0", "->", 6, "no method after ->"),
+    ("3 go a -> m_step 1", "3 go a -> m_step 1\n4 go a -> m_step 5\n5 go b -> m_step 4", 8,
+     "step 4 is part of a cycle of subtasks that no root reaches"),
 ], ids=lambda v: v if isinstance(v, int) else None)
 def test_malformed_plan_texts_are_reported_by_line(two, old, new, line, fragment):
     text = TWO_PLAN.replace(old, new, 1)
