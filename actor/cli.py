@@ -63,6 +63,14 @@ def _load(domain: Path, problem: Optional[Path]):
     return dom
 
 
+def _limits(**limits) -> None:
+    """check_limits/1 for the command line: a bad limit is a usage error."""
+    try:
+        check_limits(**limits)
+    except RaeError as e:
+        _fail(f"error: {e}", 2)
+
+
 def _writable(path: Optional[Path], what: str) -> None:
     """Refuse, before any work, an output file that cannot be written."""
     if path is None:
@@ -150,11 +158,7 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
         _fail(f"error: unknown format {fmt!r}: use text, json or ipc", 2)
     if backend not in ("prolog", "asp", "portfolio"):
         _fail(f"error: unknown backend {backend!r}: use prolog, asp or portfolio", 2)
-    try:
-        check_limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit,
-                     horizon=horizon)
-    except RaeError as e:
-        _fail(f"error: {e}", 2)
+    _limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit, horizon=horizon)
     _writable(dot, "the dot file")
     json_out = json_out or fmt == "json"
     dom = _load(domain, problem)
@@ -344,10 +348,7 @@ def bench_ipc(root: Annotated[Path, typer.Argument(help="A folder of domain fold
 
     if not root.is_dir():
         _fail(f"error: {root} is not a folder", EXIT_BAD_INPUT)
-    try:
-        check_limits(time_limit=time_limit)
-    except RaeError as e:
-        _fail(f"error: {e}", 2)
+    _limits(time_limit=time_limit)
     if jobs < 1:
         _fail("error: --jobs must be at least 1", 2)
     if not (memory > 0 and math.isfinite(memory)):

@@ -502,8 +502,8 @@ class Reader:
                 node, ordered = kv[k], k.startswith(":ordered")
         if node is None:
             o = kv.get(":ordering")
-            if isinstance(o, SList) and [x for x in o.items
-                                         if not (isinstance(x, Sym) and x.low == "and")]:
+            if isinstance(o, SList) and any(not (isinstance(x, Sym) and x.low == "and")
+                                            for x in o.items):
                 raise self.err(o, f"an :ordering but no :subtasks in {what}")
             return [[]]
         orders = self.subtask_list(node, None if ordered else kv.get(":ordering"), owner, ordered)
@@ -967,7 +967,10 @@ class Translator:
         pos: list[str] = []
         neg: list[str] = []
         rigid = self.rigid_atoms()
+        open_vars: set[str] = set()          # those of the left-recursive calls so far
         for k, (name, args) in enumerate(me.subtasks):
+            if name in self.left_recursive():
+                open_vars |= {vars_[x] for x in args if x in vars_}
             a = self.m.actions.get(name)
             if a is None or a.pre is None or len(args) != len(a.params):
                 continue
@@ -976,11 +979,9 @@ class Translator:
             self.formula(a.pre, mapping, self.rd, f"action {a.name}", p2, n2)
             if k == 0:
                 pos, neg = p2, n2
-                continue
-            open_vars = {vars_[x] for s, xs in me.subtasks[:k] if s in self.left_recursive()
-                         for x in xs if x in vars_}
-            pos += [t for t in p2 if t.split("(", 1)[0] in rigid and t not in pos
-                    and not set(_VAR.findall(t)) & open_vars]
+            else:
+                pos += [t for t in p2 if t.split("(", 1)[0] in rigid and t not in pos
+                        and not set(_VAR.findall(t)) & open_vars]
         return pos, neg
 
     def rigid_atoms(self) -> set[str]:

@@ -175,11 +175,13 @@ def ipc_trees(text: str, symbols: dict[str, str],
         for key in {orig, orig.lower()}:
             atoms.setdefault(key, []).append(a)
 
+    def known(name: str) -> list[str]:
+        """The atoms a name of the plan stands for, as written or in lower case."""
+        return atoms.get(name) or atoms.get(name.lower()) or []
+
     def atom(name: str, no: int, what: str) -> str:
-        if name in atoms:
-            return atoms[name][0]
-        if name.lower() in atoms:
-            return atoms[name.lower()][0]
+        if known(name):
+            return known(name)[0]
         if not symbols and re.fullmatch(r"[a-z][A-Za-z0-9_]*|-?\d+", name):
             return name                     # a domain of ours: its own names
         raise PlanFormatError(no, f"{what} {name!r} is not a name of the domain or problem")
@@ -190,7 +192,7 @@ def ipc_trees(text: str, symbols: dict[str, str],
         return f"{name}({','.join(args)})" if args else name
 
     def method(name: str, no: int) -> str:
-        names = atoms.get(name) or atoms.get(name.lower())
+        names = known(name)
         if not names:
             if symbols or not re.fullmatch(r"[a-z][A-Za-z0-9_]*", name):
                 raise PlanFormatError(no, f"method {name!r} is not a method of the domain")
