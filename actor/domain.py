@@ -48,16 +48,18 @@ class Domain:
     def plan(self, task: Optional[str] = None, *, strategy: str = "dfs",
              time_limit: Optional[float] = None, node_limit: Optional[int] = None,
              depth_limit: Optional[int] = None, validate: bool = True,
-             prune: bool = True, classical: str = "asp") -> PlanResult:
+             prune: bool = True, classical: str = "asp", views: bool = True) -> PlanResult:
         """SeRPE on `task` from the initial state (or, with no task, on the
         problem's tasks in order). Strategy "dfs" (depth first in method
         order) or "id" (iterative deepening on the refinement depth).
         `prune=False` turns off the look-ahead pruning (logic/prune.pl),
-        to measure what it saves; the plans are the same. `classical`: who
+        to measure what it saves; the plans are the same, as with
+        `views=False` (scans over a type answered afresh in every state,
+        not by their views: logic/view.pl). `classical`: who
         plans a goal no method applies to, "asp" (clingo, the default) or
         "prolog" (iterative deepening up to 8 actions)."""
         opts = plan_options(strategy, time_limit, node_limit, depth_limit, prune=prune,
-                            classical=classical)
+                            classical=classical, views=views)
         out = self._bridge.call("rae_plan", self._atom(), task or "", opts)
         result = plan_result(out, self._bridge)
         if validate and result.solved:
@@ -124,7 +126,7 @@ def check_limits(**limits) -> None:
 
 def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=None, *,
                  outcomes: bool = False, stack: Optional[list[int]] = None,
-                 prune: bool = True, classical: str = "asp") -> str:
+                 prune: bool = True, classical: str = "asp", views: bool = True) -> str:
     """The options of a planning call, as the logic engine reads them.
     `outcomes`: the planner may assume the outcomes the domain declares
     (outcome/3), as an actor that replans does; `stack`: element ids whose
@@ -141,7 +143,7 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
     return json.dumps({"strategy": strategy, "time_limit": time_limit,
                        "node_limit": node_limit, "depth_limit": depth_limit, "horizon": horizon,
                        "outcomes": outcomes, "stack": stack, "prune": prune,
-                       "classical": classical})
+                       "classical": classical, "views": views})
 
 
 def plan_result(out: dict, bridge: PrologBridge) -> PlanResult:

@@ -310,7 +310,7 @@ forget_trees_(TicketsJSON, _{forgotten: N}) :-
                            nb_current(K, _), nb_delete(K) ), N).
 
 options(O, Opts) :-
-    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes, prune, classical]),
+    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes, prune, classical, views]),
                    get_dict(K, O, V), V \== null,
                    ( atom(V) -> V1 = V ; string(V) -> atom_string(V1, V) ; V1 = V ),
                    Opt =.. [K, V1] ), Opts).

@@ -7,6 +7,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(solution_sequences)).   % distinct/2, in compiled preconditions
+:- use_module(view).
 
 /** <module> Tests compiled into clauses
 
@@ -56,16 +57,23 @@ compile_goal(D, Test, S, Goal) :-
 %  search library(assoc) uses, when this SWI-Prolog has it), its default
 %  taken when it has no entry; anything else (a term not ground, a
 %  partial or acting state) is left to state_var_value/4 and
-%  holds_state_var/3. Reads are most of what a test does.
+%  holds_state_var/3. Reads are most of what a test does. A view's
+%  state `rec(S, Log)` (view.pl) is read the same way, each ground term
+%  noted in Log first.
 inline_reads(G, G) :- var(G), !.
 inline_reads(G0, G) :- sub_goals(G0, Parts0, G, Parts), !, maplist(inline_reads, Parts0, Parts).
 inline_reads(state:sv_value(D, S, Def, X, V),
-             ( S = state(T, _), ground(X) -> Lookup ; state:state_var_value(D, S, X, V) )) :- !,
+             (   S = state(T, _), ground(X) -> Lookup
+             ;   S = rec(state(T, _), Log), ground(X) -> view:noted(Log, X), Lookup
+             ;   state:state_var_value(D, S, X, V)
+             )) :- !,
     absent_value(Def, V, Absent),
     tree_lookup(T, X, V, Absent, Lookup).
 inline_reads(state:true_f(S, D, X),          % a boolean whose default is f
-             ( S = state(T, _) -> ( ground(X) -> Lookup ; state:matching(X, T, t) )
-             ; state:holds_state_var(D, S, X) )) :- !,
+             (   S = state(T, _) -> ( ground(X) -> Lookup ; state:matching(X, T, t) )
+             ;   S = rec(state(T, _), Log), ground(X) -> view:noted(Log, X), Lookup
+             ;   state:holds_state_var(D, S, X)
+             )) :- !,
     tree_lookup(T, X, t, fail, Lookup).
 inline_reads(G, G).
 
@@ -209,14 +217,26 @@ cb(V, _, V, Cs, Cs) :- var(V), !.
 cb([], _, [], Cs, Cs) :- !.
 cb([X|Xs], D, [Y|Ys], Cs0, Cs) :- !, cb(X, D, Y, Cs0, Cs1), cb(Xs, D, Ys, Cs1, Cs).
 cb(if(C, T), D, if(CC, T1), [Cl|Cs0], Cs) :- !,
-    compile_test(D, C, CC, Cl), cb(T, D, T1, Cs0, Cs).
+    compile_scan(D, C, CC, Cl, Cs0, Cs1), cb(T, D, T1, Cs1, Cs).
 cb(if(C, T, E), D, if(CC, T1, E1), [Cl|Cs0], Cs) :- !,
-    compile_test(D, C, CC, Cl), cb(T, D, T1, Cs0, Cs1), cb(E, D, E1, Cs1, Cs).
+    compile_scan(D, C, CC, Cl, Cs0, Cs1), cb(T, D, T1, Cs1, Cs2), cb(E, D, E1, Cs2, Cs).
 cb(while(C, B), D, while(CC, B1), [Cl|Cs0], Cs) :- !,
-    compile_test(D, C, CC, Cl), cb(B, D, B1, Cs0, Cs).
+    compile_scan(D, C, CC, Cl, Cs0, Cs1), cb(B, D, B1, Cs1, Cs).
 cb(concurrent(Bs), D, concurrent(Bs1), Cs0, Cs) :- is_list(Bs), !,
     cb(Bs, D, Bs1, Cs0, Cs).
 cb(S, _, S, Cs, Cs).
+
+%  compile_scan(+D, +C, -CC, -Clause, -Cs0, ?Cs): compile_test/4 for the
+%  condition of an if or while, whose first answer is all it is asked
+%  for; a scan over a type gets a view too (view.pl): the fact
+%  '$view'(Id, Spec) and the clause of the scan's rest, in Cs0-Cs.
+compile_scan(D, C, CC, Cl, Cs0, Cs) :-
+    compile_test(D, C, CC, Cl),
+    CC = '$ct'(Id, Vars),
+    (   view_spec(D, C, Vars, Spec, VCs)
+    ->  append(['$view'(Id, Spec)|VCs], Cs, Cs0)
+    ;   Cs0 = Cs
+    ).
 
 %  ct(+Test, +D, ?S, -Goal): Goal holds iff holds(D, S, Test).
 ct(T, D, S, state:holds(D, S, T)) :- var(T), !.

@@ -64,7 +64,8 @@ on its first iteration; we do not require a candidate first).
 Before a candidate is tried, the look-ahead checks of prune.pl drop
 instances whose later steps are bound to fail (option prune(false) turns
 this off, to measure it). Likewise tables(false) keeps calls from lending
-their answers (answer_slot/6).
+their answers (answer_slot/6), and views(false) has scans over a type
+answered afresh in every state instead of by their views (view.pl).
 
 Options: strategy(dfs|id), depth_limit(N), node_limit(N), time_limit(Sec),
 horizon(H) (SeRPE-Lookahead: stop at the first H actions of a plan and
@@ -131,6 +132,10 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
         Strategy == dfs, DL >= 1000000       % (a table's answers are not cut off)
     ->  b_setval(serpe_tables, true)         % tables of calls: answer_slot/6
     ;   b_setval(serpe_tables, false)
+    ),
+    (   option(views(false), Options)     % scans answered by views (view.pl)
+    ->  b_setval(rae_views, off)
+    ;   empty_assoc(NoViews), b_setval(rae_views, vc(0, NoViews))
     ),
     nb_setval(serpe_low, 1000000000),
     (   D:'$body_assigns' -> b_setval(serpe_replay, false) ; b_setval(serpe_replay, true) ),

@@ -24,6 +24,7 @@
 :- use_module(library(assoc)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(view).
 
 /** <module> States ξ, expressions, tests and the action models γ
 
@@ -259,10 +260,16 @@ entry(part(A), SV, _, V) :-              % a partial state (ground.pl)
 entry(db(M, K), SV, Default, V) :-
     term_hash(SV, H),
     (   M:'$sv_value'(K, H, SV, V0) -> V = V0 ; Default = default(V) ).
+entry(rec(S, Log), SV, Default, V) :-    % a state that notes its reads (view.pl)
+    view:noted(Log, SV),
+    entry(S, SV, Default, V).
 
 %  explicit_entry(+S, ?SV, ?V): the entries of S that unify with SV.
 explicit_entry(state(T, _), SV, V) :- matching(SV, T, V).
 explicit_entry(db(M, K), SV, V) :- M:'$sv_value'(K, _, SV, V).
+explicit_entry(rec(S, Log), SV, V) :-    % a pattern: no view can follow it
+    nb_setarg(2, Log, pattern),
+    explicit_entry(S, SV, V).
 
 %  part_entries: the state variables matching SV in standard order (the
 %  order a state's AVL gives), each read from the partial state.
@@ -496,6 +503,9 @@ compare_numbers(=\=, X, Y) :- X =\= Y.
 
 %! holds_once(+D, +S, +Test) is semidet.
 %  Test is true in S; the first witness is kept.
+%  A compiled test with a view (view.pl) is answered from it.
+holds_once(D, S, '$ct'(Id, Vars)) :- D:'$view'(Id, Spec), !,
+    view:view_once(D, S, Id, Spec, Vars).
 holds_once(D, S, T) :- once(holds(D, S, T)).
 
 %! action_model(+D, +A, -Pre, -Eff, -Cost) is nondet.

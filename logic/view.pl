@@ -1,0 +1,319 @@
+:- module(view,
+          [ view_spec/5,           % +D, +Test, +Vars, -Spec, -Clauses
+            view_once/5,           % +D, +S, +Id, +Spec, ?Vars
+            tree_changes/3,        % +T0, +T, -Keys
+            noted/2                % +Log, +SV
+          ]).
+:- use_module(library(assoc)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(ordsets)).
+
+/** <module> Views: scans over a type answered incrementally
+
+A method body often asks for the first object of a type that satisfies
+some test of the state, in declaration order:
+
+    if(some(B-D, [isa(B, block), clear(B) = t, movable(B, D)]), ...)
+
+Asked afresh in every state, that scan examines the objects one by one
+(GTPyhop's blocks_htn does the same in Python): at 1000 blocks, some 300
+status computations for each of the plan's 2,140 steps. Between two
+states of one refinement path only a few state variables change, and the
+answer for most objects cannot have changed. A *view* keeps, for one such
+test, the answer for every object of the type (the first witness, or
+none) and the state variables each answer read; asked in a later state,
+it finds the entries that differ between the two states' trees
+(tree_changes/3, which skips the subtrees the two persistent trees
+share, so it costs about the changed entries times the tree's depth),
+computes again only the objects whose answers read one of them, and
+gives the first object that has a witness.
+
+A test qualifies (view_spec/5, at load time) when it is a conjunction whose
+first literal is `isa(X, Type)` for a variable X, over a type with at
+least 16 objects, and its rest does nothing but read the state (no
+`free/1`). Its answers are those of the test itself: for each object the
+first witness of the rest, the object order that of `'$isa'/2`. The state
+variables an answer reads are recorded by evaluating the rest on
+`rec(S, Log)`, a state that reads as S does and notes each ground state
+variable it is asked for (in failing branches too: the answer depends on
+them). A read of a pattern (the entries of `on(_, x)`, say) can change
+with entries that did not exist when it was made; a test that makes one
+loses its view for good and is evaluated as before.
+
+Views live in the backtrackable global variable `rae_views` (b_setval/2:
+no copying, and undone with the search's own backtracking, so a view is
+always one made on the current refinement path or an older one);
+each records the state tree it answers for, and any state can be brought
+up to date from it, near or far. At most 64 views (a test and the values
+of its other variables bound when it is asked) are kept per search;
+SeRPE's option views(false) turns them off (to measure them; the plans
+are the same).
+*/
+
+%! view_spec(+D, +Test, +Vars, -Spec, -Clauses) is semidet.
+%  Test (with variables Vars, as its compiled clause has them)
+%  qualifies for a view: Spec = view(XPos, N, RestId), the position of
+%  the scanned variable in Vars, the number of the type's objects, and the
+%  id of the compiled clause for the rest of the test, which Clauses holds
+%  with the facts '$view_obj'(I, RestId, Object) for the objects in order.
+view_spec(D, Test, Vars, view(XPos, N, RId), [('$test'(RId, S, Vars) :- G)|Objs]) :-
+    conjuncts(Test, [isa(X, Type)|Rest]),
+    Rest \== [],
+    var(X), atom(Type),
+    \+ ( sub_term(T, Rest), nonvar(T), T = free(_) ),
+    nth1(XPos, Vars, V), V == X, !,
+    findall(O, D:'$isa'(O, Type), Os0),
+    list_to_set(Os0, Os),
+    length(Os, N), N >= 16,
+    compile:next_id(RId),
+    findall('$view_obj'(I, RId, O), nth1(I, Os, O), Objs),
+    compile:compile_goal(D, Rest, S, G).
+
+%  conjuncts(+Test, -List): the conjuncts of Test, a list, a `,` chain or
+%  some(_, Test).
+conjuncts(T, _) :- var(T), !, fail.
+conjuncts(some(_, T), L) :- !, conjuncts(T, L).
+conjuncts([], []) :- !.
+conjuncts([A|B], L) :- !, conjuncts(A, LA), conjuncts(B, LB), append(LA, LB, L).
+conjuncts((A, B), L) :- !, conjuncts(A, LA), conjuncts(B, LB), append(LA, LB, L).
+conjuncts(T, [T]).
+
+%! view_once(+D, +S, +Id, +Spec, ?Vars) is semidet.
+%  The first answer of compiled test Id in state S. When the scanned
+%  variable is unbound and every other variable of Vars is ground or
+%  unbound, the test is answered afresh, counting what that costs (in
+%  inferences), until 8 answers in a row have cost 500 inferences each on
+%  average; from then on its view answers it. Every 32 answers the view's
+%  cost is compared with that of answering afresh (the average before,
+%  and one answer afresh made for the comparison): a view that costs more
+%  is dropped, and the bar for making it again doubles. A view that
+%  reads a pattern is dropped for good.
+view_once(D, S, Id, Spec, Vars) :-
+    S = state(_, _),
+    Spec = view(XPos, _, _),
+    nth1(XPos, Vars, X), var(X),
+    maplist(key_arg, Vars, KeyArgs),
+    (   nb_current(rae_views, C) -> C = vc(K, Views0) ; K = 0, empty_assoc(Views0) ),
+    !,                                       % (rae_views = off: no views)
+    Key = Id-KeyArgs,
+    (   get_assoc(Key, Views0, E0) -> K1 = K
+    ;   K < 64 -> K1 is K + 1, E0 = plain(0, 0, 500)
+    ;   K1 = K, E0 = never
+    ),
+    scan(E0, D, S, Id, Spec, Vars, E, Answer),
+    (   E == E0
+    ->  true
+    ;   put_assoc(Key, Views0, E, Views),
+        b_setval(rae_views, vc(K1, Views))
+    ),
+    Answer == yes.
+view_once(D, S, Id, _, Vars) :-
+    once(D:'$test'(Id, S, Vars)).
+
+%  scan(+Entry0, +D, +S, +Id, +Spec, ?Vars, -Entry, -Answer): Answer (yes,
+%  with Vars bound, or no) and the key's entry after it:
+%  plain(Answers, Inferences, Bar), v(View, AfreshCost, Answers,
+%  Inferences, Bar), or never.
+scan(never, D, S, Id, _, Vars, never, Answer) :-
+    afresh(D, S, Id, Vars, Answer).
+scan(plain(Q, Inf, Bar), D, S, Id, Spec, Vars, E, Answer) :-
+    (   Q >= 8, Inf >= Bar * Q
+    ->  Spec = view(XPos, N, RId),
+        build(D, S, XPos, N, RId, Vars, View),
+        flag(rae_views_built, B, B + 1),     % (counted for the tests)
+        Cost is Inf / Q,
+        viewed(View, D, S, Id, Vars, v(View, Cost, 0, 0, Bar), E, Answer)
+    ;   costed_afresh(D, S, Id, Vars, Answer, Cost),
+        (   Q >= 8 -> E = plain(1, Cost, Bar) ; Q1 is Q + 1, Inf1 is Inf + Cost, E = plain(Q1, Inf1, Bar) )
+    ).
+scan(v(View0, Cost, UQ, UI, Bar), D, S, Id, view(XPos, N, RId), Vars, E, Answer) :-
+    S = state(Tree, _),
+    statistics(inferences, I0),
+    (   View0 = view(T0, _, _, _), same_term(T0, Tree)
+    ->  View = View0
+    ;   update(D, S, XPos, N, RId, Vars, View0, View)
+    ),
+    statistics(inferences, I1),
+    UQ1 is UQ + 1, UI1 is UI + I1 - I0,
+    (   UQ1 < 32
+    ->  E1 = v(View, Cost, UQ1, UI1, Bar)
+    ;   statistics(inferences, I2),          % what afresh costs now
+        \+ \+ afresh(D, S, Id, Vars, _),
+        statistics(inferences, I3),
+        Cost1 is (Cost + I3 - I2) / 2,
+        (   UI1 > Cost1 * UQ1
+        ->  Bar1 is Bar * 2, E1 = plain(0, 0, Bar1)
+        ;   E1 = v(View, Cost1, 0, 0, Bar)
+        )
+    ),
+    viewed(View, D, S, Id, Vars, E1, E, Answer).
+
+costed_afresh(D, S, Id, Vars, Answer, Cost) :-
+    statistics(inferences, I0),
+    afresh(D, S, Id, Vars, Answer),
+    statistics(inferences, I1),
+    Cost is I1 - I0.
+
+%  viewed(+View, ...): the answer from View, or afresh if it had to be
+%  dropped.
+viewed(off, D, S, Id, Vars, _, never, Answer) :- !,
+    retractall(D:'$view'(Id, _)),
+    afresh(D, S, Id, Vars, Answer).
+viewed(view(_, Sol, _, _), _, _, _, Vars, E, E, Answer) :-
+    (   min_assoc(Sol, _, A) -> copy_term(A, Vars), Answer = yes ; Answer = no ).
+
+afresh(D, S, Id, Vars, Answer) :-
+    (   D:'$test'(Id, S, Vars) -> Answer = yes ; Answer = no ).
+
+key_arg(V, K) :- var(V), !, K = '$free'.
+key_arg(V, V) :- ground(V).
+
+%  build(...): the view of the test in state S: every object evaluated.
+build(D, S, XPos, N, RId, Vars, View) :-
+    S = state(Tree, _),
+    (   eval_all(1, N, D, S, XPos, N, RId, Vars, SolPs, ReadPs, DepPs)
+    ->  list_to_assoc(SolPs, Sol),
+        list_to_assoc(ReadPs, Reads),
+        msort(DepPs, DepPs1),
+        group_pairs_by_key(DepPs1, DepGs),
+        list_to_assoc(DepGs, Dep),
+        View = view(Tree, Sol, Dep, Reads)
+    ;   View = off
+    ).
+
+eval_all(I, N, _, _, _, _, _, _, [], [], []) :- I > N, !.
+eval_all(I, N, D, S, XPos, N, RId, Vars, Sol0, [I-Rs|Reads], Dep0) :-
+    eval_at(D, S, XPos, N, RId, Vars, I, Res, Rs),
+    (   Res = yes(A) -> Sol0 = [I-A|Sol] ; Sol0 = Sol ),
+    dep_pairs(Rs, I, Dep0, Dep),
+    I1 is I + 1,
+    eval_all(I1, N, D, S, XPos, N, RId, Vars, Sol, Reads, Dep).
+
+dep_pairs([], _, Ps, Ps).
+dep_pairs([SV|SVs], I, [SV-I|Ps0], Ps) :- dep_pairs(SVs, I, Ps0, Ps).
+
+%  eval_at(...): the answer for the I-th object (yes(Vars) with its first
+%  witness, or no) and the state variables it read; fails if it read a
+%  pattern.
+eval_at(D, S, XPos, _, RId, Vars, I, Res, Reads) :-
+    D:'$view_obj'(I, RId, O),
+    copy_term(Vars, V1),
+    nth1(XPos, V1, O),
+    Log = log([], ok),
+    (   D:'$test'(RId, rec(S, Log), V1) -> Res = yes(V1) ; Res = no ),
+    arg(2, Log, ok),
+    arg(1, Log, Rs0),
+    sort(Rs0, Reads).
+
+%! noted(+Log, +SV) is det.
+%  A read of ground state variable SV noted in the Log of a `rec/2`
+%  state, in a way backtracking does not undo.
+noted(Log, SV) :-
+    arg(1, Log, Rs),
+    nb_setarg(1, Log, [SV|Rs]).
+
+%  update(...): the view brought from its state to S: the objects whose
+%  answers read a state variable that differs are evaluated again.
+update(D, S, XPos, N, RId, Vars, view(T0, Sol0, Dep0, Rd0), View) :-
+    S = state(T, _),
+    tree_changes(T0, T, Ks),
+    affected(Ks, Dep0, Is0),
+    sort(Is0, Is),
+    (   foldl(reeval(D, S, XPos, N, RId, Vars), Is, Sol0-Dep0-Rd0, Sol-Dep-Rd)
+    ->  View = view(T, Sol, Dep, Rd)
+    ;   View = off
+    ).
+
+affected([], _, []).
+affected([K|Ks], Dep, Is) :-
+    (   get_assoc(K, Dep, L) -> append(L, Is1, Is) ; Is = Is1 ),
+    affected(Ks, Dep, Is1).
+
+reeval(D, S, XPos, N, RId, Vars, I, Sol0-Dep0-Rd0, Sol-Dep-Rd) :-
+    get_assoc(I, Rd0, Old),
+    eval_at(D, S, XPos, N, RId, Vars, I, Res, New),
+    (   Res = yes(A)
+    ->  (   get_assoc(I, Sol0, A0), A0 =@= A -> Sol = Sol0 ; put_assoc(I, Sol0, A, Sol) )
+    ;   del_assoc(I, Sol0, _, Sol1) -> Sol = Sol1
+    ;   Sol = Sol0
+    ),
+    (   New == Old
+    ->  Rd = Rd0, Dep = Dep0
+    ;   put_assoc(I, Rd0, New, Rd),
+        ord_subtract(Old, New, Gone),
+        ord_subtract(New, Old, Came),
+        foldl(undepend(I), Gone, Dep0, Dep1),
+        foldl(depend(I), Came, Dep1, Dep)
+    ).
+
+undepend(I, SV, Dep0, Dep) :-
+    (   get_assoc(SV, Dep0, L0), selectchk(I, L0, L)
+    ->  put_assoc(SV, Dep0, L, Dep)
+    ;   Dep = Dep0
+    ).
+
+depend(I, SV, Dep0, Dep) :-
+    (   get_assoc(SV, Dep0, L0) -> true ; L0 = [] ),
+    put_assoc(SV, Dep0, [I|L0], Dep).
+
+%! tree_changes(+T0, +T, -Keys) is det.
+%  Keys are the keys whose entries differ between AVL trees T0 and T
+%  (library(assoc)): present in one only, or with values not ==. Subtrees
+%  the two trees share (same_term/2) are skipped, so two trees made one
+%  from the other by k updates cost about k times their depth, rotations
+%  included. A key may be listed more than once.
+tree_changes(T0, T, Ks) :- tc(T0, T, Ks, []).
+
+tc(A, B, Ks, Ks) :- same_term(A, B), !.
+tc(t(K, VA, _, LA, RA), t(KB, VB, _, LB, RB), Ks0, Ks) :- K == KB, !,
+    tc(LA, LB, Ks0, Ks1),
+    (   VA == VB -> Ks1 = Ks2 ; Ks1 = [K|Ks2] ),
+    tc(RA, RB, Ks2, Ks).
+tc(A, B, Ks0, Ks) :- it([A], [B], Ks0, Ks).
+
+%  it(+As, +Bs, ...): two in-order sequences of subtrees and entries
+%  (e(K, V)), from the same position on, compared.
+it([], [], Ks, Ks) :- !.
+it([t|As], Bs, Ks0, Ks) :- !, it(As, Bs, Ks0, Ks).
+it(As, [t|Bs], Ks0, Ks) :- !, it(As, Bs, Ks0, Ks).
+it([], Bs, Ks0, Ks) :- !, all_keys(Bs, Ks0, Ks).
+it(As, [], Ks0, Ks) :- !, all_keys(As, Ks0, Ks).
+it([A|As], [B|Bs], Ks0, Ks) :- same_term(A, B), !, it(As, Bs, Ks0, Ks).
+it([e(KA, VA)|As], [e(KB, VB)|Bs], Ks0, Ks) :- !,
+    compare(O, KA, KB),
+    (   O == (=)
+    ->  ( VA == VB -> Ks1 = Ks0 ; Ks0 = [KA|Ks1] ),
+        it(As, Bs, Ks1, Ks)
+    ;   O == (<)
+    ->  Ks0 = [KA|Ks1], it(As, [e(KB, VB)|Bs], Ks1, Ks)
+    ;   Ks0 = [KB|Ks1], it([e(KA, VA)|As], Bs, Ks1, Ks)
+    ).
+it([A|As], [B|Bs], Ks0, Ks) :-
+    (   A = e(_, _)
+    ->  expand(B, Bs, Bs1), it([A|As], Bs1, Ks0, Ks)
+    ;   B = e(_, _)
+    ->  expand(A, As, As1), it(As1, [B|Bs], Ks0, Ks)
+    ;   A = t(KA, VA, _, LA, RA), B = t(KB, VB, _, LB, RB), KA == KB
+    ->  tc(LA, LB, Ks0, Ks1),                % same key: same ranges each side
+        (   VA == VB -> Ks1 = Ks2 ; Ks1 = [KA|Ks2] ),
+        it([RA|As], [RB|Bs], Ks2, Ks)
+    ;   on_left_spine(A, B)                  % B, shared, starts where A does
+    ->  expand(A, As, As1), it(As1, [B|Bs], Ks0, Ks)
+    ;   on_left_spine(B, A)
+    ->  expand(B, Bs, Bs1), it([A|As], Bs1, Ks0, Ks)
+    ;   expand(A, As, As1), expand(B, Bs, Bs1), it(As1, Bs1, Ks0, Ks)
+    ).
+
+expand(t(K, V, _, L, R), Rest, [L, e(K, V), R|Rest]).
+
+on_left_spine(t(_, _, _, L, _), B) :-
+    (   same_term(L, B) -> true ; L = t(_, _, _, _, _), on_left_spine(L, B) ).
+
+all_keys([], Ks, Ks).
+all_keys([X|Xs], Ks0, Ks) :-
+    (   X = e(K, _) -> Ks0 = [K|Ks1]
+    ;   X == t -> Ks0 = Ks1
+    ;   X = t(_, _, _, _, _), assoc_to_keys(X, L), append(L, Ks1, Ks0)
+    ),
+    all_keys(Xs, Ks1, Ks).
