@@ -8,6 +8,7 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(ordsets)).
+:- use_module(library(hashtable)).
 
 /** <module> Views: scans over a type answered incrementally
 
@@ -84,10 +85,11 @@ conjuncts(T, [T]).
 %  variable is unbound and every other variable of Vars is ground or
 %  unbound, the test is answered afresh, counting what that costs (in
 %  inferences), until 8 answers in a row have cost 500 inferences each on
-%  average; from then on its view answers it. Every 32 answers the view's
+%  average; from then on its view answers it. After 32 answers the view's
 %  cost is compared with that of answering afresh (the average before,
 %  and one answer afresh made for the comparison): a view that costs more
-%  is dropped, and the bar for making it again doubles. A view that
+%  is dropped, and the bar for making it again doubles; one that costs
+%  less is compared again after twice as many answers (up to 1,024). A view that
 %  reads a pattern is dropped for good.
 view_once(D, S, Id, Spec, Vars) :-
     S = state(_, _),
@@ -114,7 +116,7 @@ view_once(D, S, Id, _, Vars) :-
 %  scan(+Entry0, +D, +S, +Id, +Spec, ?Vars, -Entry, -Answer): Answer (yes,
 %  with Vars bound, or no) and the key's entry after it:
 %  plain(Answers, Inferences, Bar), v(View, AfreshCost, Answers,
-%  Inferences, Bar), or never.
+%  Inferences, Bar, Window), or never.
 scan(never, D, S, Id, _, Vars, never, Answer) :-
     afresh(D, S, Id, Vars, Answer).
 scan(plain(Q, Inf, Bar), D, S, Id, Spec, Vars, E, Answer) :-
@@ -123,28 +125,29 @@ scan(plain(Q, Inf, Bar), D, S, Id, Spec, Vars, E, Answer) :-
         build(D, S, XPos, N, RId, Vars, View),
         flag(rae_views_built, B, B + 1),     % (counted for the tests)
         Cost is Inf / Q,
-        viewed(View, D, S, Id, Vars, v(View, Cost, 0, 0, Bar), E, Answer)
+        viewed(View, D, S, Id, Vars, v(View, Cost, 0, 0, Bar, 32), E, Answer)
     ;   costed_afresh(D, S, Id, Vars, Answer, Cost),
         (   Q >= 8 -> E = plain(1, Cost, Bar) ; Q1 is Q + 1, Inf1 is Inf + Cost, E = plain(Q1, Inf1, Bar) )
     ).
-scan(v(View0, Cost, UQ, UI, Bar), D, S, Id, view(XPos, N, RId), Vars, E, Answer) :-
+scan(v(View0, Cost, UQ, UI, Bar, W), D, S, Id, view(XPos, _, RId), Vars, E, Answer) :-
     S = state(Tree, _),
     statistics(inferences, I0),
-    (   View0 = view(T0, _, _, _), same_term(T0, Tree)
+    (   View0 = view(T0, _, _, _, _), same_term(T0, Tree)
     ->  View = View0
-    ;   update(D, S, XPos, N, RId, Vars, View0, View)
+    ;   update(D, S, XPos, RId, Vars, View0, View)
     ),
     statistics(inferences, I1),
     UQ1 is UQ + 1, UI1 is UI + I1 - I0,
-    (   UQ1 < 32
-    ->  E1 = v(View, Cost, UQ1, UI1, Bar)
+    (   UQ1 < W
+    ->  E1 = v(View, Cost, UQ1, UI1, Bar, W)
     ;   statistics(inferences, I2),          % what afresh costs now
         \+ \+ afresh(D, S, Id, Vars, _),
         statistics(inferences, I3),
         Cost1 is (Cost + I3 - I2) / 2,
         (   UI1 > Cost1 * UQ1
         ->  Bar1 is Bar * 2, E1 = plain(0, 0, Bar1)
-        ;   E1 = v(View, Cost1, 0, 0, Bar)
+        ;   W1 is min(1024, 2 * W),          % compared less often as it keeps winning
+            E1 = v(View, Cost1, 0, 0, Bar, W1)
         )
     ),
     viewed(View, D, S, Id, Vars, E1, E, Answer).
@@ -160,7 +163,7 @@ costed_afresh(D, S, Id, Vars, Answer, Cost) :-
 viewed(off, D, S, Id, Vars, _, never, Answer) :- !,
     retractall(D:'$view'(Id, _)),
     afresh(D, S, Id, Vars, Answer).
-viewed(view(_, Sol, _, _), _, _, _, Vars, E, E, Answer) :-
+viewed(view(_, Sol, _, _, _), _, _, _, Vars, E, E, Answer) :-
     (   min_assoc(Sol, _, A) -> copy_term(A, Vars), Answer = yes ; Answer = no ).
 
 afresh(D, S, Id, Vars, Answer) :-
@@ -170,25 +173,34 @@ key_arg(V, K) :- var(V), !, K = '$free'.
 key_arg(V, V) :- ground(V).
 
 %  build(...): the view of the test in state S: every object evaluated.
+%  A view is view(Tree, Sol, Dep, Reads, Answers): the state tree it
+%  answers for; Sol, an AVL from the position of each object with an
+%  answer to the answer; Dep, a hash table (library(hashtable)) from each
+%  state variable read to the positions of the objects that read it;
+%  Reads and Answers, one argument per object: what it read (an ordered
+%  set) and its answer (yes(Vars) or no). Dep, Reads and Answers change
+%  in place (setarg/3): backtracking undoes that too, in step with the
+%  view's Tree and the search's state.
 build(D, S, XPos, N, RId, Vars, View) :-
     S = state(Tree, _),
-    (   eval_all(1, N, D, S, XPos, N, RId, Vars, SolPs, ReadPs, DepPs)
+    (   eval_all(1, N, D, S, XPos, RId, Vars, SolPs, RdL, AnsL, DepPs)
     ->  list_to_assoc(SolPs, Sol),
-        list_to_assoc(ReadPs, Reads),
+        Reads =.. [rd|RdL],
+        Answers =.. [ans|AnsL],
         msort(DepPs, DepPs1),
         group_pairs_by_key(DepPs1, DepGs),
-        list_to_assoc(DepGs, Dep),
-        View = view(Tree, Sol, Dep, Reads)
+        ht_pairs(Dep, DepGs),
+        View = view(Tree, Sol, Dep, Reads, Answers)
     ;   View = off
     ).
 
-eval_all(I, N, _, _, _, _, _, _, [], [], []) :- I > N, !.
-eval_all(I, N, D, S, XPos, N, RId, Vars, Sol0, [I-Rs|Reads], Dep0) :-
-    eval_at(D, S, XPos, N, RId, Vars, I, Res, Rs),
+eval_all(I, N, _, _, _, _, _, [], [], [], []) :- I > N, !.
+eval_all(I, N, D, S, XPos, RId, Vars, Sol0, [Rs|Reads], [Res|Ans], Dep0) :-
+    eval_at(D, S, XPos, RId, Vars, I, Res, Rs),
     (   Res = yes(A) -> Sol0 = [I-A|Sol] ; Sol0 = Sol ),
     dep_pairs(Rs, I, Dep0, Dep),
     I1 is I + 1,
-    eval_all(I1, N, D, S, XPos, N, RId, Vars, Sol, Reads, Dep).
+    eval_all(I1, N, D, S, XPos, RId, Vars, Sol, Reads, Ans, Dep).
 
 dep_pairs([], _, Ps, Ps).
 dep_pairs([SV|SVs], I, [SV-I|Ps0], Ps) :- dep_pairs(SVs, I, Ps0, Ps).
@@ -196,7 +208,7 @@ dep_pairs([SV|SVs], I, [SV-I|Ps0], Ps) :- dep_pairs(SVs, I, Ps0, Ps).
 %  eval_at(...): the answer for the I-th object (yes(Vars) with its first
 %  witness, or no) and the state variables it read; fails if it read a
 %  pattern.
-eval_at(D, S, XPos, _, RId, Vars, I, Res, Reads) :-
+eval_at(D, S, XPos, RId, Vars, I, Res, Reads) :-
     D:'$view_obj'(I, RId, O),
     copy_term(Vars, V1),
     nth1(XPos, V1, O),
@@ -215,47 +227,54 @@ noted(Log, SV) :-
 
 %  update(...): the view brought from its state to S: the objects whose
 %  answers read a state variable that differs are evaluated again.
-update(D, S, XPos, N, RId, Vars, view(T0, Sol0, Dep0, Rd0), View) :-
+update(D, S, XPos, RId, Vars, view(T0, Sol0, Dep, Rd, Ans), View) :-
     S = state(T, _),
     tree_changes(T0, T, Ks),
-    affected(Ks, Dep0, Is0),
+    affected(Ks, Dep, Rd, Is0),
     sort(Is0, Is),
-    (   foldl(reeval(D, S, XPos, N, RId, Vars), Is, Sol0-Dep0-Rd0, Sol-Dep-Rd)
-    ->  View = view(T, Sol, Dep, Rd)
+    (   foldl(reeval(D, S, XPos, RId, Vars, Dep, Rd, Ans), Is, Sol0, Sol)
+    ->  View = view(T, Sol, Dep, Rd, Ans)
     ;   View = off
     ).
 
-affected([], _, []).
-affected([K|Ks], Dep, Is) :-
-    (   get_assoc(K, Dep, L) -> append(L, Is1, Is) ; Is = Is1 ),
-    affected(Ks, Dep, Is1).
-
-reeval(D, S, XPos, N, RId, Vars, I, Sol0-Dep0-Rd0, Sol-Dep-Rd) :-
-    get_assoc(I, Rd0, Old),
-    eval_at(D, S, XPos, N, RId, Vars, I, Res, New),
-    (   Res = yes(A)
-    ->  (   get_assoc(I, Sol0, A0), A0 =@= A -> Sol = Sol0 ; put_assoc(I, Sol0, A, Sol) )
-    ;   del_assoc(I, Sol0, _, Sol1) -> Sol = Sol1
-    ;   Sol = Sol0
+%  affected(+Keys, +Dep, +Rd, -Is): the objects that read one of Keys.
+%  Dep may list objects that no longer read a key (reeval/11 adds to it
+%  and never takes away); they are dropped from its list here.
+affected([], _, _, []).
+affected([K|Ks], Dep, Rd, Is) :-
+    (   ht_get(Dep, K, L0)
+    ->  include(reads(Rd, K), L0, L),
+        ( L == L0 -> true ; ht_put(Dep, K, L) ),
+        append(L, Is1, Is)
+    ;   Is = Is1
     ),
+    affected(Ks, Dep, Rd, Is1).
+
+reads(Rd, K, I) :- arg(I, Rd, R), ord_memberchk(K, R).
+
+reeval(D, S, XPos, RId, Vars, Dep, Rd, Ans, I, Sol0, Sol) :-
+    eval_at(D, S, XPos, RId, Vars, I, Res, New),
+    arg(I, Ans, Res0),
+    (   Res =@= Res0
+    ->  Sol = Sol0
+    ;   setarg(I, Ans, Res),
+        (   Res = yes(A) -> put_assoc(I, Sol0, A, Sol)
+        ;   del_assoc(I, Sol0, _, Sol)
+        )
+    ),
+    arg(I, Rd, Old),
     (   New == Old
-    ->  Rd = Rd0, Dep = Dep0
-    ;   put_assoc(I, Rd0, New, Rd),
-        ord_subtract(Old, New, Gone),
+    ->  true
+    ;   setarg(I, Rd, New),
         ord_subtract(New, Old, Came),
-        foldl(undepend(I), Gone, Dep0, Dep1),
-        foldl(depend(I), Came, Dep1, Dep)
+        maplist(depend(Dep, I), Came)
     ).
 
-undepend(I, SV, Dep0, Dep) :-
-    (   get_assoc(SV, Dep0, L0), selectchk(I, L0, L)
-    ->  put_assoc(SV, Dep0, L, Dep)
-    ;   Dep = Dep0
+depend(Dep, I, SV) :-
+    (   ht_get(Dep, SV, L0)
+    ->  ( memberchk(I, L0) -> true ; ht_put(Dep, SV, [I|L0]) )
+    ;   ht_put(Dep, SV, [I])
     ).
-
-depend(I, SV, Dep0, Dep) :-
-    (   get_assoc(SV, Dep0, L0) -> true ; L0 = [] ),
-    put_assoc(SV, Dep0, [I|L0], Dep).
 
 %! tree_changes(+T0, +T, -Keys) is det.
 %  Keys are the keys whose entries differ between AVL trees T0 and T
