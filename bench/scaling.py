@@ -6,7 +6,8 @@
               per step, no scans: state reads and writes are O(log n)).
   blocks      GTPyhop's blocks_htn method structure: move_blocks scans the
               clear blocks for one that can move, so the method itself costs
-              O(n) per step and the total grows quadratically.
+              O(n) per step and, without views (logic/view.pl), the total
+              grows quadratically.
 
 Prints, per size: objects, plan length, nodes, planning seconds, microseconds
 per action, load seconds and the peak memory of the process that planned

@@ -112,13 +112,15 @@ stmt_step(true, Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, 
 stmt_step(if(C, Then), Rest, D, S, N, Step, Code) :- !,
     stmt_step(if(C, Then, []), Rest, D, S, N, Step, Code).
 stmt_step(if(C, Then, Else), Rest, D, S, N, Step, Code) :- !,
-    (   holds_once(D, S, C) -> Next = Then ; Next = Else ),
+    holds_answer(D, S, C, Answer),
+    (   Answer == yes -> Next = Then ; Next = Else ),
     body_step([Next|Rest], D, S, N, Step, Code).
 stmt_step(while(C, B), Rest, D, S, N0, Step, Code) :- !,
     N is N0 + 1,
     (   N > 100000 -> throw(error(limit(loop, while(C)), _)) ; true ),
     copy_term(C-B, C1-B1),
-    (   holds_once(D, S, C1)
+    holds_answer(D, S, C1, Answer),
+    (   Answer == yes
     ->  body_step([B1, while(C, B)|Rest], D, S, N, Step, Code)
     ;   body_step(Rest, D, S, N, Step, Code)
     ).

@@ -13,6 +13,7 @@
             eval/4,                    % +D, +S, +Expr, -Value
             holds/3,                   % +D, +S, +Test
             holds_once/3,              % +D, +S, +Test
+            holds_answer/4,            % +D, +S, +Test, -Answer
             action_model/5,            % +D, +A, -Pre, -Eff, -Cost
             action_applicable/3,       % +D, +S, +A
             gamma/5,                   % +D, +S0, +A, -S, -Cost
@@ -505,8 +506,18 @@ compare_numbers(=\=, X, Y) :- X =\= Y.
 %  Test is true in S; the first witness is kept.
 %  A compiled test with a view (view.pl) is answered from it.
 holds_once(D, S, '$ct'(Id, Vars)) :- D:'$view'(Id, Spec), !,
-    view:view_once(D, S, Id, Spec, Vars).
+    view:view_answer(D, S, Id, Spec, Vars, Answer),
+    Answer == yes.
 holds_once(D, S, T) :- once(holds(D, S, T)).
+
+%! holds_answer(+D, +S, +Test, -Answer) is det.
+%  holds_once/3 as an answer, yes (the first witness kept) or no, for the
+%  tests of if and while: a view learns from a test whose answer is no as
+%  well (view.pl), which a failing call would take back.
+holds_answer(D, S, '$ct'(Id, Vars), Answer) :- D:'$view'(Id, Spec), !,
+    view:view_answer(D, S, Id, Spec, Vars, Answer).
+holds_answer(D, S, T, Answer) :-
+    (   once(holds(D, S, T)) -> Answer = yes ; Answer = no ).
 
 %! action_model(+D, +A, -Pre, -Eff, -Cost) is nondet.
 %  The descriptive model of ground command A, in the domain's order.

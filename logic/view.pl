@@ -1,6 +1,6 @@
 :- module(view,
           [ view_spec/5,           % +D, +Test, +Vars, -Spec, -Clauses
-            view_once/5,           % +D, +S, +Id, +Spec, ?Vars
+            view_answer/6,         % +D, +S, +Id, +Spec, ?Vars, -Answer
             tree_changes/3,        % +T0, +T, -Keys
             noted/2                % +Log, +SV
           ]).
@@ -80,8 +80,10 @@ conjuncts([A|B], L) :- !, conjuncts(A, LA), conjuncts(B, LB), append(LA, LB, L).
 conjuncts((A, B), L) :- !, conjuncts(A, LA), conjuncts(B, LB), append(LA, LB, L).
 conjuncts(T, [T]).
 
-%! view_once(+D, +S, +Id, +Spec, ?Vars) is semidet.
-%  The first answer of compiled test Id in state S. When the scanned
+%! view_answer(+D, +S, +Id, +Spec, ?Vars, -Answer) is det.
+%  Answer is yes (Vars bound to the first answer of compiled test Id in
+%  state S) or no; det, so that what a view learnt in a state whose
+%  answer is no is kept (a failing test would take it back). When the scanned
 %  variable is unbound and every other variable of Vars is ground or
 %  unbound, the test is answered afresh, counting what that costs (in
 %  inferences), until 8 answers in a row have cost 500 inferences each on
@@ -91,7 +93,7 @@ conjuncts(T, [T]).
 %  is dropped, and the bar for making it again doubles; one that costs
 %  less is compared again after twice as many answers (up to 1,024). A view that
 %  reads a pattern is dropped for good.
-view_once(D, S, Id, Spec, Vars) :-
+view_answer(D, S, Id, Spec, Vars, Answer) :-
     S = state(_, _),
     Spec = view(XPos, _, _),
     nth1(XPos, Vars, X), var(X),
@@ -108,10 +110,9 @@ view_once(D, S, Id, Spec, Vars) :-
     ->  true
     ;   put_assoc(Key, Views0, E, Views),
         b_setval(rae_views, vc(K1, Views))
-    ),
-    Answer == yes.
-view_once(D, S, Id, _, Vars) :-
-    once(D:'$test'(Id, S, Vars)).
+    ).
+view_answer(D, S, Id, _, Vars, Answer) :-
+    afresh(D, S, Id, Vars, Answer).
 
 %  scan(+Entry0, +D, +S, +Id, +Spec, ?Vars, -Entry, -Answer): Answer (yes,
 %  with Vars bound, or no) and the key's entry after it:

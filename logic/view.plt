@@ -85,4 +85,35 @@ test(views_same_plan) :-
     assertion(B1 > B0),                  % a view answered some scans
     assertion(B2 == B1).                 % and none without them
 
+%  A scan whose test reads a pattern (on(_, s1), no default): once its view
+%  is made, the first evaluation drops it for good; the plan is the same.
+pattern_domain(File) :-
+    tmp_file_stream(text, File, Out), close(Out),
+    numlist(1, 300, Ns),
+    findall(B, ( member(N, Ns), atom_concat(x, N, B) ), Bs),
+    atomic_list_concat(Bs, ', ', Boxes),
+    open(File, write, S),
+    format(S, "type(box, [~w]). type(spot, [s1, s2]).~n", [Boxes]),
+    format(S, "state_var(on(box, spot), boolean). state_var(done(box), boolean, f).~n", []),
+    format(S, "action(place(B, S), [\\+ on(B, S) = t], [on(B, S) := t]).~n", []),
+    format(S, "action(finish(B), [done(B) = f], [done(B) := t]).~n", []),
+    format(S, "derived(taken(S), [on(_, S) = t]).~n", []),
+    format(S, "method(m_fill, fill, [], [ if(some(B, [isa(B, box), done(B) = f, \\+ taken(s1)]), [place(B, s1), finish(B), fill], if(some(B2, [isa(B2, box), done(B2) = f]), [finish(B2), fill], [])) ]).~n", []),
+    close(S).
+
+test(pattern_drops_view) :-
+    pattern_domain(File),
+    load_domain([File], D, _),
+    delete_file(File),
+    domain_initial_state(D, S0),
+    findall(I, D:'$view'(I, _), [V1, V2]),
+    serpe_plan(D, S0, [fill], [], result(St, P, _, _, _)),
+    findall(I, D:'$view'(I, _), After),
+    assertion(St == solved),
+    assertion(After == [V2]),            % the first scan's view is gone
+    assertion(V1 \== V2),
+    length(P, Len), assertion(Len == 301),
+    serpe_plan(D, S0, [fill], [views(false)], result(_, P2, _, _, _)),
+    assertion(P2 == P).
+
 :- end_tests(view).
