@@ -213,18 +213,35 @@ eval_at(D, S, XPos, RId, Vars, I, Res, Reads) :-
     D:'$view_obj'(I, RId, O),
     copy_term(Vars, V1),
     nth1(XPos, V1, O),
-    Log = log([], ok),
+    Log = log([], ok, 0, _, _, _, _, _, _, _, _, _, _, _, _),
     (   D:'$test'(RId, rec(S, Log), V1) -> Res = yes(V1) ; Res = no ),
     arg(2, Log, ok),
-    arg(1, Log, Rs0),
+    arg(3, Log, N),
+    arg(1, Log, More),
+    logged(N, Log, More, Rs0),
     sort(Rs0, Reads).
+
+logged(0, _, Rs, Rs) :- !.
+logged(N, Log, Rs0, Rs) :-
+    I is N + 3, arg(I, Log, SV),
+    N1 is N - 1,
+    logged(N1, Log, [SV|Rs0], Rs).
 
 %! noted(+Log, +SV) is det.
 %  A read of ground state variable SV noted in the Log of a `rec/2`
-%  state, in a way backtracking does not undo.
+%  state, in a way backtracking does not undo: the first 12 in arguments
+%  of their own (nb_setarg/3 copies only SV), the others in a list (each
+%  note copies it).
 noted(Log, SV) :-
-    arg(1, Log, Rs),
-    nb_setarg(1, Log, [SV|Rs]).
+    arg(3, Log, N),
+    (   N < 12
+    ->  I is N + 4,
+        nb_setarg(I, Log, SV),
+        N1 is N + 1,
+        nb_setarg(3, Log, N1)
+    ;   arg(1, Log, Rs),
+        nb_setarg(1, Log, [SV|Rs])
+    ).
 
 %  update(...): the view brought from its state to S: the objects whose
 %  answers read a state variable that differs are evaluated again.
