@@ -505,8 +505,9 @@ compare_numbers(=\=, X, Y) :- X =\= Y.
 %! holds_once(+D, +S, +Test) is semidet.
 %  Test is true in S; the first witness is kept.
 %  A compiled test with a view (view.pl) is answered from it.
-holds_once(D, S, '$ct'(Id, Vars)) :- D:'$view'(Id, Spec), !,
-    view:view_answer(D, S, Id, Spec, Vars, Answer),
+holds_once(D, S, T) :-
+    T = '$ct'(Id, _), D:'$view'(Id, _), !,
+    holds_answer(D, S, T, Answer),
     Answer == yes.
 holds_once(D, S, T) :- once(holds(D, S, T)).
 
