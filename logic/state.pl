@@ -269,7 +269,7 @@ entry(rec(S, Log), SV, Default, V) :-    % a state that notes its reads (view.pl
 explicit_entry(state(T, _), SV, V) :- matching(SV, T, V).
 explicit_entry(db(M, K), SV, V) :- M:'$sv_value'(K, _, SV, V).
 explicit_entry(rec(S, Log), SV, V) :-    % a pattern: no view can follow it
-    nb_setarg(2, Log, pattern),
+    nb_setarg(1, Log, pattern),
     explicit_entry(S, SV, V).
 
 %  part_entries: the state variables matching SV in standard order (the

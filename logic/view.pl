@@ -208,40 +208,30 @@ dep_pairs([SV|SVs], I, [SV-I|Ps0], Ps) :- dep_pairs(SVs, I, Ps0, Ps).
 
 %  eval_at(...): the answer for the I-th object (yes(Vars) with its first
 %  witness, or no) and the state variables it read; fails if it read a
-%  pattern.
+%  pattern. The evaluation runs inside findall/3, so that backtracking
+%  takes back everything it made but the answer and the reads it noted
+%  (in the recorded database, not on the stacks: see noted/2).
 eval_at(D, S, XPos, RId, Vars, I, Res, Reads) :-
     D:'$view_obj'(I, RId, O),
+    findall(R-Rs, eval_rec(D, S, XPos, RId, Vars, O, R, Rs), [Res-Reads]).
+
+eval_rec(D, S, XPos, RId, Vars, O, Res, Reads) :-
     copy_term(Vars, V1),
     nth1(XPos, V1, O),
-    Log = log([], ok, 0, _, _, _, _, _, _, _, _, _, _, _, _),
+    Log = log(ok),
     (   D:'$test'(RId, rec(S, Log), V1) -> Res = yes(V1) ; Res = no ),
-    arg(2, Log, ok),
-    arg(3, Log, N),
-    arg(1, Log, More),
-    logged(N, Log, More, Rs0),
+    findall(SV, ( recorded(rae_view_reads, SV, Ref), erase(Ref) ), Rs0),
+    arg(1, Log, ok),
     sort(Rs0, Reads).
 
-logged(0, _, Rs, Rs) :- !.
-logged(N, Log, Rs0, Rs) :-
-    I is N + 3, arg(I, Log, SV),
-    N1 is N - 1,
-    logged(N1, Log, [SV|Rs0], Rs).
-
 %! noted(+Log, +SV) is det.
-%  A read of ground state variable SV noted in the Log of a `rec/2`
-%  state, in a way backtracking does not undo: the first 12 in arguments
-%  of their own (nb_setarg/3 copies only SV), the others in a list (each
-%  note copies it).
-noted(Log, SV) :-
-    arg(3, Log, N),
-    (   N < 12
-    ->  I is N + 4,
-        nb_setarg(I, Log, SV),
-        N1 is N + 1,
-        nb_setarg(3, Log, N1)
-    ;   arg(1, Log, Rs),
-        nb_setarg(1, Log, [SV|Rs])
-    ).
+%  A read of ground state variable SV noted for the evaluation in
+%  progress, in a way backtracking does not undo: in the recorded
+%  database, which copies SV there and leaves the stacks alone
+%  (nb_setarg/3 would keep everything made so far from being taken back
+%  by backtracking, until the next garbage collection).
+noted(_, SV) :-
+    recordz(rae_view_reads, SV).
 
 %  update(...): the view brought from its state to S: the objects whose
 %  answers read a state variable that differs are evaluated again.
