@@ -3,7 +3,7 @@ bound to fail are skipped, with the same plans as without it."""
 import pytest
 
 from actor import Status, load_domain
-from conftest import DOMAINS
+from conftest import plan_both_ways
 from examples import EXAMPLES
 from test_hddl import BENCH, needs_bench
 
@@ -60,8 +60,7 @@ def test_a_state_that_actions_change_is_not_checked_ahead(tmp_path):
 @pytest.mark.parametrize("name,domain,problem,task", [e[:4] for e in EXAMPLES],
                          ids=[e[0] for e in EXAMPLES])
 def test_same_plans_with_and_without_pruning(name, domain, problem, task):
-    dom = load_domain(DOMAINS / domain, DOMAINS / problem if problem else None)
-    on, off = dom.plan(task), dom.plan(task, prune=False)
+    on, off = plan_both_ways(domain, problem, task, prune=False)
     assert on.status == off.status
     assert on.plan == off.plan
     assert on.stats.nodes <= off.stats.nodes

@@ -4,7 +4,7 @@ import pytest
 
 from actor import Status, load_domain
 from actor.generate import blocks_problem
-from conftest import DOMAINS
+from conftest import DOMAINS, plan_both_ways
 from examples import EXAMPLES
 
 # A scan whose test reads a pattern (the entries of on(_, X), a state
@@ -51,7 +51,6 @@ def test_a_scan_that_reads_a_pattern_is_answered_afresh(tmp_path):
 @pytest.mark.parametrize("name,domain,problem,task", [e[:4] for e in EXAMPLES],
                          ids=[e[0] for e in EXAMPLES])
 def test_examples_same_plans(name, domain, problem, task):
-    dom = load_domain(DOMAINS / domain, DOMAINS / problem if problem else None)
-    on, off = dom.plan(task), dom.plan(task, views=False)
+    on, off = plan_both_ways(domain, problem, task, views=False)
     assert on.status == off.status
     assert on.plan == off.plan
