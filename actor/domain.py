@@ -48,14 +48,16 @@ class Domain:
     def plan(self, task: Optional[str] = None, *, strategy: str = "dfs",
              time_limit: Optional[float] = None, node_limit: Optional[int] = None,
              depth_limit: Optional[int] = None, validate: bool = True,
-             prune: bool = True, classical: str = "asp", views: bool = True) -> PlanResult:
+             prune: bool = True, classical: str = "asp",
+             views: Union[bool, str] = True) -> PlanResult:
         """SeRPE on `task` from the initial state (or, with no task, on the
         problem's tasks in order). Strategy "dfs" (depth first in method
         order) or "id" (iterative deepening on the refinement depth).
         `prune=False` turns off the look-ahead pruning (logic/prune.pl),
         to measure what it saves; the plans are the same, as with
         `views=False` (scans over a type answered afresh in every state,
-        not by their views: logic/view.pl). `classical`: who
+        not by their views: logic/view.pl) and `views="always"` (every
+        scan by its view, from its first answer on). `classical`: who
         plans a goal no method applies to, "asp" (clingo, the default) or
         "prolog" (iterative deepening up to 8 actions)."""
         opts = plan_options(strategy, time_limit, node_limit, depth_limit, prune=prune,
@@ -126,7 +128,8 @@ def check_limits(**limits) -> None:
 
 def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=None, *,
                  outcomes: bool = False, stack: Optional[list[int]] = None,
-                 prune: bool = True, classical: str = "asp", views: bool = True) -> str:
+                 prune: bool = True, classical: str = "asp",
+                 views: Union[bool, str] = True) -> str:
     """The options of a planning call, as the logic engine reads them.
     `outcomes`: the planner may assume the outcomes the domain declares
     (outcome/3), as an actor that replans does; `stack`: element ids whose
@@ -140,6 +143,8 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
                                         for v in (node_limit, depth_limit, horizon))
     if classical not in ("asp", "prolog"):
         raise RaeError(f"unknown classical planner {classical!r}: use asp or prolog")
+    if views not in (True, False, "always"):
+        raise RaeError(f"unknown views setting {views!r}: use True, False or 'always'")
     return json.dumps({"strategy": strategy, "time_limit": time_limit,
                        "node_limit": node_limit, "depth_limit": depth_limit, "horizon": horizon,
                        "outcomes": outcomes, "stack": stack, "prune": prune,

@@ -65,7 +65,9 @@ Before a candidate is tried, the look-ahead checks of prune.pl drop
 instances whose later steps are bound to fail (option prune(false) turns
 this off, to measure it). Likewise tables(false) keeps calls from lending
 their answers (answer_slot/6), and views(false) has scans over a type
-answered afresh in every state instead of by their views (view.pl).
+answered afresh in every state instead of by their views (view.pl);
+views(always) gives every scan its view from its first answer on and
+keeps it (for the tests: the answers are the same either way).
 
 Options: strategy(dfs|id), depth_limit(N), node_limit(N), time_limit(Sec),
 horizon(H) (SeRPE-Lookahead: stop at the first H actions of a plan and
@@ -135,7 +137,9 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ),
     (   option(views(false), Options)     % scans answered by views (view.pl)
     ->  b_setval(rae_views, off)
-    ;   empty_assoc(NoViews), b_setval(rae_views, vc(0, NoViews))
+    ;   option(views(always), Options)    % (every scan, from its first answer on)
+    ->  empty_assoc(NoViews), b_setval(rae_views, vc(0, NoViews, always))
+    ;   empty_assoc(NoViews), b_setval(rae_views, vc(0, NoViews, auto))
     ),
     nb_setval(serpe_low, 1000000000),
     (   D:'$body_assigns' -> b_setval(serpe_replay, false) ; b_setval(serpe_replay, true) ),

@@ -98,21 +98,27 @@ view_answer(D, S, Id, Spec, Vars, Answer) :-
     Spec = view(XPos, _, _),
     nth1(XPos, Vars, X), var(X),
     maplist(key_arg, Vars, KeyArgs),
-    (   nb_current(rae_views, C) -> C = vc(K, Views0) ; K = 0, empty_assoc(Views0) ),
+    (   nb_current(rae_views, C) -> C = vc(K, Views0, Mode) ; K = 0, empty_assoc(Views0), Mode = auto ),
     !,                                       % (rae_views = off: no views)
     Key = Id-KeyArgs,
     (   get_assoc(Key, Views0, E0) -> K1 = K
-    ;   K < 64 -> K1 is K + 1, E0 = plain(0, 0, 500)
+    ;   K < 64 -> K1 is K + 1, first_entry(Mode, E0)
     ;   K1 = K, E0 = never
     ),
     scan(E0, D, S, Id, Spec, Vars, E, Answer),
     (   E == E0
     ->  true
     ;   put_assoc(Key, Views0, E, Views),
-        b_setval(rae_views, vc(K1, Views))
+        b_setval(rae_views, vc(K1, Views, Mode))
     ).
 view_answer(D, S, Id, _, Vars, Answer) :-
     afresh(D, S, Id, Vars, Answer).
+
+%  first_entry(+Mode, -Entry): a key's entry before its first answer;
+%  in mode always (SeRPE's option views(always)) the bar is 0 and the
+%  comparison window never ends, so the view is made at once and kept.
+first_entry(auto, plain(0, 0, 500)).
+first_entry(always, plain(8, 0, 0)).
 
 %  scan(+Entry0, +D, +S, +Id, +Spec, ?Vars, -Entry, -Answer): Answer (yes,
 %  with Vars bound, or no) and the key's entry after it:
@@ -126,7 +132,8 @@ scan(plain(Q, Inf, Bar), D, S, Id, Spec, Vars, E, Answer) :-
         build(D, S, XPos, N, RId, Vars, View),
         flag(rae_views_built, B, B + 1),     % (counted for the tests)
         Cost is Inf / Q,
-        viewed(View, D, S, Id, Vars, v(View, Cost, 0, 0, Bar, 32), E, Answer)
+        (   Bar =:= 0 -> W = inf ; W = 32 ),
+        viewed(View, D, S, Id, Vars, v(View, Cost, 0, 0, Bar, W), E, Answer)
     ;   costed_afresh(D, S, Id, Vars, Answer, Cost),
         (   Q >= 8 -> E = plain(1, Cost, Bar) ; Q1 is Q + 1, Inf1 is Inf + Cost, E = plain(Q1, Inf1, Bar) )
     ).
@@ -139,7 +146,7 @@ scan(v(View0, Cost, UQ, UI, Bar, W), D, S, Id, view(XPos, _, RId), Vars, E, Answ
     ),
     statistics(inferences, I1),
     UQ1 is UQ + 1, UI1 is UI + I1 - I0,
-    (   UQ1 < W
+    (   ( W == inf ; UQ1 < W )
     ->  E1 = v(View, Cost, UQ1, UI1, Bar, W)
     ;   statistics(inferences, I2),          % what afresh costs now
         \+ \+ afresh(D, S, Id, Vars, _),

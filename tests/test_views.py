@@ -1,5 +1,7 @@
 """Views (logic/view.pl): scans over a type answered incrementally, with
 the same answers, so the same plans, as answering them afresh."""
+import random
+
 import pytest
 
 from actor import Status, load_domain
@@ -53,4 +55,59 @@ def test_a_scan_that_reads_a_pattern_is_answered_afresh(tmp_path):
 def test_examples_same_plans(name, domain, problem, task):
     on, off = plan_both_ways(domain, problem, task, views=False)
     assert on.status == off.status
+    assert on.plan == off.plan
+
+
+def random_scans_domain(seed: int) -> str:
+    """A seeded domain whose method scans items with a random test of the
+    state: levels, flags, links from item to item read through (so that
+    an answer reads other objects' state), derived predicates, negation,
+    disjunction and a rigid relation. Every step raises a level or sets a
+    flag, so the refinement ends."""
+    rng = random.Random(seed)
+    n = rng.randint(16, 40)
+    items = [f"i{k}" for k in range(1, n + 1)]
+    lines = [f"type(item, [{', '.join(items)}]).",
+             "state_var(lvl(item), between(0, 3)).",
+             "state_var(flag(item), boolean, f).",
+             "state_var(link(item), [none | item]).",
+             "action(raise(X), [lvl(X) = L, L < 3], [lvl(X) := L + 1]).",
+             "action(mark(X), [flag(X) = f], [flag(X) := t]).",
+             "action(relink(X, Y), [], [link(X) := Y]).",
+             "derived(good(X), [(lvl(X) >= 2 ; flag(X) = t)]).",
+             "derived(hot(X), [link(X) = Y, Y \\= none, lvl(Y) > lvl(X)]).",
+             "derived(deep(X), [link(X) = Y, Y \\= none, good(Y)])."]
+    for it in items:
+        link = rng.choice(["none"] + items)
+        lines.append(f"init(lvl({it}), {rng.randint(0, 3)}). init(link({it}), {link}).")
+        if rng.random() < 0.3:
+            lines.append(f"init(flag({it}), t).")
+    for _ in range(n):
+        lines.append(f"rel({rng.choice(items)}, {rng.choice(items)}).")
+    lits = ["lvl(X) = 0", "lvl(X) < 2", "\\+ good(X)", "good(X)", "hot(X)", "\\+ hot(X)",
+            "deep(X)", "\\+ deep(X)", "(rel(X, Z), lvl(Z) < 3)", "\\+ rel(X, _)",
+            "(flag(X) = t ; lvl(X) = 1)", "link(X) \\= none"]
+
+    def test(var, last):
+        picked = rng.sample(lits, rng.randint(0, 2))
+        return ", ".join([f"isa({var}, item)"] + [p.replace("X", var) for p in picked] + [last])
+
+    first = test("X", "lvl(X) < 3")
+    second = test("Y", "flag(Y) = f")
+    relink = rng.choice(items)
+    lines.append(
+        "method(m_work, work, [], "
+        f"[ if(some(X, [{first}]), [raise(X), work], "
+        f"if(some(Y, [{second}]), [mark(Y), relink({relink}, Y), work], [])) ]).")
+    lines.append("task(work).")
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("seed", range(30))
+def test_random_scans_same_plans_with_views_always(tmp_path, seed):
+    p = tmp_path / "scans.pl"
+    p.write_text(random_scans_domain(seed))
+    dom = load_domain(p)
+    on, off = dom.plan(views="always"), dom.plan(views=False)
+    assert on.status is Status.SOLVED and on.valid
     assert on.plan == off.plan
