@@ -62,8 +62,9 @@ def random_scans_domain(seed: int) -> str:
     """A seeded domain whose method scans items with a random test of the
     state: levels, flags, links from item to item read through (so that
     an answer reads other objects' state), derived predicates, negation,
-    disjunction and a rigid relation. Every step raises a level or sets a
-    flag, so the refinement ends."""
+    disjunction and a rigid relation; then a while loop whose scan has a
+    bound variable (the tag it sweeps) and a witness. Every step raises a
+    level or sets a flag, so the refinement ends."""
     rng = random.Random(seed)
     n = rng.randint(16, 40)
     items = [f"i{k}" for k in range(1, n + 1)]
@@ -99,7 +100,14 @@ def random_scans_domain(seed: int) -> str:
         "method(m_work, work, [], "
         f"[ if(some(X, [{first}]), [raise(X), work], "
         f"if(some(Y, [{second}]), [mark(Y), relink({relink}, Y), work], [])) ]).")
-    lines.append("task(work).")
+    # a while loop whose scan has a bound key (the tag) and a witness (L)
+    lines.append("type(tag, [t1, t2]).")
+    lines.append("state_var(owner(item), tag).")
+    for it in items:
+        lines.append(f"init(owner({it}), {rng.choice(['t1', 't2'])}).")
+    third = test("W", "owner(W) = T, lvl(W) = L, L < 3")
+    lines.append(f"method(m_sweep(T), sweep(T), [], [ while(some(W-L, [{third}]), [raise(W)]) ]).")
+    lines.append("task(work). task(sweep(t1)). task(sweep(t2)).")
     return "\n".join(lines) + "\n"
 
 
