@@ -31,9 +31,11 @@ computes again only the objects whose answers read one of them, and
 gives the first object that has a witness.
 
 A test qualifies (view_spec/5, at load time) when it is a conjunction whose
-first literal is `isa(X, Type)` for a variable X, over a type with at
-least 16 objects, and its rest does nothing but read the state (no
-`free/1`). Its answers are those of the test itself: for each object the
+first literal is `isa(X, Type)` for a variable X, or a test `SV = E` of a
+state variable with a default whose one variable argument is X (it
+enumerates X over the argument's type in the same order), over a type
+with at least 16 objects, and its rest does nothing but read the state
+(no `free/1`). Its answers are those of the test itself: for each object the
 first witness of the rest, the object order that of `'$isa'/2`. The state
 variables an answer reads are recorded by evaluating the rest on
 `rec(S, Log)`, a state that reads as S does and notes each ground state
@@ -54,22 +56,49 @@ are the same).
 
 %! view_spec(+D, +Test, +Vars, -Spec, -Clauses) is semidet.
 %  Test (with variables Vars, as its compiled clause has them)
-%  qualifies for a view: Spec = view(XPos, N, RestId), the position of
-%  the scanned variable in Vars, the number of the type's objects, and the
+%  qualifies for a view: Spec = view(XPos, N, RestId, Bound), the position
+%  of the scanned variable in Vars, the number of the type's objects, the
 %  id of the compiled clause for the rest of the test, which Clauses holds
-%  with the facts '$view_obj'(I, RestId, Object) for the objects in order.
-view_spec(D, Test, Vars, view(XPos, N, RId), [('$test'(RId, S, Vars) :- G)|Objs]) :-
-    conjuncts(Test, [isa(X, Type)|Rest]),
+%  with the facts '$view_obj'(I, RestId, Object) for the objects in order,
+%  and the positions in Vars of the variables that must be bound when the
+%  test is asked.
+%
+%  The scan is `isa(X, Type)` first, or a first literal `SV = E` (or
+%  `SV \= E`) whose state variable has a default and has X as its one
+%  variable argument: such a read enumerates X over its argument's type in
+%  the same order (state_var_value/4), provided the state variable's
+%  other arguments are bound when it is asked (Bound), and the literal
+%  stays the first of the rest.
+view_spec(D, Test, Vars, view(XPos, N, RId, Bound), [('$test'(RId, S, Vars) :- G)|Objs]) :-
+    conjuncts(Test, [First|Rest0]),
+    scan_generator(First, D, X, Type, Rest0, Rest, Others),
     Rest \== [],
-    var(X), atom(Type),
     \+ ( sub_term(T, Rest), nonvar(T), T = free(_) ),
     nth1(XPos, Vars, V), V == X, !,
+    findall(P, ( member(O, Others), nth1(P, Vars, W), W == O ), Bound),
     findall(O, D:'$isa'(O, Type), Os0),
     list_to_set(Os0, Os),
     length(Os, N), N >= 16,
     compile:next_id(RId),
     findall('$view_obj'(I, RId, O), nth1(I, Os, O), Objs),
     compile:compile_goal(D, Rest, S, G).
+
+%  scan_generator(+First, +D, -X, -Type, +Rest0, -Rest, -Others): the
+%  first literal of a test scans X over Type; Rest is what remains to test
+%  for each X, Others the variables that must be bound when it is asked.
+scan_generator(isa(X, Type), _, X, Type, Rest, Rest, []) :-
+    var(X), atom(Type).
+scan_generator(First, D, X, Type, Rest0, [First|Rest0], Others) :-
+    First =.. [Op, SV, _], memberchk(Op, [=, \=]),
+    compound(SV), compound_name_arguments(SV, Name, Args),
+    length(Args, A),
+    D:'$sv'(Name, A, ArgTypes, _, default(_)),
+    include(var, Args, [X]),                  % one argument is a variable
+    nth1(K, Args, Y), Y == X, nth1(K, ArgTypes, Type), D:'$type'(Type),
+    exclude(==(X), Args, Args1),
+    term_variables(Args1, Others0),
+    \+ ( member(O, Others0), O == X ),
+    Others = Others0.
 
 %  conjuncts(+Test, -List): the conjuncts of Test, a list, a `,` chain or
 %  some(_, Test).
@@ -95,8 +124,9 @@ conjuncts(T, [T]).
 %  reads a pattern is dropped for good.
 view_answer(D, S, Id, Spec, Vars, Answer) :-
     S = state(_, _),
-    Spec = view(XPos, _, _),
+    Spec = view(XPos, _, _, Bound),
     nth1(XPos, Vars, X), var(X),
+    forall(member(P, Bound), ( nth1(P, Vars, B), ground(B) )),
     maplist(key_arg, Vars, KeyArgs),
     (   nb_current(rae_views, C) -> C = vc(K, Views0, Mode) ; K = 0, empty_assoc(Views0), Mode = auto ),
     !,                                       % (rae_views = off: no views)
@@ -128,7 +158,7 @@ scan(never, D, S, Id, _, Vars, never, Answer) :-
     afresh(D, S, Id, Vars, Answer).
 scan(plain(Q, Inf, Bar), D, S, Id, Spec, Vars, E, Answer) :-
     (   Q >= 8, Inf >= Bar * Q
-    ->  Spec = view(XPos, N, RId),
+    ->  Spec = view(XPos, N, RId, _),
         build(D, S, XPos, N, RId, Vars, View),
         flag(rae_views_built, B, B + 1),     % (counted for the tests)
         Cost is Inf / Q,
@@ -137,7 +167,7 @@ scan(plain(Q, Inf, Bar), D, S, Id, Spec, Vars, E, Answer) :-
     ;   costed_afresh(D, S, Id, Vars, Answer, Cost),
         (   Q >= 8 -> E = plain(1, Cost, Bar) ; Q1 is Q + 1, Inf1 is Inf + Cost, E = plain(Q1, Inf1, Bar) )
     ).
-scan(v(View0, Cost, UQ, UI, Bar, W), D, S, Id, view(XPos, _, RId), Vars, E, Answer) :-
+scan(v(View0, Cost, UQ, UI, Bar, W), D, S, Id, view(XPos, _, RId, _), Vars, E, Answer) :-
     S = state(Tree, _),
     statistics(inferences, I0),
     (   View0 = view(T0, _, _, _, _), same_term(T0, Tree)

@@ -63,7 +63,9 @@ def random_scans_domain(seed: int) -> str:
     state: levels, flags, links from item to item read through (so that
     an answer reads other objects' state), derived predicates, negation,
     disjunction and a rigid relation; then a while loop whose scan has a
-    bound variable (the tag it sweeps) and a witness. Every step raises a
+    bound variable (the tag it sweeps) and a witness. A scan's generator
+    is the type or a state variable with a default (`flag(Y) = f`,
+    `owner(W) = T`), whose read enumerates the items in the same order. Every step raises a
     level or sets a flag, so the refinement ends."""
     rng = random.Random(seed)
     n = rng.randint(16, 40)
@@ -89,12 +91,15 @@ def random_scans_domain(seed: int) -> str:
             "deep(X)", "\\+ deep(X)", "(rel(X, Z), lvl(Z) < 3)", "\\+ rel(X, _)",
             "(flag(X) = t ; lvl(X) = 1)", "link(X) \\= none"]
 
-    def test(var, last):
+    def test(var, last, gen=None):
         picked = rng.sample(lits, rng.randint(0, 2))
-        return ", ".join([f"isa({var}, item)"] + [p.replace("X", var) for p in picked] + [last])
+        return ", ".join([gen or f"isa({var}, item)"] + [p.replace("X", var) for p in picked]
+                         + [last])
 
     first = test("X", "lvl(X) < 3")
-    second = test("Y", "flag(Y) = f")
+    # the second scan's generator is either the type or the state variable
+    # flag(Y) (it has a default, so its read enumerates the items in order)
+    second = test("Y", "flag(Y) = f", rng.choice([None, "flag(Y) = f"]))
     relink = rng.choice(items)
     lines.append(
         "method(m_work, work, [], "
@@ -102,10 +107,13 @@ def random_scans_domain(seed: int) -> str:
         f"if(some(Y, [{second}]), [mark(Y), relink({relink}, Y), work], [])) ]).")
     # a while loop whose scan has a bound key (the tag) and a witness (L)
     lines.append("type(tag, [t1, t2]).")
-    lines.append("state_var(owner(item), tag).")
+    lines.append("state_var(owner(item), tag, t1).")
     for it in items:
-        lines.append(f"init(owner({it}), {rng.choice(['t1', 't2'])}).")
-    third = test("W", "owner(W) = T, lvl(W) = L, L < 3")
+        if rng.random() < 0.5:
+            lines.append(f"init(owner({it}), t2).")
+    third = test("W", "lvl(W) = L, L < 3", rng.choice([None, "owner(W) = T"]))
+    if "owner(W) = T" not in third:
+        third += ", owner(W) = T"
     lines.append(f"method(m_sweep(T), sweep(T), [], [ while(some(W-L, [{third}]), [raise(W)]) ]).")
     lines.append("task(work). task(sweep(t1)). task(sweep(t2)).")
     return "\n".join(lines) + "\n"
