@@ -31,3 +31,10 @@ EXAMPLES = [
     ("blocks-sussman", "blocks.pl", "blocks_sussman.pl", None, "solved",
      ["unstack(c,a)", "putdown(c)", "pickup(b)", "stack(b,c)", "pickup(a)", "stack(a,b)"], None),
 ]
+
+
+def each_example(test):
+    """Parametrize `test(name, domain, problem, task)` over the registry."""
+    import pytest
+    return pytest.mark.parametrize("name,domain,problem,task", [e[:4] for e in EXAMPLES],
+                                   ids=[e[0] for e in EXAMPLES])(test)

@@ -4,7 +4,7 @@ import pytest
 
 from actor import Status, load_domain
 from conftest import plan_both_ways
-from examples import EXAMPLES
+from examples import each_example
 from test_hddl import BENCH, needs_bench
 
 # stow(I, B): the first method prepares the item where it lies (many ways,
@@ -57,8 +57,7 @@ def test_a_state_that_actions_change_is_not_checked_ahead(tmp_path):
     assert on.plan == ["twiddle(k1)", "twiddle(k1)", "twiddle(k1)", "put(a1,b1,x)"]
 
 
-@pytest.mark.parametrize("name,domain,problem,task", [e[:4] for e in EXAMPLES],
-                         ids=[e[0] for e in EXAMPLES])
+@each_example
 def test_same_plans_with_and_without_pruning(name, domain, problem, task):
     on, off = plan_both_ways(domain, problem, task, prune=False)
     assert on.status == off.status

@@ -7,7 +7,7 @@ import pytest
 from actor import Status, load_domain
 from actor.generate import blocks_problem
 from conftest import DOMAINS, plan_both_ways
-from examples import EXAMPLES
+from examples import each_example
 
 # A scan whose test reads a pattern (the entries of on(_, X), a state
 # variable with no default): its answer can change with entries that do
@@ -50,8 +50,7 @@ def test_a_scan_that_reads_a_pattern_is_answered_afresh(tmp_path):
     assert len(on.plan) == 301
 
 
-@pytest.mark.parametrize("name,domain,problem,task", [e[:4] for e in EXAMPLES],
-                         ids=[e[0] for e in EXAMPLES])
+@each_example
 def test_examples_same_plans(name, domain, problem, task):
     on, off = plan_both_ways(domain, problem, task, views=False)
     assert on.status == off.status
