@@ -96,9 +96,8 @@ scan_generator(First, D, X, Type, Rest0, [First|Rest0], Others) :-
     include(var, Args, [X]),                  % one argument is a variable
     nth1(K, Args, Y), Y == X, nth1(K, ArgTypes, Type), D:'$type'(Type),
     exclude(==(X), Args, Args1),
-    term_variables(Args1, Others0),
-    \+ ( member(O, Others0), O == X ),
-    Others = Others0.
+    term_variables(Args1, Others),            % bound when asked: not X itself
+    \+ ( member(O, Others), O == X ).
 
 %  conjuncts(+Test, -List): the conjuncts of Test, a list, a `,` chain or
 %  some(_, Test).
@@ -247,7 +246,9 @@ dep_pairs([SV|SVs], I, [SV-I|Ps0], Ps) :- dep_pairs(SVs, I, Ps0, Ps).
 %  witness, or no) and the state variables it read; fails if it read a
 %  pattern. The evaluation runs inside findall/3, so that backtracking
 %  takes back everything it made but the answer and the reads it noted
-%  (in the recorded database, not on the stacks: see noted/2).
+%  (in the recorded database, not on the stacks: see noted/2). Reads left
+%  there by an evaluation an exception cut short are taken by the next
+%  one: extra dependencies, which cost a needless evaluation at most.
 eval_at(D, S, XPos, RId, Vars, I, Res, Reads) :-
     D:'$view_obj'(I, RId, O),
     findall(R-Rs, eval_rec(D, S, XPos, RId, Vars, O, R, Rs), [Res-Reads]).
