@@ -1,6 +1,6 @@
 :- module(api,
           [ rae_load/2,          % +FilesJSON, -Out
-            rae_plan/4,          % +D, +TaskText, +OptionsJSON, -Out
+            rae_plan/4,          % +D, +TaskText, +OptionsText, -Out
             rae_trees/2,         % +Ticket, -Out
             rae_forget_trees/2,  % +TicketsJSON, -Out
             rae_instances/3,     % +D, +TaskText, -Out
@@ -21,6 +21,7 @@
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(library(option)).
 :- use_module(domain).
 :- use_module(syntax).
 :- use_module(state).
@@ -252,12 +253,11 @@ flat_render_(D, TaskText, FoundJSON, _{task: TT, instances: Is}) :-
 found_pair([I, Vs0], I-Vs) :- maplist(found_value, Vs0, Vs).
 found_value(V0, V) :- ( string(V0) -> atom_string(V, V0) ; V = V0 ).
 
-%! rae_plan(+D, +TaskText, +OptionsJSON, -Out) is det.
-rae_plan(D, TaskText, OptsJSON, Out) :- reply((plan_(D, TaskText, OptsJSON)), Out).
-plan_(D, TaskText, OptsJSON, Dict) :-
-    json_text_dict(OptsJSON, O),
+%! rae_plan(+D, +TaskText, +OptionsText, -Out) is det.
+rae_plan(D, TaskText, OptsText, Out) :- reply((plan_(D, TaskText, OptsText)), Out).
+plan_(D, TaskText, OptsText, Dict) :-
+    options_text(OptsText, Opts),
     parse_tasks(D, TaskText, Tasks),
-    options(O, Opts),
     domain_initial_state(D, S0),
     plan_dict(D, S0, Tasks, Opts, Dict).
 
@@ -306,14 +306,23 @@ trees_(G, _{trees: TreesJ}) :-
 rae_forget_trees(TicketsJSON, Out) :- reply(forget_trees_(TicketsJSON), Out).
 forget_trees_(TicketsJSON, _{forgotten: N}) :-
     json_text_term(TicketsJSON, Gs),
-    aggregate_all(count, ( member(G, Gs), integer(G), trees_key(G, K),
+    count_solutions(( member(G, Gs), integer(G), trees_key(G, K),
                            nb_current(K, _), nb_delete(K) ), N).
 
-options(O, Opts) :-
-    findall(Opt, ( member(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes, prune, classical, views]),
-                   get_dict(K, O, V), V \== null,
-                   ( atom(V) -> V1 = V ; string(V) -> atom_string(V1, V) ; V1 = V ),
-                   Opt =.. [K, V1] ), Opts).
+%  options_text(+Text, -Opts): the options of a planning call, as the
+%  bridge writes them (actor/domain.py, options_text): a list of Key(Value)
+%  with the keys below; anything else is refused.
+options_text(Text, Opts) :-
+    (   catch(term_string(Opts, Text), _, fail), is_list(Opts), maplist(plan_option, Opts)
+    ->  true
+    ;   throw(bad_input("bad planning options"))
+    ).
+
+plan_option(O) :-
+    compound(O), compound_name_arity(O, K, 1),
+    memberchk(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes,
+                  prune, classical, views, stack]),
+    arg(1, O, V), ground(V).
 
 status_text(solved, solved).
 status_text(no_plan, no_plan).
@@ -465,18 +474,18 @@ validate_ticket_(D, TaskText, PlanJSON, G, Dict) :-
 rae_describe(D, Out) :- reply((describe_(D)), Out).
 describe_(D, _{types: NT, objects: NO, state_vars: NS, commands: NC, actions: NA,
                methods: NM, tasks: Ts, init: NI, problem_tasks: NPT, events: NE}) :-
-    aggregate_all(count, D:'$type'(_), NT0), NT is NT0 - 1,
-    aggregate_all(count, D:'$isa'(_, object), NO),
-    aggregate_all(count, D:'$sv'(_, _, _, _, _), NS),
-    aggregate_all(count, D:'$command'(_, _), NC),
-    aggregate_all(count, D:'$action'(_, _, _, _), NA),
-    aggregate_all(count, D:'$method'(_, _, _, _, _, _, _), NM),
+    count_solutions(D:'$type'(_), NT0), NT is NT0 - 1,
+    count_solutions(D:'$isa'(_, object), NO),
+    count_solutions(D:'$sv'(_, _, _, _, _), NS),
+    count_solutions(D:'$command'(_, _), NC),
+    count_solutions(D:'$action'(_, _, _, _), NA),
+    count_solutions(D:'$method'(_, _, _, _, _, _, _), NM),
     findall(S, ( D:'$method'(task, T, _, _, _, _, _), functor(T, N, A),
                  format(string(S), "~w/~w", [N, A]) ), Ts0),
     sort(Ts0, Ts),
-    aggregate_all(count, D:'$init'(_, _), NI),
-    aggregate_all(count, D:'$task'(_, _, _), NPT),
-    aggregate_all(count, D:'$event'(_, _), NE).
+    count_solutions(D:'$init'(_, _), NI),
+    count_solutions(D:'$task'(_, _, _), NPT),
+    count_solutions(D:'$event'(_, _), NE).
 
 %  ------------------------------------------------------------ acting (Rae)
 
@@ -596,7 +605,7 @@ rae_sim_world_choices(A, Out) :- reply(sim_world_choices_(A), Out).
 sim_world_choices_(A, _{count: N, all: All}) :-
     world_choices(A, Cs), length(Cs, N),
     rae:domain_of(A, D),
-    (   current_predicate(D:world_choice/2) -> aggregate_all(count, D:world_choice(_, _), All)
+    (   current_predicate(D:world_choice/2) -> count_solutions(D:world_choice(_, _), All)
     ;   All = 0
     ).
 
@@ -633,32 +642,30 @@ rae_sim_exogenous(A, Time, Out) :- reply(sim_exogenous_(A, Time), Out).
 sim_exogenous_(A, Time, _{observations: Js}) :-
     sim_exogenous(A, Time, Obs), pairs_json(Obs, Js).
 
-%! rae_actor_plan(+A, +TaskText, +OptionsJSON, -Out) is det.
+%! rae_actor_plan(+A, +TaskText, +OptionsText, -Out) is det.
 %  SeRPE for a task from the actor's current ξ (the planning half of acting
 %  with planning): the same answer as rae_plan/4, from another state.
-rae_actor_plan(A, TaskText, OptsJSON, Out) :- reply(actor_plan_(A, TaskText, OptsJSON), Out).
-actor_plan_(A, TaskText, OptsJSON, Dict) :-
+rae_actor_plan(A, TaskText, OptsText, Out) :- reply(actor_plan_(A, TaskText, OptsText), Out).
+actor_plan_(A, TaskText, OptsText, Dict) :-
     rae:domain_of(A, D),
-    json_text_dict(OptsJSON, O),
+    options_text(OptsText, Opts),
     parse_tasks(D, TaskText, Tasks),
-    options(O, Opts),
     actor_snapshot(A, S0),
     plan_dict(D, S0, Tasks, Opts, Dict).
 
-%! rae_actor_plan_with(+A, +TaskText, +MethodText, +OptionsJSON, -Out) is det.
+%! rae_actor_plan_with(+A, +TaskText, +MethodText, +OptionsText, -Out) is det.
 %  SeRPE from ξ for a task refined first by the given method instance.
-rae_actor_plan_with(A, TaskText, MethodText, OptsJSON, Out) :-
-    reply(actor_plan_with_(A, TaskText, MethodText, OptsJSON), Out).
+rae_actor_plan_with(A, TaskText, MethodText, OptsText, Out) :-
+    reply(actor_plan_with_(A, TaskText, MethodText, OptsText), Out).
 %  With "stack": [Id, ...] in the options (the enclosing elements of the
 %  refinement stack, innermost first), the plan must also finish what each
 %  of them still has to run: a candidate that does its own task but leaves
 %  the rest of the stack unable to finish is not chosen.
-actor_plan_with_(A, TaskText, MethodText, OptsJSON, Dict) :-
+actor_plan_with_(A, TaskText, MethodText, OptsText, Dict) :-
     rae:domain_of(A, D),
-    json_text_dict(OptsJSON, O),
+    options_text(OptsText, Opts),
     parse_text(TaskText, Task), parse_text(MethodText, Head),
-    options(O, Opts),
-    (   get_dict(stack, O, Ids), Ids \== null -> true ; Ids = [] ),
+    option(stack(Ids), Opts, []),
     findall(rest(Code, T), ( member(Id, Ids), A:'$code'(Id, Code), A:'$task_of'(Id, T) ), Rests),
     actor_snapshot(A, S0),
     plan_dict(D, S0, [with_method(Task, Head)|Rests], Opts, Dict).

@@ -46,7 +46,7 @@ flat_instances(D, Task, S0, program(Text, NM)) :-
     nb_setval(flat_aux, 0),
     forall(recorded(flat_used, _, Ref), erase(Ref)),
     task_key(Task, Kind, Target),
-    aggregate_all(count, D:'$method_src'(Kind, _, _, _, _), NM),
+    count_solutions(D:'$method_src'(Kind, _, _, _, _), NM),
     findall(R, method_rules(D, Kind, Target, R), RulesL), append(RulesL, Rules),
     used_names(SVs, Rels, Ders),
     derived_rules(D, Ders, DRules, Rels, Rels1, SVs, SVs1),

@@ -374,7 +374,7 @@ program(D, S0, program(Text, Symbols, Stats)) :-
     findall(I-SV, g_id(_, sv, SV, I), SVs),
     findall(I-V, g_id(_, value, V, I), Vals),
     Symbols = symbols(As, Ts, Ms, SVs, Vals),
-    aggregate_all(count, g_id(_, node, _, _), NN),
-    aggregate_all(count, g_id(_, cond, _, _), NC),
+    count_solutions(g_id(_, node, _, _), NN),
+    count_solutions(g_id(_, cond, _, _), NC),
     length(Fs, NF),
     Stats = stats(NN, NC, NF).

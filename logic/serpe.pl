@@ -115,7 +115,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ->  b_setval(serpe_sreach, true),
         pending_misses(D, Tasks, PMs),
         b_setval(serpe_pending_misses, PMs),
-        (   aggregate_all(count, D:'$goal_atom'(_), NG), NG =< 32
+        (   count_solutions(D:'$goal_atom'(_), NG), NG =< 32
         ->  b_setval(serpe_sreach_few, true)
         ;   b_setval(serpe_sreach_few, false)
         )
@@ -404,7 +404,7 @@ new_answer(Seen, D, Task, S0, S, P0, P, Tree) :-
     (   nb_getval(serpe_closed_cells, C0), C0 < 50000000
     ->  segment(P0, P, Plan),
         kept_state(Plan, S, Kept),           % (the plan gives S back from S0)
-        term_size(Kept-Plan-Tree, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
+        '$term_size'(Kept-Plan-Tree, _, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
         % the tree goes to the recorded database: assertz/1 cannot compile
         % one tens of thousands of levels deep
         recordz(serpe_answer, Task-Tree, Ref),
@@ -563,7 +563,7 @@ broken_goals(D, S0, inst(_, _, Body, _), Depth, K) :-
         action_model(D, A1, Pre, Eff, _),
         once(holds(D, S0, Pre)),
         effects(Eff, D, S0, Assigns),
-        aggregate_all(count, ( member(SV-f, Assigns), D:'$goal_atom'(SV),
+        count_solutions(( member(SV-f, Assigns), D:'$goal_atom'(SV),
                                holds_once(D, S0, SV) ), K)
     ;   Step = task(T), Depth > 1, ground(T)
     ->  Depth1 is Depth - 1,
@@ -602,7 +602,7 @@ settled_breaks(D, S0, inst(_, Task, Body, _), K) :-
     (   callable(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
     greedy([Body], D, N/A, S0, 4, _, [], SVs, S),
     sort(SVs, Written),
-    aggregate_all(count, ( member(G, Written), D:'$goal_atom'(G),
+    count_solutions(( member(G, Written), D:'$goal_atom'(G),
                            holds_once(D, S0, G), \+ holds_once(D, S, G) ), K).
 
 %  greedy(+Code, +D, +Stop, +S0, +Budget0, -Budget, +SVs0, -SVs, -S): S
@@ -822,7 +822,7 @@ fresh_answer(table(_, Act), D, _, Task, S0, S, P0, P, Node, Tree) :- !,
     (   C0 < 50000000,
         ground(Plan)                         % (else the tree's variables are
     ->  kept_state(Plan, S, Kept),           % the plan's): no table of this
-        term_size(Kept-Plan-Node, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
+        '$term_size'(Kept-Plan-Node, _, N), C is C0 + N, nb_setval(serpe_closed_cells, C),
         recordz(serpe_table, Node, Ref),     % call; nor out of room
         assertz(D:'$answered'(Id, H, Task, ans(Plan, Kept, Ref))),
         Tree = tref(Ref)                     % the tree waits in the database
@@ -938,13 +938,21 @@ expand_tree(T, T) :- var(T), !.
 expand_tree(tref(Ref), T) :- !,
     recorded(serpe_table, T0, Ref),
     expand_tree(T0, T).
-expand_tree(node(Task, Inst, Kids0), node(Task, Inst, Kids)) :- !,
+expand_tree(node(Task, Inst0, Kids0), node(Task, Inst, Kids)) :- !,
+    answer_inst(Inst0, Inst),
     expand_trees(Kids0, Kids).
 expand_tree(concurrent(Bs0), concurrent(Bs)) :- !,
     maplist(expand_trees, Bs0, Bs).
 expand_tree(rest(Kids0), rest(Kids)) :- !,
     expand_trees(Kids0, Kids).
 expand_tree(T, T).
+
+%  answer_inst(+Inst0, -Inst): a method instance as an answer's tree keeps
+%  it, without its body: nothing reads a finished tree's bodies (the
+%  validator takes each from its method), and copying them out of the
+%  search (api.pl keeps the trees until read) was half the copy.
+answer_inst(inst(H, T, _, Bs), Inst) :- !, Inst = inst(H, T, [], Bs).
+answer_inst(Inst, Inst).
 
 %  reset_closed(+D): no visits recorded; a slot for each recursive task
 %  name, its counts at 0.
@@ -984,11 +992,13 @@ new_chain(Ctx, Anc0, Anc) :-
 %  The closed sets, tables and answers keep copies (of states, their
 %  differences, plans and trees): at most 50 million cells (some 400 MB)
 %  in all; past that no more are recorded (those recorded still prune, and
-%  are still consumed). Sized: the part of Fact that counts.
+%  are still consumed). Sized: the part of Fact that counts, sized by
+%  '$term_size'/3, which term_size/2 calls (library(terms), whose loading
+%  at a process's first table cost 6 ms).
 record_closed(D, Fact, Sized) :-
     nb_getval(serpe_closed_cells, C0),
     (   C0 < 50000000
-    ->  term_size(Sized, N),
+    ->  '$term_size'(Sized, _, N),
         C is C0 + N, nb_setval(serpe_closed_cells, C),
         assertz(D:Fact)
     ;   true

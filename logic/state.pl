@@ -20,12 +20,26 @@
             gamma_assignments/4,       % +D, +S0, +A, -Pairs
             outcome_state/4,           % +D, +A, +S1, -S
             isa/3,                     % +D, ?Object, ?Type
-            effects/4                  % +Effects, +D, +S, -Assigns
+            effects/4,                 % +Effects, +D, +S, -Assigns
+            count_solutions/2          % :Goal, -N
           ]).
 :- use_module(library(assoc)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(view).
+
+:- meta_predicate count_solutions(0, -).
+
+%! count_solutions(:Goal, -N) is det.
+%  N is the number of solutions of Goal: aggregate_all(count, Goal, N)
+%  without library(aggregate), which is loaded when first called and
+%  costs 11 ms then (a search's first goal-protection check, a second
+%  planning call's forget_trees).
+count_solutions(Goal, N) :-
+    C = count(0),
+    (   call(Goal), arg(1, C, N0), N1 is N0 + 1, nb_setarg(1, C, N1), fail
+    ;   arg(1, C, N)
+    ).
 
 /** <module> States ξ, expressions, tests and the action models γ
 
@@ -87,29 +101,30 @@ state_assign(db(M, K), SV, V, S) :- !,
     retractall(M:'$sv_value'(K, H, SV, _)),
     assertz(M:'$sv_value'(K, H, SV, V)).
 state_assign(state(T0, H0), SV, V, S) :-
-    (   get_assoc(SV, T0, Old)
+    (   replace_entry(T0, SV, V, Old, T)  % the shape stays: no rebalancing
     ->  (   Old == V
         ->  S = state(T0, H0)             % unchanged: the same state, so that
         ;   entry_hash(SV, Old, HO),      % comparing it with its parent is
             rehash(H0, HO, SV, V, H),     % one identity test
-            replace_entry(T0, SV, V, T),  % the shape stays: no rebalancing
             S = state(T, H)
         )
     ;   assign_new(T0, H0, 0, SV, V, S)
     ).
 
-%  replace_entry(+T0, +Key, +V, -T): T is AVL T0, which has Key, with V
-%  as Key's value. The shape does not change, so nothing is rebalanced
-%  (put_assoc/4 on a key it has rebalances a path that needs none).
-replace_entry(t(K, V0, B, L, R), Key, V, T) :-
+%  replace_entry(+T0, +Key, +V, -Old, -T): T is AVL T0 with V as Key's
+%  value, Old the value it had; fails if T0 has no Key. The shape does
+%  not change, so nothing is rebalanced (put_assoc/4 on a key it has
+%  rebalances a path that needs none), and the one walk down finds the
+%  old value too (a lookup first was a fifth of an assignment).
+replace_entry(t(K, V0, B, L, R), Key, V, Old, T) :-
     compare(O, Key, K),
-    replace_entry_(O, Key, V, K, V0, B, L, R, T).
+    replace_entry_(O, Key, V, Old, K, V0, B, L, R, T).
 
-replace_entry_(=, _, V, K, _, B, L, R, t(K, V, B, L, R)).
-replace_entry_(<, Key, V, K, V0, B, L, R, t(K, V0, B, L1, R)) :-
-    replace_entry(L, Key, V, L1).
-replace_entry_(>, Key, V, K, V0, B, L, R, t(K, V0, B, L, R1)) :-
-    replace_entry(R, Key, V, R1).
+replace_entry_(=, _, V, V0, K, V0, B, L, R, t(K, V, B, L, R)).
+replace_entry_(<, Key, V, Old, K, V0, B, L, R, t(K, V0, B, L1, R)) :-
+    replace_entry(L, Key, V, Old, L1).
+replace_entry_(>, Key, V, Old, K, V0, B, L, R, t(K, V0, B, L, R1)) :-
+    replace_entry(R, Key, V, Old, R1).
 
 assign_new(T0, H0, HO, SV, V, state(T, H)) :-
     rehash(H0, HO, SV, V, H),
