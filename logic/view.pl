@@ -8,7 +8,6 @@
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(ordsets)).
-:- use_module(library(hashtable)).
 
 /** <module> Views: scans over a type answered incrementally
 
@@ -212,7 +211,7 @@ key_arg(V, V) :- ground(V).
 %  build(...): the view of the test in state S: every object evaluated.
 %  A view is view(Tree, Sol, Dep, Reads, Answers): the state tree it
 %  answers for; Sol, an AVL from the position of each object with an
-%  answer to the answer; Dep, a hash table (library(hashtable)) from each
+%  answer to the answer; Dep, a hash table (dep_get/3) from each
 %  state variable read to the positions of the objects that read it;
 %  Reads and Answers, one argument per object: what it read (an ordered
 %  set) and its answer (yes(Vars) or no). Dep, Reads and Answers change
@@ -226,7 +225,7 @@ build(D, S, XPos, N, RId, Vars, View) :-
         Answers =.. [ans|AnsL],
         msort(DepPs, DepPs1),
         group_pairs_by_key(DepPs1, DepGs),
-        ht_pairs(Dep, DepGs),
+        dep_from_pairs(DepGs, Dep),
         View = view(Tree, Sol, Dep, Reads, Answers)
     ;   View = off
     ).
@@ -288,9 +287,9 @@ update(D, S, XPos, RId, Vars, view(T0, Sol0, Dep, Rd, Ans), View) :-
 %  and never takes away); they are dropped from its list here.
 affected([], _, _, []).
 affected([K|Ks], Dep, Rd, Is) :-
-    (   ht_get(Dep, K, L0)
+    (   dep_get(Dep, K, L0)
     ->  include(reads(Rd, K), L0, L),
-        ( L == L0 -> true ; ht_put(Dep, K, L) ),
+        ( L == L0 -> true ; dep_put(Dep, K, L) ),
         append(L, Is1, Is)
     ;   Is = Is1
     ),
@@ -317,10 +316,49 @@ reeval(D, S, XPos, RId, Vars, Dep, Rd, Ans, I, Sol0, Sol) :-
     ).
 
 depend(Dep, I, SV) :-
-    (   ht_get(Dep, SV, L0)
-    ->  ( memberchk(I, L0) -> true ; ht_put(Dep, SV, [I|L0]) )
-    ;   ht_put(Dep, SV, [I])
+    (   dep_get(Dep, SV, L0)
+    ->  ( memberchk(I, L0) -> true ; dep_put(Dep, SV, [I|L0]) )
+    ;   dep_put(Dep, SV, [I])
     ).
+
+%  Dep, the reverse index: dep(Mask, Buckets), Buckets a term of 2^k
+%  arguments (at least twice as many as the state variables first read),
+%  each a list of SV-Positions; SV's bucket is its term_hash/2 masked. A
+%  bucket changes with setarg/3, so backtracking takes it back. It has no
+%  resizing: the state variables read later are few (a view is made once
+%  every object has been evaluated). library(hashtable), which it
+%  replaces, cost a fifth of keeping a 1000-block view up to date (its
+%  argument checks and its resizing, on every call).
+dep_from_pairs(Groups, dep(Mask, B)) :-
+    length(Groups, N),
+    bucket_count(16, N, Size),
+    Mask is Size - 1,
+    length(Empty, Size), maplist(=([]), Empty),
+    B =.. [buckets|Empty],
+    maplist(dep_add(Mask, B), Groups).
+
+bucket_count(S0, N, S) :- ( S0 >= 2 * N -> S = S0 ; S1 is 2 * S0, bucket_count(S1, N, S) ).
+
+dep_add(Mask, B, SV-L) :-
+    term_hash(SV, H), I is (H /\ Mask) + 1,
+    arg(I, B, Bucket), setarg(I, B, [SV-L|Bucket]).
+
+dep_get(dep(Mask, B), SV, L) :-
+    term_hash(SV, H), I is (H /\ Mask) + 1,
+    arg(I, B, Bucket),
+    bucket_get(Bucket, SV, L).
+
+bucket_get([K-V|Ps], SV, L) :- ( K == SV -> L = V ; bucket_get(Ps, SV, L) ).
+
+dep_put(dep(Mask, B), SV, L) :-
+    term_hash(SV, H), I is (H /\ Mask) + 1,
+    arg(I, B, Bucket0),
+    bucket_put(Bucket0, SV, L, Bucket),
+    setarg(I, B, Bucket).
+
+bucket_put([], SV, L, [SV-L]).
+bucket_put([K-V|Ps], SV, L, Out) :-
+    (   K == SV -> Out = [SV-L|Ps] ; Out = [K-V|Out1], bucket_put(Ps, SV, L, Out1) ).
 
 %! tree_changes(+T0, +T, -Keys) is det.
 %  Keys are the keys whose entries differ between AVL trees T0 and T
@@ -330,12 +368,15 @@ depend(Dep, I, SV) :-
 %  included. A key may be listed more than once.
 tree_changes(T0, T, Ks) :- tc(T0, T, Ks, []).
 
-tc(A, B, Ks, Ks) :- same_term(A, B), !.
-tc(t(K, VA, _, LA, RA), t(KB, VB, _, LB, RB), Ks0, Ks) :- K == KB, !,
-    tc(LA, LB, Ks0, Ks1),
+tc(A, B, Ks0, Ks) :- ( same_term(A, B) -> Ks0 = Ks ; tc_(A, B, Ks0, Ks) ).
+
+%  tc_(+A, +B, ...): A and B are not the same term; a shared child is
+%  skipped before a call (most are).
+tc_(t(K, VA, _, LA, RA), t(KB, VB, _, LB, RB), Ks0, Ks) :- K == KB, !,
+    (   same_term(LA, LB) -> Ks1 = Ks0 ; tc_(LA, LB, Ks0, Ks1) ),
     (   VA == VB -> Ks1 = Ks2 ; Ks1 = [K|Ks2] ),
-    tc(RA, RB, Ks2, Ks).
-tc(A, B, Ks0, Ks) :- it([A], [B], Ks0, Ks).
+    (   same_term(RA, RB) -> Ks2 = Ks ; tc_(RA, RB, Ks2, Ks) ).
+tc_(A, B, Ks0, Ks) :- it([A], [B], Ks0, Ks).
 
 %  it(+As, +Bs, ...): two in-order sequences of subtrees and entries
 %  (e(K, V)), from the same position on, compared.
