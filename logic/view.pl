@@ -199,8 +199,11 @@ costed_afresh(D, S, Id, Vars, Answer, Cost) :-
 viewed(off, D, S, Id, Vars, _, never, Answer) :- !,
     retractall(D:'$view'(Id, _)),
     afresh(D, S, Id, Vars, Answer).
-viewed(view(_, Sol, _, _, _), _, _, _, Vars, E, E, Answer) :-
-    (   min_assoc(Sol, _, A) -> copy_term(A, Vars), Answer = yes ; Answer = no ).
+viewed(view(_, Sol, _, _, Ans), _, _, _, Vars, E, E, Answer) :-
+    (   Sol =\= 0
+    ->  I is lsb(Sol), arg(I, Ans, yes(A)), copy_term(A, Vars), Answer = yes
+    ;   Answer = no
+    ).
 
 afresh(D, S, Id, Vars, Answer) :-
     (   D:'$test'(Id, S, Vars) -> Answer = yes ; Answer = no ).
@@ -210,8 +213,9 @@ key_arg(V, V) :- ground(V).
 
 %  build(...): the view of the test in state S: every object evaluated.
 %  A view is view(Tree, Sol, Dep, Reads, Answers): the state tree it
-%  answers for; Sol, an AVL from the position of each object with an
-%  answer to the answer; Dep, a hash table (dep_get/3) from each
+%  answers for; Sol, an integer whose bit I is set when the object at
+%  position I has an answer (the first is its lowest bit set, lsb/1: an
+%  AVL of the positions cost 20 inferences an update); Dep, a hash table (dep_get/3) from each
 %  state variable read to the positions of the objects that read it;
 %  Reads and Answers, one argument per object: what it read (an ordered
 %  set) and its answer (yes(Vars) or no). Dep, Reads and Answers change
@@ -220,7 +224,7 @@ key_arg(V, V) :- ground(V).
 build(D, S, XPos, N, RId, Vars, View) :-
     S = state(Tree, _),
     (   eval_all(1, N, D, S, XPos, RId, Vars, SolPs, RdL, AnsL, DepPs)
-    ->  list_to_assoc(SolPs, Sol),
+    ->  foldl(set_bit, SolPs, 0, Sol),
         Reads =.. [rd|RdL],
         Answers =.. [ans|AnsL],
         msort(DepPs, DepPs1),
@@ -230,10 +234,12 @@ build(D, S, XPos, N, RId, Vars, View) :-
     ;   View = off
     ).
 
+set_bit(I, S0, S) :- S is S0 \/ (1 << I).
+
 eval_all(I, N, _, _, _, _, _, [], [], [], []) :- I > N, !.
 eval_all(I, N, D, S, XPos, RId, Vars, Sol0, [Rs|Reads], [Res|Ans], Dep0) :-
     eval_at(D, S, XPos, RId, Vars, I, Res, Rs),
-    (   Res = yes(A) -> Sol0 = [I-A|Sol] ; Sol0 = Sol ),
+    (   Res = yes(_) -> Sol0 = [I|Sol] ; Sol0 = Sol ),
     dep_pairs(Rs, I, Dep0, Dep),
     I1 is I + 1,
     eval_all(I1, N, D, S, XPos, RId, Vars, Sol, Reads, Ans, Dep).
@@ -303,8 +309,8 @@ reeval(D, S, XPos, RId, Vars, Dep, Rd, Ans, I, Sol0, Sol) :-
     (   Res =@= Res0
     ->  Sol = Sol0
     ;   setarg(I, Ans, Res),
-        (   Res = yes(A) -> put_assoc(I, Sol0, A, Sol)
-        ;   del_assoc(I, Sol0, _, Sol)
+        (   Res = yes(_) -> Sol is Sol0 \/ (1 << I)
+        ;   Sol is Sol0 /\ \ (1 << I)
         )
     ),
     arg(I, Rd, Old),
