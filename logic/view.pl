@@ -251,9 +251,10 @@ dep_pairs([SV|SVs], I, [SV-I|Ps0], Ps) :- dep_pairs(SVs, I, Ps0, Ps).
 %  witness, or no) and the state variables it read; fails if it read a
 %  pattern. The evaluation runs inside findall/3, so that backtracking
 %  takes back everything it made but the answer and the reads it noted
-%  (in the recorded database, not on the stacks: see noted/2). Reads left
-%  there by an evaluation an exception cut short are taken by the next
-%  one: extra dependencies, which cost a needless evaluation at most.
+%  (see log_new/1). Reads past the 32nd that an evaluation cut short by an
+%  exception left in the recorded database are taken by the next one that
+%  has as many: extra dependencies, which cost a needless evaluation at
+%  most.
 eval_at(D, S, XPos, RId, Vars, I, Res, Reads) :-
     D:'$view_obj'(I, RId, O),
     findall(R-Rs, eval_rec(D, S, XPos, RId, Vars, O, R, Rs), [Res-Reads]).
@@ -261,20 +262,47 @@ eval_at(D, S, XPos, RId, Vars, I, Res, Reads) :-
 eval_rec(D, S, XPos, RId, Vars, O, Res, Reads) :-
     copy_term(Vars, V1),
     nth1(XPos, V1, O),
-    Log = log(ok),
+    log_new(Log),
     (   D:'$test'(RId, rec(S, Log), V1) -> Res = yes(V1) ; Res = no ),
-    findall(SV, ( recorded(rae_view_reads, SV, Ref), erase(Ref) ), Rs0),
     arg(1, Log, ok),
+    log_reads(Log, Rs0),
     sort(Rs0, Reads).
 
+%  The log of an evaluation: log(Status, N, H1, ..., H32), Status ok or
+%  pattern, N the reads so far, Hi the term_hash/2 of the i-th (a read is
+%  known by its hash: two state variables that share one only cost a
+%  needless evaluation). Reads past the 32nd go to the recorded database.
+%  Slots set with nb_setarg/3 and integers: backtracking leaves them, and
+%  nothing is copied to the stacks (a compound value would keep them from
+%  being taken back).
+log_new(Log) :-
+    functor(Log, log, 34), nb_setarg(1, Log, ok), nb_setarg(2, Log, 0).
+
+log_reads(Log, Rs) :-
+    arg(2, Log, N),
+    (   N =< 32
+    ->  slots(3, N, Log, Rs, [])
+    ;   slots(3, 32, Log, Rs, More),
+        findall(H, ( recorded(rae_view_reads, H, Ref), erase(Ref) ), More)
+    ).
+
+slots(I, N, Log, Rs0, Rs) :-
+    (   I > N + 2 -> Rs0 = Rs
+    ;   arg(I, Log, H), Rs0 = [H|Rs1], I1 is I + 1, slots(I1, N, Log, Rs1, Rs)
+    ).
+
 %! noted(+Log, +SV) is det.
-%  A read of ground state variable SV noted for the evaluation in
-%  progress, in a way backtracking does not undo: in the recorded
-%  database, which copies SV there and leaves the stacks alone
-%  (nb_setarg/3 would keep everything made so far from being taken back
-%  by backtracking, until the next garbage collection).
-noted(_, SV) :-
-    recordz(rae_view_reads, SV).
+%  A read of state variable SV noted for the evaluation in progress, in a
+%  way backtracking does not undo (in failing branches too: the answer
+%  depends on them). A read of a term that is not ground counts as a
+%  pattern's.
+noted(Log, SV) :-
+    term_hash(SV, H),
+    (   integer(H)
+    ->  arg(2, Log, N0), N is N0 + 1, nb_setarg(2, Log, N),
+        (   N =< 32 -> I is N + 2, nb_setarg(I, Log, H) ; recordz(rae_view_reads, H) )
+    ;   nb_setarg(1, Log, pattern)
+    ).
 
 %  update(...): the view brought from its state to S: the objects whose
 %  answers read a state variable that differs are evaluated again.
@@ -293,9 +321,10 @@ update(D, S, XPos, RId, Vars, view(T0, Sol0, Dep, Rd, Ans), View) :-
 %  and never takes away); they are dropped from its list here.
 affected([], _, _, []).
 affected([K|Ks], Dep, Rd, Is) :-
-    (   dep_get(Dep, K, L0)
-    ->  include(reads(Rd, K), L0, L),
-        ( L == L0 -> true ; dep_put(Dep, K, L) ),
+    term_hash(K, H),
+    (   dep_get(Dep, H, L0)
+    ->  include(reads(Rd, H), L0, L),
+        ( L == L0 -> true ; dep_put(Dep, H, L) ),
         append(L, Is1, Is)
     ;   Is = Is1
     ),
@@ -321,15 +350,16 @@ reeval(D, S, XPos, RId, Vars, Dep, Rd, Ans, I, Sol0, Sol) :-
         maplist(depend(Dep, I), Came)
     ).
 
-depend(Dep, I, SV) :-
-    (   dep_get(Dep, SV, L0)
-    ->  ( memberchk(I, L0) -> true ; dep_put(Dep, SV, [I|L0]) )
-    ;   dep_put(Dep, SV, [I])
+depend(Dep, I, H) :-
+    (   dep_get(Dep, H, L0)
+    ->  ( memberchk(I, L0) -> true ; dep_put(Dep, H, [I|L0]) )
+    ;   dep_put(Dep, H, [I])
     ).
 
 %  Dep, the reverse index: dep(Mask, Buckets), Buckets a term of 2^k
 %  arguments (at least twice as many as the state variables first read),
-%  each a list of SV-Positions; SV's bucket is its term_hash/2 masked. A
+%  each a list of H-Positions, H the term_hash/2 of a state variable read
+%  (see log_new/1), whose bucket is H masked. A
 %  bucket changes with setarg/3, so backtracking takes it back. It has no
 %  resizing: the state variables read later are few (a view is made once
 %  every object has been evaluated). library(hashtable), which it
@@ -345,26 +375,26 @@ dep_from_pairs(Groups, dep(Mask, B)) :-
 
 bucket_count(S0, N, S) :- ( S0 >= 2 * N -> S = S0 ; S1 is 2 * S0, bucket_count(S1, N, S) ).
 
-dep_add(Mask, B, SV-L) :-
-    term_hash(SV, H), I is (H /\ Mask) + 1,
-    arg(I, B, Bucket), setarg(I, B, [SV-L|Bucket]).
+dep_add(Mask, B, H-L) :-
+    I is (H /\ Mask) + 1,
+    arg(I, B, Bucket), setarg(I, B, [H-L|Bucket]).
 
-dep_get(dep(Mask, B), SV, L) :-
-    term_hash(SV, H), I is (H /\ Mask) + 1,
+dep_get(dep(Mask, B), H, L) :-
+    I is (H /\ Mask) + 1,
     arg(I, B, Bucket),
-    bucket_get(Bucket, SV, L).
+    bucket_get(Bucket, H, L).
 
-bucket_get([K-V|Ps], SV, L) :- ( K == SV -> L = V ; bucket_get(Ps, SV, L) ).
+bucket_get([K-V|Ps], H, L) :- ( K =:= H -> L = V ; bucket_get(Ps, H, L) ).
 
-dep_put(dep(Mask, B), SV, L) :-
-    term_hash(SV, H), I is (H /\ Mask) + 1,
+dep_put(dep(Mask, B), H, L) :-
+    I is (H /\ Mask) + 1,
     arg(I, B, Bucket0),
-    bucket_put(Bucket0, SV, L, Bucket),
+    bucket_put(Bucket0, H, L, Bucket),
     setarg(I, B, Bucket).
 
-bucket_put([], SV, L, [SV-L]).
-bucket_put([K-V|Ps], SV, L, Out) :-
-    (   K == SV -> Out = [SV-L|Ps] ; Out = [K-V|Out1], bucket_put(Ps, SV, L, Out1) ).
+bucket_put([], H, L, [H-L]).
+bucket_put([K-V|Ps], H, L, Out) :-
+    (   K =:= H -> Out = [H-L|Ps] ; Out = [K-V|Out1], bucket_put(Ps, H, L, Out1) ).
 
 %! tree_changes(+T0, +T, -Keys) is det.
 %  Keys are the keys whose entries differ between AVL trees T0 and T
