@@ -19,7 +19,6 @@ import ctypes as _ctypes
 import functools
 import gc
 import json
-import queue
 import threading
 import types
 from pathlib import Path
@@ -59,7 +58,18 @@ class PrologBridge:
             return cls._instance
 
     def __init__(self) -> None:
-        self._jobs: queue.Queue = queue.Queue()
+        # the hand-off to the engine's thread: one caller at a time puts its
+        # job in the slot and releases `_req`; the engine runs it, puts the
+        # outcome there and releases `_rep`. Two plain locks: a Queue and an
+        # Event per call cost 0.1-0.2 ms more a call (a 10-block plan is
+        # 2.5 ms), mostly in waking the threads through their conditions.
+        self._callers = threading.Lock()
+        self._req = threading.Lock()
+        self._req.acquire()
+        self._rep = threading.Lock()
+        self._rep.acquire()
+        self._slot: Any = None
+        self._pending = False          # a job still runs that no one waits for
         # the engine's C code recurses on deep terms (compiling a clause,
         # writing a term); a thread's default stack is too little for a
         # refinement tree tens of thousands of levels deep, and in this
@@ -83,22 +93,39 @@ class PrologBridge:
 
     def _work(self) -> None:
         while True:
-            fn, box, done = self._jobs.get()
+            self._req.acquire()
+            fn = self._slot
             try:
-                box.append((True, fn()))
+                self._slot = (True, fn())
             except BaseException as exc:  # handed back to the caller
-                box.append((False, exc))
-            done.set()
+                self._slot = (False, exc)
+            self._rep.release()
 
     def _run(self, fn: Callable[[], Any], timeout: Optional[float] = None) -> Any:
         if threading.current_thread() is self._thread:
             return fn()
-        box: list = []
-        done = threading.Event()
-        self._jobs.put((fn, box, done))
-        if not done.wait(timeout):
+        wait = -1 if timeout is None else timeout
+        if not self._callers.acquire(timeout=wait):
             raise TimeoutError("the logic engine is busy")
-        ok, value = box[0]
+        try:
+            if self._pending:          # a job whose caller stopped waiting
+                if not self._rep.acquire(timeout=wait):
+                    raise TimeoutError("the logic engine is busy")
+                self._pending = False
+            self._slot = fn
+            self._req.release()
+            try:
+                answered = self._rep.acquire(timeout=wait)
+            except BaseException:      # interrupted (Ctrl-C): the job runs on
+                self._pending = True
+                raise
+            if not answered:
+                self._pending = True
+                raise TimeoutError("the logic engine is busy")
+            ok, value = self._slot
+            self._slot = None
+        finally:
+            self._callers.release()
         if not ok:
             raise value
         return value
