@@ -277,6 +277,40 @@ method(m_one(X), one(X), [m1_twice(X)], [go(X)]).
     assert dom.instances("one(b)") == [] and dom.instances("one(c)") == []
 
 
+def test_the_bridge_serves_callers_from_many_threads_and_one_that_stops_waiting():
+    import threading
+    import time
+
+    dom = load_domain(DOMAINS / "containers.pl")
+    bridge = dom._bridge
+    tasks = ["put_in_pile(c1,p2)", "put_in_pile(c3,p1)", "put_in_pile(c2,p3)"]
+    alone = {t: dom.plan(t, validate=False).plan for t in tasks}
+    got: dict = {}
+
+    def caller(i):
+        for _ in range(5):
+            t = tasks[i % 3]
+            got.setdefault(i, []).append(dom.plan(t, validate=False).plan == alone[t])
+            i += 1
+    threads = [threading.Thread(target=caller, args=(i,)) for i in range(4)]
+    for th in threads:
+        th.start()
+    for th in threads:
+        th.join()
+    assert sum(len(v) for v in got.values()) == 20 and all(all(v) for v in got.values())
+    # a caller that stops waiting: the job runs on, and the next caller
+    # waits for it before its own job runs, and gets its own answer
+    done = []
+    with pytest.raises(TimeoutError):
+        bridge._run(lambda: (time.sleep(0.3), done.append(1)), timeout=0.05)
+    assert bridge._run(lambda: len(done)) == 1
+    assert dom.plan(tasks[0], validate=False).plan == alone[tasks[0]]
+    # an exception in the engine's thread reaches its caller
+    with pytest.raises(ZeroDivisionError):
+        bridge._run(lambda: 1 / 0)
+    assert dom.plan(tasks[1], validate=False).plan == alone[tasks[1]]
+
+
 def test_a_refinement_70000_levels_deep_crosses_the_bridge_and_prints(tmp_path):
     # a tree this deep is too deep for assertz/1 to compile (it brought the
     # whole process down in the engine's thread) and drew a square of
