@@ -101,30 +101,41 @@ state_assign(db(M, K), SV, V, S) :- !,
     retractall(M:'$sv_value'(K, H, SV, _)),
     assertz(M:'$sv_value'(K, H, SV, V)).
 state_assign(state(T0, H0), SV, V, S) :-
-    (   replace_entry(T0, SV, V, Old, T)  % the shape stays: no rebalancing
+    (   entry_value(T0, SV, Old)
     ->  (   Old == V
         ->  S = state(T0, H0)             % unchanged: the same state, so that
         ;   entry_hash(SV, Old, HO),      % comparing it with its parent is
             rehash(H0, HO, SV, V, H),     % one identity test
+            replace_entry(T0, SV, V, T),  % the shape stays: no rebalancing
             S = state(T, H)
         )
     ;   assign_new(T0, H0, 0, SV, V, S)
     ).
 
-%  replace_entry(+T0, +Key, +V, -Old, -T): T is AVL T0 with V as Key's
-%  value, Old the value it had; fails if T0 has no Key. The shape does
-%  not change, so nothing is rebalanced (put_assoc/4 on a key it has
-%  rebalances a path that needs none), and the one walk down finds the
-%  old value too (a lookup first was a fifth of an assignment).
-replace_entry(t(K, V0, B, L, R), Key, V, Old, T) :-
-    compare(O, Key, K),
-    replace_entry_(O, Key, V, Old, K, V0, B, L, R, T).
+%  entry_value(+T, +Key, -V): Key's value in AVL T, by the tree search in C
+%  that get_assoc/3 makes, without its call. (A walk in Prolog that finds
+%  the old value as it replaces it costs twice for a new key, which most
+%  assignments of the HDDL domains are: Towers 12.05 M -> 12.61 M
+%  inferences.)
+:- if(current_predicate(system:'$btree_find_node'/5)).
+entry_value(T, Key, V) :-
+    T \== t, '$btree_find_node'(Key, T, 0x010405, N, =), arg(2, N, V).
+:- else.
+entry_value(T, Key, V) :- get_assoc(Key, T, V).
+:- endif.
 
-replace_entry_(=, _, V, V0, K, V0, B, L, R, t(K, V, B, L, R)).
-replace_entry_(<, Key, V, Old, K, V0, B, L, R, t(K, V0, B, L1, R)) :-
-    replace_entry(L, Key, V, Old, L1).
-replace_entry_(>, Key, V, Old, K, V0, B, L, R, t(K, V0, B, L, R1)) :-
-    replace_entry(R, Key, V, Old, R1).
+%  replace_entry(+T0, +Key, +V, -T): T is AVL T0, which has Key, with V
+%  as Key's value. The shape does not change, so nothing is rebalanced
+%  (put_assoc/4 on a key it has rebalances a path that needs none).
+replace_entry(t(K, V0, B, L, R), Key, V, T) :-
+    compare(O, Key, K),
+    replace_entry_(O, Key, V, K, V0, B, L, R, T).
+
+replace_entry_(=, _, V, K, _, B, L, R, t(K, V, B, L, R)).
+replace_entry_(<, Key, V, K, V0, B, L, R, t(K, V0, B, L1, R)) :-
+    replace_entry(L, Key, V, L1).
+replace_entry_(>, Key, V, K, V0, B, L, R, t(K, V0, B, L, R1)) :-
+    replace_entry(R, Key, V, R1).
 
 assign_new(T0, H0, HO, SV, V, state(T, H)) :-
     rehash(H0, HO, SV, V, H),
