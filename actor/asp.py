@@ -216,7 +216,8 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     ctl = clingo.Control(["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"])
     ctl.configuration.solve.opt_mode = "opt" if optimal else "ignore"
     ctl.add("base", [], facts)
-    ctl.load(str(ENCODING))
+    if opts.get("encoding") != "flat":   # flat rules (logic/flat.pl) come whole
+        ctl.load(str(ENCODING))
     grounding = solving = 0.0
     best: dict = {}
 
@@ -534,6 +535,38 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
             forks[(th, args[1], args[2])] = node
     trees = [r[0] for r in roots if r]
     return plan, trees
+
+
+def plan_classical(domain, goal: str, *, encoding: str = "flat", time_limit: Optional[float] = 60.0,
+                   max_horizon: int = 16) -> dict:
+    """The classical fallback on its own: a shortest plan after which test
+    `goal` holds, from the initial state, by clingo, as SeRPE asks for it
+    (least cost at the first horizon with a plan, up to `max_horizon`).
+    `encoding`: "flat" (the action models as flat rules, logic/flat.pl)
+    or "graph" (the control graph of achieve(goal), logic/ground.pl, in
+    logic/refine.lp's classical frame). Plain data: status, plan, horizon,
+    ground size, the seconds of making the program, grounding and
+    solving, and in all."""
+    t0 = time.perf_counter()
+    opts = {"time_limit": time_limit, "max_horizon": max_horizon, "optimal": True, "slack": 0}
+    if encoding == "flat":
+        prog = domain._bridge.call("rae_flat_classical", domain._atom(), goal)
+        made = time.perf_counter() - t0
+        out = solve_facts(prog["program"], dict(opts, encoding="flat"))
+        steps = sorted((args[1], args[0]) for name, args in out.get("symbols", []) if name == "occ")
+        plan = [prog["actions"][i - 1] for _, i in steps]
+    elif encoding == "graph":
+        g = ground(domain, f"achieve({goal})")
+        made = g.seconds
+        out = solve_facts(g.facts, opts)
+        plan = _decode(out["symbols"], g, len(g.tasks))[0] if out["status"] == "solved" else []
+    else:
+        raise EngineError(f"unknown encoding {encoding!r}: use flat or graph", "error")
+    return {"status": out["status"], "plan": plan, "horizon": out.get("horizon"),
+            "ground_size": out.get("ground_size"), "program_seconds": round(made, 6),
+            "grounding_seconds": out.get("grounding_seconds"),
+            "solving_seconds": out.get("solving_seconds"),
+            "seconds": round(time.perf_counter() - t0, 6)}
 
 
 def instances_asp(domain, task: str) -> list:

@@ -58,8 +58,10 @@ class Domain:
         `views=False` (scans over a type answered afresh in every state,
         not by their views: logic/view.pl) and `views="always"` (every
         scan by its view, from its first answer on). `classical`: who
-        plans a goal no method applies to, "asp" (clingo, the default) or
-        "prolog" (iterative deepening up to 8 actions)."""
+        plans a goal no method applies to, "asp" (clingo, the default: the
+        action models as flat rules, else the goal's control graph),
+        "graph" (clingo on the control graph only, to compare) or "prolog"
+        (iterative deepening up to 8 actions)."""
         opts = plan_options(strategy, time_limit, node_limit, depth_limit, prune=prune,
                             classical=classical, views=views)
         out = self._bridge.call("rae_plan", self._atom(), task or "", opts)
@@ -141,8 +143,8 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
     time_limit = None if time_limit is None else float(time_limit)
     node_limit, depth_limit, horizon = (None if v is None else int(v)
                                         for v in (node_limit, depth_limit, horizon))
-    if classical not in ("asp", "prolog"):
-        raise RaeError(f"unknown classical planner {classical!r}: use asp or prolog")
+    if classical not in ("asp", "graph", "prolog"):
+        raise RaeError(f"unknown classical planner {classical!r}: use asp, graph or prolog")
     if views not in (True, False, "always"):
         raise RaeError(f"unknown views setting {views!r}: use True, False or 'always'")
     opts = {"strategy": strategy, "time_limit": time_limit, "node_limit": node_limit,

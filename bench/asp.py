@@ -17,8 +17,14 @@ Three tables:
             rules, and the control graph)
   dispatch  Instances of deliver/2 on generated dispatch problems of 10 to
             400 places, whose preconditions list their type generators first
+  classical the classical fallback (a goal no method refines, planned with
+            the action models) by its two encodings: flat rules
+            (logic/flat.pl, SeRPE's default) and the control graph
+            (logic/ground.pl, refine.lp's classical frame), on containers
+            goals and on generated blocks problems' whole goals
 
     python bench/asp.py [--max-tasks 4] [--sizes 10,50,100,150,200] [--places 10,25,50,100,200,400]
+                        [--blocks 3,4,5,6] [--only classical]
 """
 from __future__ import annotations
 
@@ -32,9 +38,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from actor import load_domain  # noqa: E402
-from actor.asp import instances_flat, instances_graph, plan_asp  # noqa: E402
+from actor.asp import instances_flat, instances_graph, plan_asp, plan_classical  # noqa: E402
 from actor.errors import EngineError  # noqa: E402
-from actor.generate import containers_problem, dispatch_problem  # noqa: E402
+from actor.generate import blocks_layout, blocks_problem, containers_problem, dispatch_problem  # noqa: E402
 
 
 def problem(tmp: Path, name: str, text: str):
@@ -140,12 +146,45 @@ def dispatch_table(sizes, tmp: Path) -> None:
         print(f"{n:>5} {count:>9} {tp:>9.4f} {ta:>8.4f} {tp / ta:>8.1f}x {str(same):>5}")
 
 
+def classical_table(blocks_sizes, tmp: Path) -> None:
+    print("\nthe classical fallback, achieve(G) with no method: flat rules against the control"
+          " graph (program: making it; horizon: actions for flat, stack steps for the graph)")
+    print(f"{'goal':>34} {'enc':>5} {'status':>11} {'len':>4} {'H':>3} {'atoms':>7} {'rules':>7} "
+          f"{'prog s':>7} {'ground s':>8} {'solve s':>8} {'all s':>7}")
+    cont = load_domain(ROOT / "domains" / "containers.pl")
+    cases = [(cont, g, g) for g in ("top(p3)=c1", "[top(p1)=c3, top(p3)=c2]",
+                                    "[top(p1)=c2, top(p2)=c1]")]
+    for n in blocks_sizes:
+        _, _, goal = blocks_layout(n, 1)
+        g = "[" + ", ".join(f"pos({b})={p}" for b, p in sorted(goal.items())) + "]"
+        f = tmp / f"bc{n}.pl"
+        f.write_text(blocks_problem(n, 1))
+        cases.append((load_domain(ROOT / "domains" / "blocks.pl", f), g, f"blocks {n}: all goal_pos"))
+    for dom, goal, name in cases:
+        for enc in ("flat", "graph"):
+            try:
+                r = plan_classical(dom, goal, encoding=enc, time_limit=120)
+            except EngineError as e:
+                print(f"{name:>34} {enc:>5} refused: {str(e)[:60]}")
+                continue
+            size = r["ground_size"] or {}
+            print(f"{name:>34} {enc:>5} {r['status']:>11} {len(r['plan']):>4} {r['horizon']:>3} "
+                  f"{size.get('atoms', 0):>7} {size.get('rules', 0):>7} {r['program_seconds']:>7.3f} "
+                  f"{r['grounding_seconds']:>8.3f} {r['solving_seconds']:>8.3f} {r['seconds']:>7.3f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--max-tasks", type=int, default=4)
     ap.add_argument("--sizes", default="10,50,100,150,200")
     ap.add_argument("--places", default="10,25,50,100,200,400")
+    ap.add_argument("--blocks", default="3,4,5,6", help="blocks problems for the classical table")
+    ap.add_argument("--only", choices=["classical"], help="print only that table")
     args = ap.parse_args()
+    if args.only == "classical":
+        with tempfile.TemporaryDirectory() as d:
+            classical_table([int(x) for x in args.blocks.split(",")], Path(d))
+        return
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         horizon_table(load_domain(ROOT / "domains" / "containers_interleave.pl"),
@@ -156,6 +195,7 @@ def main() -> None:
         dead_ends_table([8, 12, 16, 18, 20], tmp)
         instances_table([int(x) for x in args.sizes.split(",")], tmp)
         dispatch_table([int(x) for x in args.places.split(",")], tmp)
+        classical_table([int(x) for x in args.blocks.split(",")], tmp)
 
 
 if __name__ == "__main__":

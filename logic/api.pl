@@ -16,7 +16,8 @@
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
             rae_actor_classify/3, rae_actor_push_command/4, rae_sim_world_choices/2, rae_sim_world_choose/4,
             rae_actor_fork/3, rae_sim_fail/3, rae_ground/3, rae_ground_instances/3,
-            rae_actor_mark/2, rae_actor_unchanged/2, rae_flat_instances/3, rae_flat_render/4
+            rae_actor_mark/2, rae_actor_unchanged/2, rae_flat_instances/3, rae_flat_render/4,
+            rae_flat_classical/3
           ]).
 :- use_module(library(http/json)).
 :- use_module(library(lists)).
@@ -238,6 +239,20 @@ flat_instances_(D, TaskText, _{program: Text, methods: N}) :-
     catch(flat_instances(D, Task, S0, program(Text, N)), flat_unsupported(W),
           ( format(string(M), "the flat encoding of Instances does not cover ~q", [W]),
             throw(flat_unsupported(M)) )).
+
+%! rae_flat_classical(+D, +GoalText, -Out) is det.
+%  The classical fallback's flat rules for goal test GoalText from the
+%  initial state (flat_classical/4): {"program": Text, "actions": [A, ...]},
+%  occ(I, T) in clingo's answer standing for the I-th action (from 1). For
+%  the tests and the benchmark that compare it with the control graph.
+rae_flat_classical(D, GoalText, Out) :- reply(flat_classical_(D, GoalText), Out).
+flat_classical_(D, GoalText, _{program: Text, actions: AsT}) :-
+    parse_text(GoalText, G),
+    domain_initial_state(D, S0),
+    catch(flat_classical(D, G, S0, program(Text, As)), flat_unsupported(W),
+          ( format(string(M), "the flat encoding of the classical fallback does not cover ~q", [W]),
+            throw(flat_unsupported(M)) )),
+    maplist(term_text, As, AsT).
 
 %! rae_flat_render(+D, +TaskText, +FoundJSON, -Out) is det.
 %  FoundJSON: [[I, [V1, ...]], ...] from clingo's inst/2 atoms (atoms as

@@ -39,7 +39,8 @@ domain without errors is loaded, into a fresh module D that holds
 `'$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
 '$derived'/2, '$init'/2, '$world'/2, '$task'/3, '$event'/2` and the rigid
 relations as written; `'$method_src'/5` keeps each method's precondition as
-written, before it is compiled (flat.pl translates it for clingo). Diagnostics are `diag(Severity, File, Line, Col,
+written, before it is compiled, and `'$action_src'/4` each action's
+precondition and effects (flat.pl translates them for clingo). Diagnostics are `diag(Severity, File, Line, Col,
 Message)`.
 */
 
@@ -739,9 +740,11 @@ compile_domain(D) :-
              assertz(D:'$method_src'(K, T, H, P, Ty)),
              assertz(D:'$method'(K, T, H, PC, BC, Ty, Bi)) )),
     retractall(D:'$action'(_, _, _, _)),
+    retractall(D:'$action_src'(_, _, _, _)),
     forall(member(a(H, P, E, C), As),
            ( compile_test(D, P, PC, C1), assert_all([C1], D),
              compile_effects(D, E, EC),
+             assertz(D:'$action_src'(H, P, E, C)),       % (flat.pl)
              assertz(D:'$action'(H, PC, EC, C)) )),
     retractall(D:'$one_model'(_, _)),
     findall(N/A, ( member(a(H, _, _, _), As), functor(H, N, A) ), NAs0),
@@ -819,7 +822,7 @@ ensure_defined(D) :-
     forall(member(P, ['$type'/1, '$isa'/2, '$sv'/5, '$command'/2, '$action'/4, '$method'/7,
                       '$derived'/2, '$init'/2, '$init_state'/1, '$world'/2, '$task'/3, '$event'/2,
                       '$goal'/1, '$goal_atom'/1, '$lifted'/0, '$recursive'/2, '$left_recursive'/2, '$ground_actions'/1,
-                      '$test'/3, '$view'/2, '$view_obj'/3, '$derived_c'/2, '$method_src'/5, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/5, '$answered'/4, '$table'/4, '$called'/1, '$body_assigns'/0, '$closed_slot'/3, '$closed_slots'/1,
+                      '$test'/3, '$view'/2, '$view_obj'/3, '$derived_c'/2, '$method_src'/5, '$action_src'/4, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/5, '$answered'/4, '$table'/4, '$called'/1, '$body_assigns'/0, '$closed_slot'/3, '$closed_slots'/1,
                       '$reach_goal'/2, '$reach_sub'/3, '$reach_mono'/2, '$act_needs'/2, '$link'/2, '$near'/2, '$free_method'/2, '$focus_near'/3,
                       '$rigid'/2, '$rigid_set'/2, '$one_model'/2, '$sreach_miss'/2, '$sreach_breaks'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).

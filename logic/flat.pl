@@ -1,6 +1,7 @@
 :- module(flat,
           [ flat_instances/4,          % +D, +Task, +S0, -Program
-            flat_render/4              % +D, +Task, +Found, -Instances
+            flat_render/4,             % +D, +Task, +Found, -Instances
+            flat_classical/4           % +D, +Goal, +S0, -Program
           ]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
@@ -44,6 +45,7 @@ standard order of their bindings.
 flat_instances(D, Task, S0, program(Text, NM)) :-
     (   D:'$lifted' -> throw(flat_unsupported('a lifted domain (parameters(lifted))')) ; true ),
     nb_setval(flat_aux, 0),
+    b_setval(flat_time, none),
     forall(recorded(flat_used, _, Ref), erase(Ref)),
     task_key(Task, Kind, Target),
     count_solutions(D:'$method_src'(Kind, _, _, _, _), NM),
@@ -57,6 +59,116 @@ flat_instances(D, Task, S0, program(Text, NM)) :-
     append([SFacts, RFacts, IFacts, DRules, Rules], All),
     atomic_list_concat(All, '\n', Text0),
     atom_string(Text0, Text).
+
+%! flat_classical(+D, +Goal, +S0, -Program) is det.
+%  The classical fallback as flat rules: a plan of ground actions after
+%  which test Goal holds, from S0, one action a step, to a horizon grown
+%  by multi-shot solving (the parts base, step(t) and check(t), as the
+%  control graph's encoding has). Program = program(Text, Actions): the
+%  ASP text, whole, and the ground actions, the I-th numbered I (clingo
+%  shows occ(I, T): action I at step T). Once the goal holds no action
+%  is taken, so a plan may end before the horizon. Each action schema's
+%  precondition becomes one rule for poss(I, t) over the state at t-1
+%  (value(SV, V, t-1), the derived predicates and the tests' auxiliary
+%  atoms with their time), each assignment of its effects one rule for
+%  set(SV, V, t) (`if` and `forall` effects add their conditions); the
+%  state carries over where nothing is set. Actions whose cost is not an
+%  integer once their parameters are bound, and whatever body/4 does not
+%  cover, throw flat_unsupported/1: the caller then plans with the
+%  control graph.
+flat_classical(D, Goal, S0, program(Text, Acts)) :-
+    (   D:'$lifted' -> throw(flat_unsupported('a lifted domain (parameters(lifted))')) ; true ),
+    nb_setval(flat_aux, 0),
+    forall(recorded(flat_used, _, Ref), erase(Ref)),
+    ground_actions(D, Acts),
+    findall(F, ( nth1(I, Acts, A), ground_action_tuple(A, AT),
+                 action_cost(D, A, C), term_asp(AT, ATT),
+                 format(string(F), "cand(~w,~w). cost(~w,~w).", [I, ATT, I, C]) ), CFacts),
+    b_setval(flat_time, '(t-1)'),
+    findall(R, action_rules(D, R), ARs), append(ARs, ActionRules),
+    goal_rules(D, Goal, t, GoalT),
+    b_setval(flat_time, 0),
+    goal_rules(D, Goal, 0, Goal0),
+    used_names(_, _, Ders),
+    derived_rules(D, Ders, DRules0, [], _, [], _),
+    b_setval(flat_time, t),
+    derived_rules(D, Ders, DRulesT, [], _, [], _),
+    b_setval(flat_time, none),
+    used_names(SVs, Rels, _),
+    state_facts(D, S0, SVs, SFacts),
+    rel_facts(D, Rels, RFacts),
+    findall(F, ( D:'$isa'(O, T), asp_const(O, O1), asp_const(T, T1),
+                 format(string(F), "isa(~w,~w).", [O1, T1]) ), IFacts),
+    Base = ["#program base.", "value(S,V,0) :- value(S,V)."],
+    Step = ["#program step(t).",
+            "{ occ(I,t) : poss(I,t) } = 1 :- not goal(t-1).",  % none once the goal holds
+            "changed(S,t) :- set(S,_,t).",
+            "value(S,V,t) :- set(S,V,t).",
+            "value(S,V,t) :- value(S,V,t-1), not changed(S,t).",
+            ":- set(S,V1,t), set(S,V2,t), V1 != V2.",
+            "#minimize { C,t : occ(I,t), cost(I,C) }."],
+    Check = ["#program check(t).", "#external query(t).", ":- query(t), not goal(t).",
+             "#show occ/2."],
+    append([Base, SFacts, RFacts, IFacts, CFacts, DRules0, Goal0,
+            Step, DRulesT, ActionRules, GoalT, Check], All),
+    atomic_list_concat(All, '\n', Text0),
+    atom_string(Text0, Text).
+
+%  A ground action as an ASP tuple: its name, then its arguments.
+ground_action_tuple(A, tuple([N1|Vs])) :-
+    (   compound(A) -> compound_name_arguments(A, N, Args) ; N = A, Args = [] ),
+    asp_const(N, N1),
+    maplist(action_arg, Args, Vs).
+
+action_arg(X, X) :- var(X), !.
+action_arg(X, C) :- atomic(X), !, asp_const(X, C).
+action_arg(X, _) :- throw(flat_unsupported(X)).
+
+%  The cost of ground action A, an integer (the first model that applies
+%  gives it, as gamma/5 does; a cost that reads the state is not covered).
+action_cost(D, A, C) :-
+    (   D:'$action_src'(A, _, _, C0), integer(C0) -> C = C0
+    ;   throw(flat_unsupported(cost(A)))
+    ).
+
+%  The rules of one action schema: its precondition, then its effects.
+action_rules(D, Rules) :-
+    D:'$action_src'(H0, P0, E0, _),
+    copy_term(H0-P0-E0, H-P-E),
+    ground_action_tuple(H, HT),
+    body(P, D, PLits, PAux),
+    Cand = cand(I, HT),
+    rule_text(poss(I), [Cand|PLits], PR),
+    effect_rules(E, D, [occ(I), Cand], ERs),
+    append([PAux, [PR], ERs], Rules).
+
+effect_rules(Es, D, Cond, Rules) :-
+    (   is_list(Es) -> true ; throw(flat_unsupported(Es)) ),
+    foldl(effect_rule(D, Cond), Es, Rules0, []),
+    Rules = Rules0.
+
+effect_rule(D, Cond, X := E, Rules0, Rules) :- !,
+    sv_term(X, D, LX, SV), expr(E, D, LE, V),
+    append([Cond, LX, LE], L),
+    rule_text(set(SV, V), L, R),
+    Rules0 = [R|Rules].
+effect_rule(D, Cond, if(C, Es), Rules0, Rules) :- !,
+    body(C, D, LC, Aux),
+    append(Cond, LC, Cond1),
+    effect_rules(Es, D, Cond1, Rs),
+    append([Aux, Rs, Rules], Rules0).
+effect_rule(D, Cond, forall(C, Es), Rules0, Rules) :- !,
+    effect_rule(D, Cond, if(C, Es), Rules0, Rules).
+effect_rule(_, _, E, _, _) :- throw(flat_unsupported(E)).
+
+goal_rules(D, Goal, K, Rules) :-
+    b_setval(flat_time, K),
+    copy_term(Goal, G),
+    body(G, D, L, Aux),
+    rule_text(goal_at(K), L, R),
+    append(Aux, [R], Rules).
+
+at_time(K) :- nb_current(flat_time, K), K \== none.
 
 %  method_rules(+D, +Kind, +Target, -Rules): the rule of the I-th method
 %  of the task (none if its task does not unify with Target).
@@ -155,7 +267,7 @@ expr(X, D, L, T) :-                    % a constructed term: a tuple
     asp_const(N, N1), T0 = tuple(As), T = tuple([N1|As]).
 
 sv_term(T, D, L, tuple([N1|Vs])) :-
-    compound_name_arguments(T, N, Args), asp_const(N, N1),
+    compound(T), compound_name_arguments(T, N, Args), asp_const(N, N1),
     args_values(Args, D, L, Vs).
 sv_term(T, _, [], tuple([N1])) :- atom(T), asp_const(T, N1).
 
@@ -282,12 +394,26 @@ term_asp(tuple([X]), T) :- !, term_asp(X, XT), format(atom(T), "(~w,)", [XT]).
 term_asp(tuple(Xs), T) :- !, maplist(term_asp, Xs, Ts), atomic_list_concat(Ts, ',', B),
     format(atom(T), "(~w)", [B]).
 term_asp(arith(Op, X, Y), T) :- !, term_asp(X, XT), term_asp(Y, YT), format(atom(T), "(~w~w~w)", [XT, Op, YT]).
-term_asp(value(S, V), T) :- !, term_asp(S, ST), term_asp(V, VT), format(atom(T), "value(~w,~w)", [ST, VT]).
+term_asp(value(S, V), T) :- !, term_asp(S, ST), term_asp(V, VT),
+    (   at_time(K) -> format(atom(T), "value(~w,~w,~w)", [ST, VT, K])
+    ;   format(atom(T), "value(~w,~w)", [ST, VT])
+    ).
 term_asp(isa(X, Ty), T) :- !, term_asp(X, XT), format(atom(T), "isa(~w,~w)", [XT, Ty]).
 term_asp(rel(N, A), T) :- !, asp_const(N, NC), term_asp(A, AT), format(atom(T), "rel(~w,~w)", [NC, AT]).
-term_asp(der(N, A), T) :- !, asp_const(N, NC), term_asp(A, AT), format(atom(T), "der(~w,~w)", [NC, AT]).
+term_asp(der(N, A), T) :- !, asp_const(N, NC), term_asp(A, AT),
+    (   at_time(K) -> format(atom(T), "der(~w,~w,~w)", [NC, AT, K])
+    ;   format(atom(T), "der(~w,~w)", [NC, AT])
+    ).
 term_asp(inst(I, A), T) :- !, term_asp(A, AT), format(atom(T), "inst(~w,~w)", [I, AT]).
-term_asp(aux(K, A), T) :- !, term_asp(A, AT), format(atom(T), "aux~w(~w)", [K, AT]).
+term_asp(aux(K, A), T) :- !, term_asp(A, AT),
+    (   at_time(Tm) -> format(atom(T), "aux~w(~w,~w)", [K, AT, Tm])
+    ;   format(atom(T), "aux~w(~w)", [K, AT])
+    ).
+term_asp(cand(I, A), T) :- !, term_asp(I, IT), term_asp(A, AT), format(atom(T), "cand(~w,~w)", [IT, AT]).
+term_asp(poss(I), T) :- !, term_asp(I, IT), format(atom(T), "poss(~w,t)", [IT]).
+term_asp(occ(I), T) :- !, term_asp(I, IT), format(atom(T), "occ(~w,t)", [IT]).
+term_asp(set(S, V), T) :- !, term_asp(S, ST), term_asp(V, VT), format(atom(T), "set(~w,~w,t)", [ST, VT]).
+term_asp(goal_at(K), T) :- !, format(atom(T), "goal(~w)", [K]).
 term_asp(svdom(N, A), T) :- !, asp_const(N, NC), term_asp(A, AT), format(atom(T), "svdom(~w,~w)", [NC, AT]).
 
 %  asp_const(+Prolog, -ASP): an atom as an ASP string literal.

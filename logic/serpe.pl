@@ -13,6 +13,7 @@
 :- use_module(library(apply)).
 :- use_module(library(http/json)).
 :- use_module(ground).
+:- use_module(flat).
 
 /** <module> SeRPE, the Sequential Refinement Planning Engine
 
@@ -93,6 +94,8 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     option(horizon(HZ), Options, inf),
     (   option(classical(prolog), Options)
     ->  b_setval(serpe_classical, prolog)
+    ;   option(classical(graph), Options)     % (the control graph's encoding only)
+    ->  b_setval(serpe_classical, graph)
     ;   b_setval(serpe_classical, asp)
     ),
     (   option(prune(false), Options)
@@ -323,34 +326,52 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
 
 %  classical(+Ctx, +G, +S0, -Acts, -S): a shortest sequence of actions
 %  after which G holds. By clingo when the engine runs under Python (the
-%  bridge gives user:rae_asp_solve/3): the logic engine grounds the goal
-%  from S0 (ground.pl; the encoding plans it in a classical frame, since
-%  no method applies) and clingo grows the horizon by multi-shot solving,
-%  as for `--backend asp`; the actions are replayed with γ here. Otherwise
-%  (plain SWI-Prolog, a lifted domain, a domain the grounder refuses, or
-%  the option classical(prolog)), iterative deepening over the ground
-%  actions in Prolog, up to 8 actions (refine.pl).
+%  bridge gives user:rae_asp_solve/3), which grows the horizon by
+%  multi-shot solving; the actions are replayed with γ here. clingo gets
+%  the action models as flat rules (flat.pl, flat_classical/4), which its
+%  grounder instantiates; where they do not cover the domain (or with the
+%  option classical(graph)), the control graph of the goal from S0
+%  (ground.pl; the encoding plans it in a classical frame, since no
+%  method applies), as for `--backend asp`. Otherwise (plain SWI-Prolog,
+%  a lifted domain, a domain the grounder refuses, or the option
+%  classical(prolog)), iterative deepening over the ground actions in
+%  Prolog, up to 8 actions (refine.pl).
 classical(Ctx, G, S0, Acts, S) :-
     Ctx = ctx(D, _, _, Deadline, _),
-    (   b_getval(serpe_classical, asp),
+    (   Deadline == inf -> TL = null
+    ;   get_time(Now), TL is max(0.0, Deadline - Now)
+    ),
+    b_getval(serpe_classical, How),
+    (   How == asp,
+        current_predicate(user:rae_asp_solve/3),
+        catch(flat_classical(D, G, S0, program(Text, As)), flat_unsupported(_), fail)
+    ->  format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0, "encoding": "flat"}', [TL]),
+        user:rae_asp_solve(Text, Opts, Out),
+        atom_json_dict(Out, Answer, [value_string_as(atom)]),
+        classical_answer(Answer, occ, As, D, S0, Acts, S)
+    ;   memberchk(How, [asp, graph]),
         current_predicate(user:rae_asp_solve/3),
         \+ D:'$lifted',
         catch(ground_program(D, S0, [achieve(G)], [], program(Text, symbols(As, _, _, _, _), _)),
               _, fail)
-    ->  (   Deadline == inf -> TL = null
-        ;   get_time(Now), TL is max(0.0, Deadline - Now)
-        ),
-        format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0}', [TL]),
+    ->  format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0}', [TL]),
         user:rae_asp_solve(Text, Opts, Out),
         atom_json_dict(Out, Answer, [value_string_as(atom)]),
-        classical_answer(Answer, D, As, S0, Acts, S)
+        classical_answer(Answer, act, As, D, S0, Acts, S)
     ;   classical_plan(D, G, S0, 8, Acts, S)
     ).
 
-classical_answer(Answer, D, As, S0, Acts, S) :-
+%  classical_answer(+Answer, +Shown, +As, +D, +S0, -Acts, -S): the actions
+%  of clingo's answer, in step order: act(Thread, I, T) atoms of the
+%  control graph's encoding (I-A pairs in As), or occ(I, T) atoms of the
+%  flat rules (A the I-th of As); replayed with the action models.
+classical_answer(Answer, Shown, As, D, S0, Acts, S) :-
     get_dict(status, Answer, Status),
     (   Status == solved
-    ->  findall(T-A, ( member([act, [_, I, T]], Answer.symbols), memberchk(I-A, As) ), TAs),
+    ->  (   Shown == act
+        ->  findall(T-A, ( member([act, [_, I, T]], Answer.symbols), memberchk(I-A, As) ), TAs)
+        ;   findall(T-A, ( member([occ, [I, T]], Answer.symbols), nth1(I, As, A) ), TAs)
+        ),
         keysort(TAs, Sorted), pairs_values(Sorted, Acts),
         foldl(replay(D), Acts, S0, S)
     ;   Status == time_limit

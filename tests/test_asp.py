@@ -280,6 +280,50 @@ def test_serpe_plans_its_classical_fallback_with_clingo():
         assert a.valid and p.valid and len(a.plan) == len(p.plan)
 
 
+def _classical_tree(goal, plan):
+    from actor.results import TreeNode
+    return TreeNode(kind="method", task=f"achieve({goal})", method="classical",
+                    children=[TreeNode(kind="action", action=a) for a in plan])
+
+
+def test_classical_fallback_by_flat_rules_agrees_with_the_control_graph():
+    """The classical fallback's two encodings (logic/flat.pl's flat rules,
+    SeRPE's default, and the control graph) give plans of the same length,
+    or no plan, on seeded random goals; the flat rules' plans reach the goal
+    (the validator replays them), and SeRPE's plans through either are as
+    long."""
+    import random
+
+    from actor.asp import plan_classical
+
+    rng = random.Random(11)
+    cont = load_domain(DOMAINS / "containers.pl")
+    lits = ([f"top(p{i})={c}" for i in (1, 2, 3) for c in ("c1", "c2", "c3", "nil")]
+            + [f"pos(c{i})={c}" for i in (1, 2, 3) for c in ("c1", "c2", "c3", "nil")]
+            + [f"loc(r1)=d{i}" for i in (1, 2, 3)])
+    cases = [(cont, "[" + ", ".join(rng.sample(lits, rng.choice((1, 2)))) + "]") for _ in range(7)]
+    blocks = load_domain(DOMAINS / "blocks.pl", DOMAINS / "blocks_sussman.pl")
+    cases += [(blocks, "[pos(a)=b, pos(b)=c]"), (blocks, "[pos(c)=b]"), (blocks, "holding=a")]
+    solved = 0
+    for dom, goal in cases:
+        # a horizon of the flat rules counts actions; one of the control
+        # graph's counts the steps of the stack (the call, the actions, the
+        # return): at the same horizon it reaches fewer actions
+        f = plan_classical(dom, goal, encoding="flat", max_horizon=10)
+        g = plan_classical(dom, goal, encoding="graph",
+                           max_horizon=16 if f["status"] == "solved" else 10)
+        assert f["status"] == g["status"], (goal, f, g)
+        assert len(f["plan"]) == len(g["plan"]), (goal, f["plan"], g["plan"])
+        if f["status"] == "solved":
+            solved += 1
+            assert dom.validate(f["plan"], [_classical_tree(goal, f["plan"])],
+                                f"achieve({goal})") == [], goal
+            a = dom.plan(f"achieve({goal})", time_limit=60)
+            b = dom.plan(f"achieve({goal})", classical="graph", time_limit=60)
+            assert a.valid and b.valid and len(a.plan) == len(b.plan) == len(f["plan"]), goal
+    assert solved >= 6
+
+
 def test_classical_fallback_gives_up_within_its_horizon():
     # c1 on c2 and c2 the top of p1 cannot both hold
     dom = load_domain(DOMAINS / "containers.pl")
