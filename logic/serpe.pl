@@ -344,11 +344,12 @@ classical(Ctx, G, S0, Acts, S) :-
     b_getval(serpe_classical, How),
     (   How == asp,
         current_predicate(user:rae_asp_solve/3),
-        catch(flat_classical(D, G, S0, program(Text, As)), flat_unsupported(_), fail)
-    ->  format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0, "encoding": "flat"}', [TL]),
+        catch(flat_classical(D, G, S0, program(Text, As)), _, fail),   % (not covered)
+        format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0, "encoding": "flat"}', [TL]),
         user:rae_asp_solve(Text, Opts, Out),
         atom_json_dict(Out, Answer, [value_string_as(atom)]),
-        classical_answer(Answer, occ, As, D, S0, Acts, S)
+        get_dict(status, Answer, St), St \== error     % (clingo refused it: the graph)
+    ->  classical_answer(Answer, occ, As, D, S0, Acts, S)
     ;   memberchk(How, [asp, graph]),
         current_predicate(user:rae_asp_solve/3),
         \+ D:'$lifted',
