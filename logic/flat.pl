@@ -72,10 +72,11 @@ flat_instances(D, Task, S0, program(Text, NM)) :-
 %  (value(SV, V, t-1), the derived predicates and the tests' auxiliary
 %  atoms with their time), each assignment of its effects one rule for
 %  set(SV, V, t) (`if` and `forall` effects add their conditions); the
-%  state carries over where nothing is set. Actions whose cost is not an
-%  integer once their parameters are bound, and whatever body/4 does not
-%  cover, throw flat_unsupported/1: the caller then plans with the
-%  control graph.
+%  state carries over where nothing is set. Commands with more than one
+%  action model (γ takes the first whose precondition holds), costs that
+%  are not integers once the parameters are bound, a conditional effect
+%  after an assignment, and whatever body/4 does not cover throw
+%  flat_unsupported/1: the caller then plans with the control graph.
 flat_classical(D, Goal, S0, program(Text, Acts)) :-
     (   D:'$lifted' -> throw(flat_unsupported('a lifted domain (parameters(lifted))')) ; true ),
     nb_setval(flat_aux, 0),
@@ -135,6 +136,9 @@ action_cost(D, A, C) :-
 action_rules(D, Rules) :-
     D:'$action_src'(H0, P0, E0, _),
     copy_term(H0-P0-E0, H-P-E),
+    (   functor(H, N, A), D:'$one_model'(N, A) -> true
+    ;   throw(flat_unsupported(models(H)))   % (γ takes the first that applies)
+    ),
     ground_action_tuple(H, HT),
     body(P, D, PLits, PAux),
     Cand = cand(I, HT),
@@ -142,24 +146,44 @@ action_rules(D, Rules) :-
     effect_rules(E, D, [occ(I), Cand], ERs),
     append([PAux, [PR], ERs], Rules).
 
+%  effect_rules(+Effects, +D, +Cond, -Rules): an assignment's rule holds
+%  only if no later assignment of the list sets the same state variable
+%  (the last one wins, as the assignments are made in order).
 effect_rules(Es, D, Cond, Rules) :-
     (   is_list(Es) -> true ; throw(flat_unsupported(Es)) ),
-    foldl(effect_rule(D, Cond), Es, Rules0, []),
-    Rules = Rules0.
+    effect_list(Es, D, Cond, Rules, []).
 
-effect_rule(D, Cond, X := E, Rules0, Rules) :- !,
+effect_list([], _, _, Rs, Rs).
+effect_list([E|Es], D, Cond, Rs0, Rs) :-
+    effect_rule(E, Es, D, Cond, Rs0, Rs1),
+    effect_list(Es, D, Cond, Rs1, Rs).
+
+effect_rule(X := E, Later, D, Cond, [R|Rs], Rs) :- !,
     sv_term(X, D, LX, SV), expr(E, D, LE, V),
-    append([Cond, LX, LE], L),
-    rule_text(set(SV, V), L, R),
-    Rules0 = [R|Rules].
-effect_rule(D, Cond, if(C, Es), Rules0, Rules) :- !,
+    later_targets(Later, D, SV, LL),
+    append([Cond, LX, LE, LL], L),
+    rule_text(set(SV, V), L, R).
+effect_rule(if(C, Es), _, D, Cond, Rs0, Rs) :- !,
     body(C, D, LC, Aux),
     append(Cond, LC, Cond1),
-    effect_rules(Es, D, Cond1, Rs),
-    append([Aux, Rs, Rules], Rules0).
-effect_rule(D, Cond, forall(C, Es), Rules0, Rules) :- !,
-    effect_rule(D, Cond, if(C, Es), Rules0, Rules).
-effect_rule(_, _, E, _, _) :- throw(flat_unsupported(E)).
+    effect_rules(Es, D, Cond1, ERs),
+    append([Aux, ERs, Rs], Rs0).
+effect_rule(forall(C, Es), Later, D, Cond, Rs0, Rs) :- !,
+    effect_rule(if(C, Es), Later, D, Cond, Rs0, Rs).
+effect_rule(E, _, _, _, _, _) :- throw(flat_unsupported(E)).
+
+%  later_targets(+Later, +D, +SV, -Lits): SV differs from the state
+%  variable each later assignment sets (one that cannot be the same, by
+%  its name or arity, needs no literal).
+later_targets([], _, _, []).
+later_targets([Y := _|Es], D, SV, L) :- !,
+    sv_term(Y, D, LY, SVY),
+    (   SV = tuple([N|As]), SVY = tuple([NY|AsY]), N == NY, same_length(As, AsY)
+    ->  append(LY, [cmp('!=', SV, SVY)|L1], L)
+    ;   L = L1
+    ),
+    later_targets(Es, D, SV, L1).
+later_targets([E|_], _, _, _) :- throw(flat_unsupported(later(E))).
 
 goal_rules(D, Goal, K, Rules) :-
     b_setval(flat_time, K),

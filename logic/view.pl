@@ -215,10 +215,11 @@ key_arg(V, V) :- ground(V).
 %  A view is view(Tree, Sol, Dep, Reads, Answers): the state tree it
 %  answers for; Sol, an integer whose bit I is set when the object at
 %  position I has an answer (the first is its lowest bit set, lsb/1: an
-%  AVL of the positions cost 20 inferences an update); Dep, a hash table (dep_get/3) from each
-%  state variable read to the positions of the objects that read it;
-%  Reads and Answers, one argument per object: what it read (an ordered
-%  set) and its answer (yes(Vars) or no). Dep, Reads and Answers change
+%  AVL of the positions cost 20 inferences an update); Dep, a hash table
+%  (dep_get/3) from the term hash of each state variable read to the
+%  positions of the objects that read it; Reads and Answers, one argument
+%  per object: what it read (an ordered set of term hashes) and its
+%  answer (yes(Vars) or no). Dep, Reads and Answers change
 %  in place (setarg/3): backtracking undoes that too, in step with the
 %  view's Tree and the search's state.
 build(D, S, XPos, N, RId, Vars, View) :-

@@ -286,7 +286,19 @@ def _classical_tree(goal, plan):
                     children=[TreeNode(kind="action", action=a) for a in plan])
 
 
-def test_classical_fallback_by_flat_rules_agrees_with_the_control_graph():
+PAINT = """type(item, [a, b]).
+state_var(mark(item), [x, y, z], x).
+state_var(done, boolean, f).
+action(paint(I, J), [], [mark(I) := y, mark(J) := z]).
+action(finish, [mark(a) = y], [done := t]).
+"""
+# a command with two action models: γ takes the first whose precondition holds
+FLIP = """action(flip, [done = f], [done := t]).
+action(flip, [done = t], [done := f]).
+"""
+
+
+def test_classical_fallback_by_flat_rules_agrees_with_the_control_graph(tmp_path):
     """The classical fallback's two encodings (logic/flat.pl's flat rules,
     SeRPE's default, and the control graph) give plans of the same length,
     or no plan, on seeded random goals; the flat rules' plans reach the goal
@@ -304,6 +316,11 @@ def test_classical_fallback_by_flat_rules_agrees_with_the_control_graph():
     cases = [(cont, "[" + ", ".join(rng.sample(lits, rng.choice((1, 2)))) + "]") for _ in range(7)]
     blocks = load_domain(DOMAINS / "blocks.pl", DOMAINS / "blocks_sussman.pl")
     cases += [(blocks, "[pos(a)=b, pos(b)=c]"), (blocks, "[pos(c)=b]"), (blocks, "holding=a")]
+    # two assignments to one state variable (paint(a, a)): the last wins
+    paint = tmp_path / "paint.pl"
+    paint.write_text(PAINT)
+    painting = load_domain(paint)
+    cases += [(painting, "mark(a)=z"), (painting, "[mark(a)=y, mark(b)=z]"), (painting, "done=t")]
     solved = 0
     for dom, goal in cases:
         # a horizon of the flat rules counts actions; one of the control
@@ -321,7 +338,16 @@ def test_classical_fallback_by_flat_rules_agrees_with_the_control_graph():
             a = dom.plan(f"achieve({goal})", time_limit=60)
             b = dom.plan(f"achieve({goal})", classical="graph", time_limit=60)
             assert a.valid and b.valid and len(a.plan) == len(b.plan) == len(f["plan"]), goal
-    assert solved >= 6
+    assert solved >= 9
+    assert plan_classical(painting, "mark(a)=z")["plan"] == ["paint(a,a)"]
+    # two models of one command: not the flat rules' (the control graph's)
+    flip = tmp_path / "flip.pl"
+    flip.write_text(PAINT + FLIP)
+    flipping = load_domain(flip)
+    with pytest.raises(EngineError, match="does not cover"):
+        plan_classical(flipping, "done=t", encoding="flat")
+    r = flipping.plan("achieve(done=t)")
+    assert r.valid and r.plan == ["flip"]
 
 
 def test_classical_fallback_gives_up_within_its_horizon():
