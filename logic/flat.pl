@@ -143,7 +143,10 @@ action_rules(D, Rules) :-
     body(P, D, PLits, PAux),
     Cand = cand(I, HT),
     rule_text(poss(I), [Cand|PLits], PR),
-    effect_rules(E, D, [occ(I), Cand], ERs),
+    % the effects see the parameters the precondition binds (pass(R, D)
+    % goes to the room between_rooms/3 gives): its literals, which hold
+    % when the action is taken, are in every effect's rule too
+    effect_rules(E, D, [occ(I), Cand|PLits], ERs),
     append([PAux, [PR], ERs], Rules).
 
 %  effect_rules(+Effects, +D, +Cond, -Rules): an assignment's rule holds
@@ -167,7 +170,8 @@ effect_rule(if(C, Es), _, D, Cond, Rs0, Rs) :- !,
     body(C, D, LC, Aux),
     append(Cond, LC, Cond1),
     effect_rules(Es, D, Cond1, ERs),
-    append([Aux, ERs, Rs], Rs0).
+    append(Aux, Rs1, Rs0),            % (append/2 with Rs unbound would
+    append(ERs, Rs, Rs1).             % enumerate its length on backtracking)
 effect_rule(forall(C, Es), Later, D, Cond, Rs0, Rs) :- !,
     effect_rule(if(C, Es), Later, D, Cond, Rs0, Rs).
 effect_rule(E, _, _, _, _, _) :- throw(flat_unsupported(E)).
@@ -183,7 +187,21 @@ later_targets([Y := _|Es], D, SV, L) :- !,
     ;   L = L1
     ),
     later_targets(Es, D, SV, L1).
+later_targets([E|Es], D, SV, L) :-
+    (   E = if(_, Inner) -> true ; E = forall(_, Inner) ),
+    !,
+    (   is_list(Inner), \+ ( member(Y := _, Inner), same_name(Y, SV) ),
+        \+ ( member(X, Inner), X \= (_ := _) )
+    ->  later_targets(Es, D, SV, L)           % sets other state variables
+    ;   throw(flat_unsupported(later(E)))
+    ).
 later_targets([E|_], _, _, _) :- throw(flat_unsupported(later(E))).
+
+%  same_name(+X, +SV): state variable term X may be SV (an ASP tuple): the
+%  same name and arity.
+same_name(X, tuple([N|As])) :-
+    (   compound(X) -> compound_name_arity(X, XN, XA) ; atom(X), XN = X, XA = 0 ),
+    asp_const(XN, N), length(As, XA).
 
 goal_rules(D, Goal, K, Rules) :-
     b_setval(flat_time, K),

@@ -321,6 +321,13 @@ def test_classical_fallback_by_flat_rules_agrees_with_the_control_graph(tmp_path
     paint.write_text(PAINT)
     painting = load_domain(paint)
     cases += [(painting, "mark(a)=z"), (painting, "[mark(a)=y, mark(b)=z]"), (painting, "done=t")]
+    # effects that use what the precondition binds (pass(R, D) goes to the
+    # room between_rooms/3 gives; move_to spends the distance dist/3 gives),
+    # and integer state variables
+    spring = load_domain(DOMAINS / "spring_door.pl", DOMAINS / "spring_door_go.pl")
+    charge = load_domain(DOMAINS / "fetch_charge.pl", DOMAINS / "fetch_charge_go.pl")
+    cases += [(spring, "[at(r1)=lab, at(r2)=lab]"), (spring, "battery(r1)=3"),
+              (charge, "charge(r1)=2"), (charge, "view(r1,loc4)=t")]
     solved = 0
     for dom, goal in cases:
         # a horizon of the flat rules counts actions; one of the control
@@ -338,7 +345,14 @@ def test_classical_fallback_by_flat_rules_agrees_with_the_control_graph(tmp_path
             a = dom.plan(f"achieve({goal})", time_limit=60)
             b = dom.plan(f"achieve({goal})", classical="graph", time_limit=60)
             assert a.valid and b.valid and len(a.plan) == len(b.plan) == len(f["plan"]), goal
-    assert solved >= 9
+    assert solved >= 13
+    # a precondition outside the flat rules' fragment (member/2, opendoor's
+    # turn): SeRPE plans the goal through the control graph
+    door = load_domain(DOMAINS / "opendoor.pl")
+    with pytest.raises(EngineError, match="does not cover"):
+        plan_classical(door, "monitoring(r1)=d2", encoding="flat")
+    r = door.plan("achieve(monitoring(r1)=d2)", time_limit=60)
+    assert r.valid and r.plan == ["monitor_status(r1,d2)"]
     assert plan_classical(painting, "mark(a)=z")["plan"] == ["paint(a,a)"]
     # two models of one command: not the flat rules' (the control graph's)
     flip = tmp_path / "flip.pl"
