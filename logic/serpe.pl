@@ -344,7 +344,9 @@ classical(Ctx, G, S0, Acts, S) :-
     b_getval(serpe_classical, How),
     (   How == asp,
         current_predicate(user:rae_asp_solve/3),
-        catch(flat_classical(D, G, S0, program(Text, As)), _, fail),   % (not covered)
+        catch(call_with_inference_limit(flat_classical(D, G, S0, program(Text, As)),
+                                        20000000, Made), _, fail),   % (not covered)
+        Made \== inference_limit_exceeded,          % (a runaway translation: the graph)
         format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0, "encoding": "flat"}', [TL]),
         user:rae_asp_solve(Text, Opts, Out),
         atom_json_dict(Out, Answer, [value_string_as(atom)]),
