@@ -60,9 +60,10 @@ class PrologBridge:
     def __init__(self) -> None:
         # the hand-off to the engine's thread: one caller at a time puts its
         # job in the slot and releases `_req`; the engine runs it, puts the
-        # outcome there and releases `_rep`. Two plain locks: a Queue and an
-        # Event per call cost 0.1-0.2 ms more a call (a 10-block plan is
-        # 2.5 ms), mostly in waking the threads through their conditions.
+        # outcome there and releases `_rep`. Two plain locks: measured side
+        # by side on a 1.5 ms foreign call, a Queue and an Event per call
+        # added 0.09-0.14 ms to it, the locks 0.03-0.08 ms (alike, ~22 us,
+        # for a call that does nothing).
         self._callers = threading.Lock()
         self._req = threading.Lock()
         self._req.acquire()
@@ -167,7 +168,7 @@ class PrologBridge:
 
     def run_in_engine(self, fn: Callable[[], Any]) -> Any:
         """Run `fn` on the engine's thread, so that the calls it makes need no
-        hand-off between threads (a hand-off costs ~60-100 µs here, a small
+        hand-off between threads (a hand-off costs ~20-60 µs here, a small
         query ~12 µs). Rae runs its loop this way."""
         return self._run(fn)
 
