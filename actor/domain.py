@@ -157,7 +157,8 @@ def options_text(opts: dict) -> str:
     """Options as the logic engine reads them: a Prolog list of Key(Value)
     terms, the unset (None) left out; values are atoms, numbers, booleans
     and lists of whole numbers, all made here (reading this costs the
-    engine a fifth of what parsing the same options as JSON did)."""
+    engine about a quarter of the instructions parsing the same options as
+    JSON took)."""
     def value(v) -> str:
         if isinstance(v, bool):
             return "true" if v else "false"
