@@ -236,9 +236,7 @@ rae_flat_instances(D, TaskText, Out) :- reply(flat_instances_(D, TaskText), Out)
 flat_instances_(D, TaskText, _{program: Text, methods: N}) :-
     parse_tasks(D, TaskText, [Task|_]),
     domain_initial_state(D, S0),
-    catch(flat_instances(D, Task, S0, program(Text, N)), flat_unsupported(W),
-          ( format(string(M), "the flat encoding of Instances does not cover ~q", [W]),
-            throw(flat_unsupported(M)) )).
+    flat_covered(flat_instances(D, Task, S0, program(Text, N)), "Instances").
 
 %! rae_flat_classical(+D, +GoalText, -Out) is det.
 %  The classical fallback's flat rules for goal test GoalText from the
@@ -249,10 +247,15 @@ rae_flat_classical(D, GoalText, Out) :- reply(flat_classical_(D, GoalText), Out)
 flat_classical_(D, GoalText, _{program: Text, actions: AsT}) :-
     parse_text(GoalText, G),
     domain_initial_state(D, S0),
-    catch(flat_classical(D, G, S0, program(Text, As)), flat_unsupported(W),
-          ( format(string(M), "the flat encoding of the classical fallback does not cover ~q", [W]),
-            throw(flat_unsupported(M)) )),
+    flat_covered(flat_classical(D, G, S0, program(Text, As)), "the classical fallback"),
     maplist(term_text, As, AsT).
+
+%  flat_covered(:Goal, +What): Goal, a flat translation; one that does not
+%  cover the domain says so, naming What and the construct.
+flat_covered(Goal, What) :-
+    catch(Goal, flat_unsupported(W),
+          ( format(string(M), "the flat encoding of ~w does not cover ~q", [What, W]),
+            throw(flat_unsupported(M)) )).
 
 %! rae_flat_render(+D, +TaskText, +FoundJSON, -Out) is det.
 %  FoundJSON: [[I, [V1, ...]], ...] from clingo's inst/2 atoms (atoms as

@@ -43,10 +43,7 @@ standard order of their bindings.
 %! flat_instances(+D, +Task, +S0, -Program) is det.
 %  Program = program(Text, NMethods): the facts and rules as ASP text.
 flat_instances(D, Task, S0, program(Text, NM)) :-
-    (   D:'$lifted' -> throw(flat_unsupported('a lifted domain (parameters(lifted))')) ; true ),
-    nb_setval(flat_aux, 0),
-    b_setval(flat_time, none),
-    forall(recorded(flat_used, _, Ref), erase(Ref)),
+    flat_start(D),
     task_key(Task, Kind, Target),
     count_solutions(D:'$method_src'(Kind, _, _, _, _), NM),
     findall(R, method_rules(D, Kind, Target, R), RulesL), append(RulesL, Rules),
@@ -54,11 +51,23 @@ flat_instances(D, Task, S0, program(Text, NM)) :-
     derived_rules(D, Ders, DRules, Rels, Rels1, SVs, SVs1),
     state_facts(D, S0, SVs1, SFacts),
     rel_facts(D, Rels1, RFacts),
-    findall(F, ( D:'$isa'(O, T), asp_const(O, O1), asp_const(T, T1),
-                 format(string(F), "isa(~w,~w).", [O1, T1]) ), IFacts),
+    isa_facts(D, IFacts),
     append([SFacts, RFacts, IFacts, DRules, Rules], All),
     atomic_list_concat(All, '\n', Text0),
     atom_string(Text0, Text).
+
+%  flat_start(+D): a program begins: no auxiliary atom, no name used, no
+%  time (a lifted domain has none).
+flat_start(D) :-
+    (   D:'$lifted' -> throw(flat_unsupported('a lifted domain (parameters(lifted))')) ; true ),
+    nb_setval(flat_aux, 0),
+    b_setval(flat_time, none),
+    forall(recorded(flat_used, _, Ref), erase(Ref)).
+
+%  isa_facts(+D, -Facts): the objects of each type.
+isa_facts(D, Facts) :-
+    findall(F, ( D:'$isa'(O, T), asp_const(O, O1), asp_const(T, T1),
+                 format(string(F), "isa(~w,~w).", [O1, T1]) ), Facts).
 
 %! flat_classical(+D, +Goal, +S0, -Program) is det.
 %  The classical fallback as flat rules: a plan of ground actions after
@@ -78,9 +87,7 @@ flat_instances(D, Task, S0, program(Text, NM)) :-
 %  after an assignment, and whatever body/4 does not cover throw
 %  flat_unsupported/1: the caller then plans with the control graph.
 flat_classical(D, Goal, S0, program(Text, Acts)) :-
-    (   D:'$lifted' -> throw(flat_unsupported('a lifted domain (parameters(lifted))')) ; true ),
-    nb_setval(flat_aux, 0),
-    forall(recorded(flat_used, _, Ref), erase(Ref)),
+    flat_start(D),
     ground_actions(D, Acts),
     findall(F, ( nth1(I, Acts, A), ground_action_tuple(A, AT),
                  action_cost(D, A, C), term_asp(AT, ATT),
@@ -88,8 +95,7 @@ flat_classical(D, Goal, S0, program(Text, Acts)) :-
     b_setval(flat_time, '(t-1)'),
     findall(R, action_rules(D, R), ARs), append(ARs, ActionRules),
     goal_rules(D, Goal, t, GoalT),
-    b_setval(flat_time, 0),
-    goal_rules(D, Goal, 0, Goal0),
+    goal_rules(D, Goal, 0, Goal0),            % (and the time for what follows)
     used_names(_, _, Ders),
     derived_rules(D, Ders, DRules0, [], _, [], _),
     b_setval(flat_time, t),
@@ -98,8 +104,7 @@ flat_classical(D, Goal, S0, program(Text, Acts)) :-
     used_names(SVs, Rels, _),
     state_facts(D, S0, SVs, SFacts),
     rel_facts(D, Rels, RFacts),
-    findall(F, ( D:'$isa'(O, T), asp_const(O, O1), asp_const(T, T1),
-                 format(string(F), "isa(~w,~w).", [O1, T1]) ), IFacts),
+    isa_facts(D, IFacts),
     Base = ["#program base.", "value(S,V,0) :- value(S,V)."],
     Step = ["#program step(t).",
             "{ occ(I,t) : poss(I,t) } = 1 :- not goal(t-1).",  % none once the goal holds

@@ -347,9 +347,7 @@ classical(Ctx, G, S0, Acts, S) :-
         catch(call_with_inference_limit(flat_classical(D, G, S0, program(Text, As)),
                                         20000000, Made), _, fail),   % (not covered)
         Made \== inference_limit_exceeded,          % (a runaway translation: the graph)
-        format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0, "encoding": "flat"}', [TL]),
-        user:rae_asp_solve(Text, Opts, Out),
-        atom_json_dict(Out, Answer, [value_string_as(atom)]),
+        classical_solve(Text, TL, ', "encoding": "flat"', Answer),
         get_dict(status, Answer, St), St \== error     % (clingo refused it: the graph)
     ->  classical_answer(Answer, occ, As, D, S0, Acts, S)
     ;   memberchk(How, [asp, graph]),
@@ -357,12 +355,18 @@ classical(Ctx, G, S0, Acts, S) :-
         \+ D:'$lifted',
         catch(ground_program(D, S0, [achieve(G)], [], program(Text, symbols(As, _, _, _, _), _)),
               _, fail)
-    ->  format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0}', [TL]),
-        user:rae_asp_solve(Text, Opts, Out),
-        atom_json_dict(Out, Answer, [value_string_as(atom)]),
+    ->  classical_solve(Text, TL, '', Answer),
         classical_answer(Answer, act, As, D, S0, Acts, S)
     ;   classical_plan(D, G, S0, 8, Acts, S)
     ).
+
+%  classical_solve(+Text, +TimeLimit, +MoreOptions, -Answer): clingo's
+%  answer for a classical program: the least cost at the first horizon
+%  with a plan, up to 16.
+classical_solve(Text, TL, More, Answer) :-
+    format(string(Opts), '{"time_limit": ~w, "max_horizon": 16, "optimal": true, "slack": 0~w}', [TL, More]),
+    user:rae_asp_solve(Text, Opts, Out),
+    atom_json_dict(Out, Answer, [value_string_as(atom)]).
 
 %  classical_answer(+Answer, +Shown, +As, +D, +S0, -Acts, -S): the actions
 %  of clingo's answer, in step order: act(Thread, I, T) atoms of the
