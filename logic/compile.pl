@@ -255,7 +255,7 @@ ct(true, _, _, true) :- !.
 ct(false, _, _, fail) :- !.
 ct(X = Y, D, S, (GX, GY, VX = VY)) :- !, ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY).
 ct(X \= Y, D, S, (GX, GY, VX \= VY)) :- !, ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY).
-ct(isa(X, T), D, S, (GX, '$isa'(VX, T))) :- !, ce(X, D, S, VX, GX).
+ct(isa(X, T), D, S, (GX, ( nonvar(VX) -> ( '$isa'(VX, T) -> true ) ; '$isa'(VX, T) ))) :- !, ce(X, D, S, VX, GX).
 ct(free(R), D, S, state:holds(D, S, free(R))) :- !.
 ct(T, D, S, (GX, GY, state:compare_values(Op, T, VX, VY))) :-
     compound(T), compound_name_arguments(T, Op, [X, Y]), state:compare_op(Op), !,

@@ -79,8 +79,10 @@ stats(Nodes, Backtracks, Seconds, DepthReached).
 */
 
 %  The search context: ctx(D, DepthBound, NodeLimit, Deadline, Counters)
-%  Counters = counters(Nodes, Backtracks, Cutoff, MaxDepth), updated with
-%  nb_setarg/3 so that backtracking does not undo them.
+%  Counters = counters(Nodes, Tried, Cutoff, MaxDepth, Ticks, Horizon,
+%  Actions, Alive, Stopped), updated with nb_setarg/3 so that backtracking
+%  does not undo them, but for Actions and Alive (setarg/3); backtracks/2
+%  gives the backtracks so far.
 
 %! serpe_plan(+D, +S0, +Tasks, +Options, -Result) is det.
 %  Plans the tasks of the list Tasks in sequence from S0.
@@ -146,7 +148,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ),
     nb_setval(serpe_low, 1000000000),
     (   D:'$body_assigns' -> b_setval(serpe_replay, false) ; b_setval(serpe_replay, true) ),
-    Counters = counters(0, 0, false, 0, 0, HZ, []),
+    Counters = counters(0, 0, false, 0, 0, HZ, [], 0, none),
     forget_answers(D),
     reset_closed(D),
     nb_setval(serpe_closed_cells, 0),
@@ -161,7 +163,8 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     forget_answers(D),
     forget_closed(D),
     get_time(T1), Secs is T1 - T0,
-    Counters = counters(Nodes, Backtracks, _, MaxD, _, _, _),
+    Counters = counters(Nodes, _, _, MaxD, _, _, _, _, Stopped),
+    (   Stopped == none -> backtracks(Counters, Backtracks) ; Backtracks = Stopped ),
     Result = result(Status, Plan, Trees, S, stats(Nodes, Backtracks, Secs, MaxD)).
 
 limit_status(serpe_limit(Which), Which) :- !.
@@ -306,23 +309,40 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
         revisit_exit(Mark),
         append(Plan, P, P0)
     ;   region_enter(Slot),
-        (   ordered_candidate(D, Task, S0, Inst),
-            \+ noop_cycle(D, Task, S0, Inst),
-            \+ ( anc_needs(Anc, Needs), Inst = inst(_, _, Body, _),
-                 body_deletes_needed(D, Body, Needs) ),
-            count_node(Ctx),
-            (   Inst = inst(_, _, Body, _),
-                progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
-                revisit_exit(Mark),
-                fresh_answer(Slot, D, Counters, Task, S0, S, P0, P, node(Task, Inst, Kids), Tree),
-                new_answer(Seen, D, Task, S0, S, P0, P, Tree)
-            ;   count_backtrack(Counters), fail
-            ),
-            region_exit(Slot)
-        ;   region_done(Slot, D, Stamp, Task, S0),
-            fail
-        )
+        refine_task(Slot, Ctx, Task, S0, Depth1, Anc, Mark, Seen, Stamp, S, P0, P, Tree)
     ).
+
+%  refine_task(+Slot, +Ctx, +Task, +S0, +Depth1, +Anc, +Mark, +Seen, +Stamp,
+%  -S, ?P0, ?P, -Tree): Task refined by its candidates in turn. Only a
+%  table's region needs to hear that every candidate failed
+%  (region_done/5); elsewhere nothing waits for that, and a task with one
+%  candidate whose refinement leaves no alternative leaves no choice point:
+%  a long plan of such tasks (Towers) no longer keeps one per node, and
+%  with it the node's frames. (Backtracks are counted without one, by
+%  tried_node/1.)
+refine_task(table(I, Act), Ctx, Task, S0, Depth1, Anc, Mark, Seen, Stamp, S, P0, P, Tree) :- !,
+    Ctx = ctx(D, _, _, _, _),
+    (   refine_task_(table(I, Act), Ctx, Task, S0, Depth1, Anc, Mark, Seen, S, P0, P, Tree)
+    ;   region_done(table(I, Act), D, Stamp, Task, S0),
+        fail
+    ).
+refine_task(Slot, Ctx, Task, S0, Depth1, Anc, Mark, Seen, _, S, P0, P, Tree) :-
+    refine_task_(Slot, Ctx, Task, S0, Depth1, Anc, Mark, Seen, S, P0, P, Tree).
+
+refine_task_(Slot, Ctx, Task, S0, Depth1, Anc, Mark, Seen, S, P0, P, Tree) :-
+    Ctx = ctx(D, _, _, _, Counters),
+    ordered_candidate(D, Task, S0, Inst),
+    \+ noop_cycle(D, Task, S0, Inst),
+    \+ ( anc_needs(Anc, Needs), Inst = inst(_, _, Body, _),
+         body_deletes_needed(D, Body, Needs) ),
+    count_node(Ctx),
+    tried_node(Counters),
+    Inst = inst(_, _, Body, _),
+    progress_to_finish(Body, Task, Ctx, S0, Depth1, Anc, S, P0, P, Kids),
+    revisit_exit(Mark),
+    fresh_answer(Slot, D, Counters, Task, S0, S, P0, P, node(Task, Inst, Kids), Tree),
+    new_answer(Seen, D, Task, S0, S, P0, P, Tree),
+    region_exit(Slot).
 
 %  classical(+Ctx, +G, +S0, -Acts, -S): a shortest sequence of actions
 %  after which G holds. By clingo when the engine runs under Python (the
@@ -518,29 +538,37 @@ ordered_candidate(D, Task, S0, Inst) :-
 ordered_candidate_(D, Task, S0, Inst) :-
     (   D:'$goal_atom'(_)
     ->  Deferred = deferred([], first),      % changed with nb_setarg/3: kept on backtracking
-        (   solutions(2, Task-I, S, focus_candidate(D, Task, S, I), S0, Chunk),
-            (   Chunk = [Task-Lone], arg(2, Deferred, first)
-            ->  Inst = Lone                   % the only candidate: nothing to order
-            ;   nb_setarg(2, Deferred, later),
-                member(Task-I, Chunk),
-                protection_key(D, S0, I, K1),
-                (   K1 > 0
-                ->  arg(1, Deferred, L0),
-                    nb_setarg(1, Deferred, [K1-(Task-I)|L0]),
-                    fail
-                ;   Inst = I
-                )
-            )
-        ;   arg(1, Deferred, L),
-            reverse(L, InOrder),
-            keysort(InOrder, ByKey),          % fewest goal atoms broken first, stable
-            group_pairs_by_key(ByKey, Groups),
-            member(_-Group, Groups),
-            tie_broken(Group, D, S0, Ranked),
-            member(Task-Inst, Ranked)         % a copy: its Task unifies back
-        )
+        protected_candidate(D, Task, S0, Deferred, Inst)
     ;   focus_candidate(D, Task, S0, Inst)
     ).
+
+%  protected_candidate(+D, +Task, +S0, +Deferred, -Inst): the candidates in
+%  the order of goal protection. A first chunk of one is the only
+%  candidate (a chunk shorter than asked for is the last): it is taken
+%  with no choice point left behind, which a long plan of lone candidates
+%  (Towers) kept one of for every node, and with it the node's frames.
+protected_candidate(D, Task, S0, Deferred, Inst) :-
+    solutions(2, Task-I, S, focus_candidate(D, Task, S, I), S0, Chunk),
+    (   Chunk = [Task-Lone], arg(2, Deferred, first)
+    ->  !, Inst = Lone                    % the only candidate: nothing to order
+    ;   nb_setarg(2, Deferred, later),
+        member(Task-I, Chunk),
+        protection_key(D, S0, I, K1),
+        (   K1 > 0
+        ->  arg(1, Deferred, L0),
+            nb_setarg(1, Deferred, [K1-(Task-I)|L0]),
+            fail
+        ;   Inst = I
+        )
+    ).
+protected_candidate(D, Task, S0, Deferred, Inst) :-
+    arg(1, Deferred, L),
+    reverse(L, InOrder),
+    keysort(InOrder, ByKey),              % fewest goal atoms broken first, stable
+    group_pairs_by_key(ByKey, Groups),
+    member(_-Group, Groups),
+    tie_broken(Group, D, S0, Ranked),
+    member(Task-Inst, Ranked).            % a copy: its Task unifies back
 
 %  focus_candidate(+D, +Task, +S0, -Inst): candidate/4, the instances of
 %  each method nearest the focus first (focus.pl) when there is a focus
@@ -699,7 +727,7 @@ chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc) :-
         ;   flag(serpe_chain, Id, Id + 1),     % the chain's first state: its
             Base = S0, Last = S0, LastDiff = []    % visits keep their
         ),                                         % difference from it
-        (   arg(2, Counters, Backtracks), Backtracks > 100
+        (   backtracks(Counters, Backtracks), Backtracks > 100
         ->  closed_visit(D, N, A, Id, Base, Last-LastDiff, Stamp, Task, S0, Diff)
         ;   Diff = none
         ),
@@ -803,7 +831,7 @@ answer_slot(Class, D, Counters, Task, S0, Slot) :-
         D:'$closed_slot'(N, A, I)
     ->  (   Class = ground_rec(_, _),
             b_getval(serpe_tables, true),
-            arg(2, Counters, Backtracks), Backtracks > 100,
+            backtracks(Counters, Backtracks), Backtracks > 100,
             nb_getval(serpe_table_use, Use), arg(I, Use, U),
             U = use(Made, Reused), Made - 64 * Reused =< 256
         ->  S0 = state(_, H), term_hash(Task, TH), Key is H xor TH,
@@ -858,7 +886,7 @@ fresh_answer(table(_, Act), D, _, Task, S0, S, P0, P, Node, Tree) :- !,
         Tree = Node
     ).
 fresh_answer(slot(I, Act), D, Counters, Task, S0, S, P0, P, Tree, Tree) :-
-    arg(2, Counters, Backtracks),
+    backtracks(Counters, Backtracks),
     nb_getval(serpe_answer_use, Use),
     arg(I, Use, U),
     U = use(Recorded, Repeats),
@@ -1311,9 +1339,9 @@ set_focus(Class, Task) :-
 
 count_node(ctx(_, _, NL, Deadline, Counters)) :-
     arg(1, Counters, N0), N is N0 + 1, nb_setarg(1, Counters, N),
-    (   NL \== inf, N > NL -> throw(serpe_limit(nodes)) ; true ),
+    (   NL \== inf, N > NL -> stop(Counters, serpe_limit(nodes)) ; true ),
     (   Deadline \== inf, N /\ 255 =:= 0, get_time(Now), Now > Deadline
-    ->  throw(serpe_limit(time))
+    ->  stop(Counters, serpe_limit(time))
     ;   true
     ).
 
@@ -1322,7 +1350,7 @@ count_node(ctx(_, _, NL, Deadline, Counters)) :-
 tick(ctx(_, _, _, Deadline, Counters)) :-
     arg(5, Counters, N0), N is N0 + 1, nb_setarg(5, Counters, N),
     (   Deadline \== inf, N /\ 1023 =:= 0, get_time(Now), Now > Deadline
-    ->  throw(serpe_limit(time))
+    ->  stop(Counters, serpe_limit(time))
     ;   true
     ).
 
@@ -1336,11 +1364,24 @@ horizon_step(ctx(_, _, _, _, Counters), A) :-
     ->  true
     ;   arg(7, Counters, L0), L = [A|L0], setarg(7, Counters, L),
         length(L, N),
-        (   N > H -> L = [_|Prefix], reverse(Prefix, Plan), throw(serpe_horizon(Plan)) ; true )
+        (   N > H -> L = [_|Prefix], reverse(Prefix, Plan), stop(Counters, serpe_horizon(Plan)) ; true )
     ).
 
-count_backtrack(Counters) :-
-    arg(2, Counters, B0), B is B0 + 1, nb_setarg(2, Counters, B).
+%  Backtracks: the candidates tried (a count that backtracking keeps,
+%  field 2) less those still in the refinement at hand (a count that
+%  backtracking takes back, field 8): a candidate leaves the second as
+%  its refinement fails, when the search used to count it as a backtrack.
+%  stop/2 keeps the difference (field 9) before a limit unwinds the search.
+tried_node(Counters) :-
+    arg(2, Counters, T0), T is T0 + 1, nb_setarg(2, Counters, T),
+    arg(8, Counters, A0), A is A0 + 1, setarg(8, Counters, A).
+
+backtracks(Counters, B) :-
+    arg(2, Counters, T), arg(8, Counters, A), B is T - A.
+
+stop(Counters, Ball) :-
+    backtracks(Counters, B), nb_setarg(9, Counters, B),
+    throw(Ball).
 
 max_depth(Counters, D) :-
     (   arg(4, Counters, M), D > M -> nb_setarg(4, Counters, D) ; true ).
