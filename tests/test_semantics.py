@@ -73,6 +73,20 @@ def test_backtracking_into_an_earlier_subtask(goals):
     assert r.valid
 
 
+def test_a_limit_reports_the_backtracks_made_before_it(goals):
+    # nodes in search order: visit_then_check, pick(r1) by L = a, go(r1,a)
+    # (check fails: backtrack 1), pick(r1) by L = b, go(r1,b) (backtrack 2),
+    # pick(r1) by L = c, ... A node limit stops the search as it counts one
+    # node more; the candidates still being refined then are no backtracks
+    # (the limit unwinds them, as a failure would).
+    seen = {}
+    for limit in (1, 2, 3, 4, 5, 6):
+        r = goals.plan("visit_then_check(r1)", node_limit=limit)
+        assert r.status == Status.NODE_LIMIT
+        seen[limit] = (r.stats.nodes, r.stats.backtracks)
+    assert seen == {1: (2, 0), 2: (3, 0), 3: (4, 1), 4: (5, 1), 5: (6, 2), 6: (7, 2)}
+
+
 def test_local_assignment_is_fresh_in_every_iteration(goals):
     r = goals.plan("sweep(r1)")
     assert r.plan == ["go(r1,a)", "go(r1,b)", "go(r1,c)", "go(r1,d)"]
