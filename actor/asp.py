@@ -27,6 +27,7 @@ import contextlib
 import json
 import re
 import resource
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -91,6 +92,8 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     a child process under that address-space limit: running out of memory
     ends that process, and the answer is memory_limit."""
     t_start = time.perf_counter()
+    if memory_limit_mb:
+        prestart_solver()             # its start overlaps the control graph's
     g = grounded or ground(domain, task)
     info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
             "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
@@ -138,11 +141,22 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     return result
 
 
-def _solve_child(conn, facts: str, opts: dict, memory_limit_mb: int) -> None:
+def _solve_child(conn) -> None:
+    """A spawned process that solves one job sent through `conn`:
+    (facts, opts, memory_limit_mb), its answer sent back. clingo is loaded
+    before the job comes, so that a process started ahead of time
+    (prestart_solver) has that behind it when the facts are ready."""
     import os
 
     import clingo  # noqa: F401  (loaded before the limit: the limit is for solving)
 
+    try:
+        job = conn.recv()
+    except (EOFError, OSError):       # the parent went away, or needed none
+        return
+    if job is None:
+        return
+    facts, opts, memory_limit_mb = job
     # clingo's own last words when it cannot allocate go nowhere: the parent
     # reports memory_limit
     devnull = os.open(os.devnull, os.O_WRONLY)
@@ -162,15 +176,50 @@ def _solve_child(conn, facts: str, opts: dict, memory_limit_mb: int) -> None:
                        "error": f"{type(e).__name__}: {e}"})
 
 
-def _solve_in_child(facts: str, opts: dict, memory_limit_mb: int) -> dict:
-    """solve_facts in a spawned process under an address-space limit."""
+_warm_lock = threading.Lock()
+_warm: Optional[tuple] = None       # (process, connection): a solver waiting for its job
+
+
+def prestart_solver() -> None:
+    """Start the process that will run clingo under the memory limit now, so
+    that its start (a fresh Python loading clingo: about 0.4 s here) overlaps
+    the work before the solve: reading the domain, the control graph. The
+    next `memory_limit_mb` solve of this process takes it; it waits for no
+    more than one job and ends with this process."""
+    global _warm
     import multiprocessing as mp
 
-    ctx = mp.get_context("spawn")
-    mine, theirs = ctx.Pipe(duplex=False)
-    p = ctx.Process(target=_solve_child, args=(theirs, facts, opts, memory_limit_mb), daemon=True)
-    p.start()
-    theirs.close()
+    with _warm_lock:
+        if _warm is not None and _warm[0].is_alive():
+            return
+        ctx = mp.get_context("spawn")
+        mine, theirs = ctx.Pipe()
+        p = ctx.Process(target=_solve_child, args=(theirs,), daemon=True)
+        p.start()
+        theirs.close()
+        _warm = (p, mine)
+
+
+def _take_solver():
+    global _warm
+    with _warm_lock:
+        w, _warm = _warm, None
+    if w is None or not w[0].is_alive():
+        prestart_solver()
+        with _warm_lock:
+            w, _warm = _warm, None
+    return w
+
+
+def _solve_in_child(facts: str, opts: dict, memory_limit_mb: int) -> dict:
+    """solve_facts in a spawned process under an address-space limit."""
+    p, mine = _take_solver()
+    try:
+        mine.send((facts, opts, memory_limit_mb))
+    except (BrokenPipeError, OSError):      # it ended before its job: a new one
+        p.join(timeout=5)
+        p, mine = _take_solver()
+        mine.send((facts, opts, memory_limit_mb))
     wait = None if opts.get("time_limit") is None else opts["time_limit"] + 10.0
     try:
         if mine.poll(wait):
@@ -184,6 +233,7 @@ def _solve_in_child(facts: str, opts: dict, memory_limit_mb: int) -> dict:
         if p.is_alive():
             p.terminate()
         p.join(timeout=5)
+        mine.close()
     if out is None:          # the process died: clingo aborts when memory runs out
         out = {"status": Status.MEMORY_LIMIT.value,
                "error": f"clingo stopped (exit {p.exitcode}) under the {memory_limit_mb} MB limit"}

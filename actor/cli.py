@@ -161,6 +161,9 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
     _limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit, horizon=horizon)
     _writable(dot, "the dot file")
     json_out = json_out or fmt == "json"
+    if backend == "asp" and memory_limit:
+        from .asp import prestart_solver
+        prestart_solver()              # clingo's process starts while the domain loads
     dom = _load(domain, problem)
     try:
         if backend == "asp":

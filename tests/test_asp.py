@@ -165,6 +165,23 @@ def test_memory_limit_stops_clingo_with_a_status():
     assert r.solved and r.valid
 
 
+def test_a_solver_started_ahead_serves_the_next_solve_and_a_dead_one_is_replaced():
+    from actor import asp
+    dom = load_domain(DOMAINS / "containers_interleave.pl")
+    asp.prestart_solver()
+    waiting = asp._warm[0]
+    r = plan_asp(dom, memory_limit_mb=2048)
+    assert r.solved and r.valid
+    assert asp._warm is None and not waiting.is_alive()     # it took the job, and ended
+    asp.prestart_solver()
+    asp._warm[0].kill()                                      # one that died while waiting
+    asp._warm[0].join()
+    r = plan_asp(dom, memory_limit_mb=2048)
+    assert r.solved and r.valid
+    r = plan_asp(dom, memory_limit_mb=30)                    # the limit still holds
+    assert r.status is Status.MEMORY_LIMIT
+
+
 def test_unbounded_values_are_found_by_fixpoint_or_named():
     # battery levels: integers without a range, reached from the initial
     # value by the effects, to a fixpoint
