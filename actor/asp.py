@@ -151,12 +151,9 @@ def _solve_child(conn) -> None:
     import clingo  # noqa: F401  (loaded before the limit: the limit is for solving)
 
     try:
-        job = conn.recv()
+        facts, opts, memory_limit_mb = conn.recv()
     except (EOFError, OSError):       # the parent went away, or needed none
         return
-    if job is None:
-        return
-    facts, opts, memory_limit_mb = job
     # clingo's own last words when it cannot allocate go nowhere: the parent
     # reports memory_limit
     devnull = os.open(os.devnull, os.O_WRONLY)
@@ -187,27 +184,41 @@ def prestart_solver() -> None:
     next `memory_limit_mb` solve of this process takes it; it waits for no
     more than one job and ends with this process."""
     global _warm
+    with _warm_lock:
+        if _warm is None or not _warm[0].is_alive():
+            _discard(_warm)
+            _warm = _spawn_solver()
+
+
+def _spawn_solver() -> tuple:
     import multiprocessing as mp
 
-    with _warm_lock:
-        if _warm is not None and _warm[0].is_alive():
-            return
-        ctx = mp.get_context("spawn")
-        mine, theirs = ctx.Pipe()
-        p = ctx.Process(target=_solve_child, args=(theirs,), daemon=True)
-        p.start()
-        theirs.close()
-        _warm = (p, mine)
+    ctx = mp.get_context("spawn")
+    mine, theirs = ctx.Pipe()
+    p = ctx.Process(target=_solve_child, args=(theirs,), daemon=True)
+    p.start()
+    theirs.close()
+    return p, mine
 
 
-def _take_solver():
+def _discard(solver: Optional[tuple]) -> None:
+    """A solver process that ended (or will get no job): reaped, its pipe closed."""
+    if solver is not None:
+        p, conn = solver
+        if p.is_alive():
+            p.terminate()
+        p.join(timeout=5)
+        conn.close()
+
+
+def _take_solver() -> tuple:
+    """The solver started ahead, if it still waits; else a new one."""
     global _warm
     with _warm_lock:
         w, _warm = _warm, None
     if w is None or not w[0].is_alive():
-        prestart_solver()
-        with _warm_lock:
-            w, _warm = _warm, None
+        _discard(w)
+        w = _spawn_solver()
     return w
 
 
@@ -217,8 +228,8 @@ def _solve_in_child(facts: str, opts: dict, memory_limit_mb: int) -> dict:
     try:
         mine.send((facts, opts, memory_limit_mb))
     except (BrokenPipeError, OSError):      # it ended before its job: a new one
-        p.join(timeout=5)
-        p, mine = _take_solver()
+        _discard((p, mine))
+        p, mine = _spawn_solver()
         mine.send((facts, opts, memory_limit_mb))
     wait = None if opts.get("time_limit") is None else opts["time_limit"] + 10.0
     try:
@@ -230,10 +241,7 @@ def _solve_in_child(facts: str, opts: dict, memory_limit_mb: int) -> dict:
         else:
             out = {"status": Status.TIME_LIMIT.value}
     finally:
-        if p.is_alive():
-            p.terminate()
-        p.join(timeout=5)
-        mine.close()
+        _discard((p, mine))
     if out is None:          # the process died: clingo aborts when memory runs out
         out = {"status": Status.MEMORY_LIMIT.value,
                "error": f"clingo stopped (exit {p.exitcode}) under the {memory_limit_mb} MB limit"}

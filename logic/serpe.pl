@@ -369,14 +369,14 @@ classical(Ctx, G, S0, Acts, S) :-
         Made \== inference_limit_exceeded,          % (a runaway translation: the graph)
         classical_solve(Text, TL, ', "encoding": "flat"', Answer),
         get_dict(status, Answer, St), St \== error     % (clingo refused it: the graph)
-    ->  classical_answer(Answer, occ, As, D, S0, Acts, S)
+    ->  classical_answer(Answer, occ, As, Ctx, S0, Acts, S)
     ;   memberchk(How, [asp, graph]),
         current_predicate(user:rae_asp_solve/3),
         \+ D:'$lifted',
         catch(ground_program(D, S0, [achieve(G)], [], program(Text, symbols(As, _, _, _, _), _)),
               _, fail)
     ->  classical_solve(Text, TL, '', Answer),
-        classical_answer(Answer, act, As, D, S0, Acts, S)
+        classical_answer(Answer, act, As, Ctx, S0, Acts, S)
     ;   classical_plan(D, G, S0, 8, Acts, S)
     ).
 
@@ -388,11 +388,11 @@ classical_solve(Text, TL, More, Answer) :-
     user:rae_asp_solve(Text, Opts, Out),
     atom_json_dict(Out, Answer, [value_string_as(atom)]).
 
-%  classical_answer(+Answer, +Shown, +As, +D, +S0, -Acts, -S): the actions
+%  classical_answer(+Answer, +Shown, +As, +Ctx, +S0, -Acts, -S): the actions
 %  of clingo's answer, in step order: act(Thread, I, T) atoms of the
 %  control graph's encoding (I-A pairs in As), or occ(I, T) atoms of the
 %  flat rules (A the I-th of As); replayed with the action models.
-classical_answer(Answer, Shown, As, D, S0, Acts, S) :-
+classical_answer(Answer, Shown, As, ctx(D, _, _, _, Counters), S0, Acts, S) :-
     get_dict(status, Answer, Status),
     (   Status == solved
     ->  (   Shown == act
@@ -402,7 +402,7 @@ classical_answer(Answer, Shown, As, D, S0, Acts, S) :-
         keysort(TAs, Sorted), pairs_values(Sorted, Acts),
         foldl(replay(D), Acts, S0, S)
     ;   Status == time_limit
-    ->  throw(serpe_limit(time))
+    ->  stop(Counters, serpe_limit(time))
     ;   Status == error
     ->  throw(error(classical_planning(Answer.error), _))
     ;   fail                                   % no plan within the horizon
