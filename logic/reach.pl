@@ -6,6 +6,7 @@
             goal_reach_ok/3,         % +D, +S, +Pending
             assert_static_reach/1,   % +D
             static_reach_ok/6,       % +D, +Task, +S, +Miss, +Seen0, -Seen
+            static_reach_on/1,       % +D
             code_misses/4,           % +D, +Code, +Miss0, -Miss
             pending_misses/3,        % +D, +Pending, -Miss
             static_breaks/2,         % +D, +Command
@@ -118,8 +119,23 @@ assert_goal_reach(D, As) :-
 assert_static_reach(D) :-
     retractall(D:'$sreach_miss'(_, _)),
     retractall(D:'$sreach_breaks'(_, _)),
+    retractall(D:'$sreach_above'(_, _)),
+    retractall(D:'$sreach_args'(_)),
+    retractall(D:'$sreach_pat'(_, _, _)),
     (   D:'$goal_atom'(_), \+ unmodelled(D), \+ unknown_effects(D), \+ unknown_body_writes(D)
-    ->  findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
+    ->  findall(G, D:'$goal_atom'(G), Goals),
+        length(Goals, NG),
+        (   NG =< 8                              % (a few goal atoms: the checks
+        ->  watched_atoms(D, Goals, Watched)     % below are made at every node)
+        ;   findall(G-[], member(G, Goals), Watched)
+        ),
+        forall(member(G-Above, Watched), assertz(D:'$sreach_above'(G, Above))),
+        length(Watched, NW),
+        (   NW =< 32
+        ->  forall(member(G-_, Watched), assert_arg_reach(D, G))
+        ;   true
+        ),
+        findall(N/A-M/B, ( D:'$method'(task, T, _, _, Body, _, _), functor(T, N, A),
                            body_steps(Body, D, Steps), member(S, Steps), functor(S, M, B) ), Es0),
         sort(Es0, Es),
         findall(N/A, ( D:'$method'(task, T, _, _, _, _, _), functor(T, N, A) ), Ts0),
@@ -127,17 +143,18 @@ assert_static_reach(D) :-
         append(Ts0, As0, Ns0), sort(Ns0, Names),
         vertices_edges_to_ugraph(Names, Es, Graph),
         findall(N/A-Rs, ( member(N/A, Names), reachable(N/A, Graph, Rs) ), Reach),
-        findall(G-Hs, ( D:'$goal_atom'(G), functor(G, GN, GA), \+ body_writes(D, GN, GA),
+        findall(G-Hs, ( member(G-_, Watched), functor(G, GN, GA), \+ body_writes(D, GN, GA),
                         findall(HN/HA, ( achiever(D, G, H), functor(H, HN, HA) ), Hs0),
                         sort(Hs0, Hs) ), GHs),
         forall(( member(N/A-Rs, Reach),
                  findall(G, ( member(G-Hs, GHs), \+ ( member(H, Hs), ord_memberchk(H, Rs) ) ), Gs0),
                  sort(Gs0, Gs), Gs \== [] ),
                assertz(D:'$sreach_miss'(N/A, Gs))),
-        (   D:'$sreach_miss'(_, _)
+        (   static_reach_on(D)
         ->  forall(( D:'$action'(H, _, E, _), \+ ( functor(H, N, A), D:'$sreach_breaks'(N, A) ),
                      effect_sets(E, X, f), nonvar(X),
-                     \+ \+ ( D:'$sreach_miss'(_, Gs), member(G, Gs), G = X ) ),
+                     \+ \+ ( ( D:'$sreach_miss'(_, Gs), member(G, Gs) ; D:'$sreach_args'(G) ),
+                             G = X ) ),
                    ( functor(H, N, A), assertz(D:'$sreach_breaks'(N, A)) ))
         ;   true
         )
@@ -156,6 +173,144 @@ unknown_effects(D) :-
 unknown_body_writes(D) :-
     D:'$method'(_, _, _, _, B, _, _), sub_term(S, B), nonvar(S), S = (X := _), var(X), !.
 
+%! static_reach_on(+D) is semidet.
+%  Some task or command can miss a watched atom, by its name or by its
+%  arguments: the check has something to ask.
+static_reach_on(D) :- ( D:'$sreach_miss'(_, _) -> true ; D:'$sreach_args'(_) ), !.
+
+%  watched_atoms(+D, +Goals, -Watched): G-Above for each goal atom (Above
+%  = []), then for each atom X that must become true on the way to a
+%  watched atom G while G is false: every action that can make G true
+%  needs X (a positive boolean literal of its precondition, ground). X is
+%  needed while X, G and the atoms G waits on (Above) are all false; then
+%  some achiever of X must still come. Monroe's observations are such a
+%  chain: the goal l7 is made true only by the last observation, which
+%  needs l6, made true only by the one before, and so on down to l1: the
+%  first observation not yet made must still be brought in by the tasks
+%  left, not only the last one. At most 64 atoms are watched, and chains
+%  are followed only from at most 8 goal atoms; patterns (below) are made
+%  for at most 32 watched atoms: the checks are made at every node.
+watched_atoms(D, Goals, Watched) :-
+    findall(N/A, D:'$sv'(N, A, _, boolean, default(f)), Bools),
+    findall(G-[], member(G, Goals), Start),
+    watch_chain(Start, D, Bools, Start, Watched).
+
+watch_chain([], _, _, W, W).
+watch_chain([G-Above|Todo], D, Bools, W0, W) :-
+    length(W0, K),
+    (   K < 64,
+        findall(H, achiever(D, G, H), Hs), Hs = [H1|Hs1],
+        maplist(one_model_ground(D), Hs)
+    ->  findall(X, ( needs_true(D, Bools, H1, X), X \== G,
+                     \+ memberchk(X-_, W0),
+                     forall(member(H, Hs1), needs_true(D, Bools, H, X)) ), Xs0),
+        sort(Xs0, Xs),
+        findall(X-[G|Above], member(X, Xs), New),
+        append(W0, New, W1),
+        append(Todo, New, Todo1),
+        watch_chain(Todo1, D, Bools, W1, W)
+    ;   watch_chain(Todo, D, Bools, W0, W)
+    ).
+
+one_model_ground(D, H) :- ground(H), functor(H, N, A), D:'$one_model'(N, A).
+
+%  needs_true(+D, +Bools, +H, -X): ground action H's precondition, as
+%  written, has the positive boolean literal X (X, or X = t).
+needs_true(D, Bools, H, X) :-
+    D:'$action_src'(H0, P0, _, _), copy_term(H0-P0, H-P),
+    conjuncts(P, Cs), member(C, Cs),
+    (   C = (X = V), V == t -> true ; X = C ),
+    callable(X), ground(X), functor(X, N, A), memberchk(N/A, Bools).
+
+%  assert_arg_reach(+D, +G): when every achiever of G is a ground action,
+%  the tasks that can bring one in, by their arguments too:
+%  '$sreach_pat'(G, N/A, Pattern) for each (a term of N/A; its unbound
+%  arguments stand for any object), and '$sreach_args'(G). A task that
+%  unifies with none of G's patterns cannot bring in an achiever of G,
+%  even if its name can (Monroe: the first observation is `call ebs`,
+%  made by a method of `ccall(X)` whose precondition needs X = ebs; the
+%  ten methods of the top task all reach `ccall` by name, but only one
+%  with an argument that can be ebs, since the other callers pass a
+%  utility company, typed so). Found from the achievers up, through every
+%  method with a step that unifies with a pattern, once its precondition's
+%  equalities of variables and constants hold and its variables bound to
+%  objects have their types (the method's own type checks, and `isa/2` in
+%  its precondition); the method's task with those bindings is a
+%  pattern. Over-approximate (nothing else of the precondition is
+%  checked), so it prunes no plan. Not asserted for G if the patterns pass
+%  2,000 or the walk 200,000 steps.
+assert_arg_reach(D, G) :-
+    (   findall(H, achiever(D, G, H), Hs), Hs \== [],
+        maplist(one_model_ground(D), Hs),
+        nb_setval(reach_arg_budget, 200000),
+        catch(arg_close(Hs, D, Hs, Pats), reach_arg_budget, fail)
+    ->  assertz(D:'$sreach_args'(G)),
+        forall(( member(P, Pats), callable(P), functor(P, N, A),
+                 \+ \+ ( D:'$method'(task, T, _, _, _, _, _), functor(T, N, A) ) ),
+               assertz(D:'$sreach_pat'(G, N/A, P)))
+    ;   true
+    ).
+
+%  arg_close(+Todo, +D, +Pats0, -Pats): Pats0 closed under "a method with a
+%  step matching a pattern gives its task as a pattern".
+arg_close([], _, Pats, Pats).
+arg_close([P|Todo], D, Pats0, Pats) :-
+    findall(T, arg_up(D, P, T), Ts),
+    foldl(add_pattern, Ts, Pats0-[], Pats1-New),
+    length(Pats1, K),
+    ( K > 2000 -> throw(reach_arg_budget) ; true ),
+    append(Todo, New, Todo1),
+    arg_close(Todo1, D, Pats1, Pats).
+
+arg_up(D, P, T) :-
+    D:'$method'(task, T, MH, _, Body, Types, _),
+    D:'$method_src'(task, T, MH, Pre, _),
+    nb_getval(reach_arg_budget, B0),
+    ( B0 =< 0 -> throw(reach_arg_budget) ; B is B0 - 1, nb_setval(reach_arg_budget, B) ),
+    body_steps(Body, D, Steps),
+    copy_term(P, P1),
+    member(S, Steps), S = P1,
+    conjuncts(Pre, Cs),
+    maplist(equality_holds, Cs),               % (the bindings kept)
+    forall(member(V-Ty, Types), bound_isa(D, V, Ty)),
+    forall(( member(C, Cs), nonvar(C), C = isa(V, Ty) ), bound_isa(D, V, Ty)).
+
+%  (an equality of two variables or objects is made; any other literal
+%  could hold)
+equality_holds(C) :-
+    (   nonvar(C), C = (X = Y), simple_arg(X), simple_arg(Y) -> X = Y ; true ).
+
+simple_arg(X) :- ( var(X) -> true ; atomic(X) ).
+
+bound_isa(D, V, Ty) :- ( var(V) -> true ; atom(Ty) -> D:'$isa'(V, Ty) ; true ).
+
+%  add_pattern(+T, +Pats0-New0, -Pats-New): T added unless a pattern
+%  already covers it; the patterns it covers dropped.
+add_pattern(T, Pats0-New0, Pats-New) :-
+    (   member(Q, Pats0), subsumes_term(Q, T)
+    ->  Pats = Pats0, New = New0
+    ;   copy_term(T, T1),
+        exclude(subsumed_by(T1), Pats0, Pats1),
+        Pats = [T1|Pats1], New = [T1|New0]
+    ).
+
+subsumed_by(T, Q) :- subsumes_term(T, Q).
+
+%  arg_misses(+D, +Step, +Names, +Miss0, +Known, -AMiss): the watched atoms
+%  of Miss0 (`all`, or an ordered set) with patterns, not among Names (the
+%  atoms Step misses by name) nor Known, that Step cannot bring in by its
+%  arguments; an ordered set.
+arg_misses(D, Step, Names, Miss0, Known, AMiss) :-
+    (   D:'$sreach_args'(_)
+    ->  ( compound(Step) -> functor(Step, N, A) ; N = Step, A = 0 ),
+        findall(G, ( D:'$sreach_args'(G),
+                     ( Miss0 == all -> true ; ord_memberchk(G, Miss0) ),
+                     \+ ord_memberchk(G, Names), \+ ord_memberchk(G, Known),
+                     \+ ( D:'$sreach_pat'(G, N/A, P), \+ P \= Step ) ), AMiss0),
+        sort(AMiss0, AMiss)
+    ;   AMiss = []
+    ).
+
 %! pending_misses(+D, +Tasks, -Misses) is det.
 %  For each of the top-level Tasks, the watched goal atoms none of the
 %  tasks after it can bring in an achiever of (`all` for the last one):
@@ -164,8 +319,7 @@ pending_misses(_, [], []).
 pending_misses(D, [_|Ts], [M|Ms]) :-
     pending_misses(D, Ts, Ms),
     (   Ts = [T|_], Ms = [M1|_]
-    ->  ( compound(T) -> functor(T, N, A) ; N = T, A = 0 ),
-        name_misses(D, N/A, M1, M)
+    ->  step_misses(D, T, M1, M)
     ;   M = all
     ).
 
@@ -185,16 +339,27 @@ name_misses(D, N/A, Miss0, Miss) :-
 %  true now.
 static_reach_ok(D, Task, S, Miss, Seen0, Seen) :-
     (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
-    (   D:'$sreach_miss'(N/A, Gs)
-    ->  ( Miss == all -> Ask0 = Gs ; ord_intersection(Gs, Miss, Ask0) ),
+    (   D:'$sreach_miss'(N/A, Gs) -> true ; Gs = [] ),
+    arg_misses(D, Task, Gs, Miss, Seen0, AGs),
+    ord_union(Gs, AGs, Gs1),
+    (   Gs1 == []
+    ->  Seen = Seen0
+    ;   ( Miss == all -> Ask0 = Gs1 ; ord_intersection(Gs1, Miss, Ask0) ),
         ord_subtract(Ask0, Seen0, Ask),
         (   Ask == []
         ->  Seen = Seen0
-        ;   \+ ( member(G, Ask), \+ state_var_value(D, S, G, t) ),
-            ord_union(Seen0, Ask, Seen)
+        ;   \+ ( member(G, Ask), \+ state_var_value(D, S, G, t), \+ excused(D, S, G) ),
+            include(true_in(D, S), Ask, True),
+            ord_union(Seen0, True, Seen)
         )
-    ;   Seen = Seen0
     ).
+
+%  excused(+D, +S, +G): G is needed only on the way to a watched atom that
+%  holds in S, or to one that waits on an atom that does.
+excused(D, S, G) :-
+    D:'$sreach_above'(G, Above), member(X, Above), state_var_value(D, S, X, t), !.
+
+true_in(D, S, G) :- state_var_value(D, S, G, t).
 
 %! code_misses(+D, +Code, +Miss0, -Miss) is det.
 %  The goal atoms of Miss0 (`all`, or an ordered set) that no step of
@@ -208,7 +373,9 @@ code_misses(D, Code, Miss0, Miss) :-
 step_misses(_, _, [], []) :- !.
 step_misses(D, S, Miss0, Miss) :-
     (   compound(S) -> functor(S, N, A) ; N = S, A = 0 ),
-    name_misses(D, N/A, Miss0, Miss).
+    name_misses(D, N/A, Miss0, Miss1),
+    arg_misses(D, S, Miss1, Miss0, [], AMiss),
+    ord_union(Miss1, AMiss, Miss).
 
 %! static_breaks(+D, +Command) is semidet.
 %  Command (by name) may make a watched goal atom false.

@@ -116,7 +116,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ->  b_setval(serpe_reach, true)
     ;   b_setval(serpe_reach, false)
     ),
-    (   D:'$sreach_miss'(_, _), maplist(plain_task, Tasks)
+    (   static_reach_on(D), maplist(plain_task, Tasks)
     ->  b_setval(serpe_sreach, true),
         pending_misses(D, Tasks, PMs),
         b_setval(serpe_pending_misses, PMs),

@@ -895,6 +895,77 @@ def test_a_task_that_cannot_achieve_the_goal_is_fine_when_a_later_task_can(tmp_p
     assert r.plan == ["visit(s0)", "visit(s1)", "visit(s0)", "observe", "conclude"]
 
 
+# Monroe's observations (IPC 2020, partially observable), in small: an
+# automaton l1 -> l2 -> l3 advanced by two ground commands, each run only by
+# a method of a task whose argument must be the constant radio. `fix` reaches
+# those tasks by name, but passes a utility (`last`: the last observation
+# `typed`: a utility can be neither; `chain`: any callable, so `report`
+# with radio, the last observation, but not the first, which only `ccall`
+# runs, and only `alert` calls that).
+RECOGNIZED_DOMAIN = """(define (domain recognized)
+  (:requirements :typing :hierarchy :negative-preconditions :equality)
+  (:types agency utility - callable callable spot - object)
+  (:constants radio - agency)
+  (:predicates (l1) (l2) (l3) (visited ?s - spot))
+  (:task tlt :parameters ())
+  (:task fix :parameters (?a - spot ?b - spot ?c - spot))
+  (:task alert :parameters ())
+  (:task ccall :parameters (?x - callable))
+  (:task report :parameters (?x - callable))
+  (:method m_tlt_fix :parameters (?a - spot ?b - spot ?c - spot) :task (tlt)
+     :ordered-subtasks (and (fix ?a ?b ?c)))
+  (:method m_tlt_alert :parameters () :task (tlt) :ordered-subtasks (and (alert)))
+  (:method m_fix :parameters (?a - spot ?b - spot ?c - spot ?u - UTYPE) :task (fix ?a ?b ?c)
+     :ordered-subtasks (and (visit ?a) (visit ?b) (visit ?c) FIXCALLS))
+  (:method m_alert :parameters () :task (alert) :ordered-subtasks (and (ccall radio) (report radio)))
+  (:method regular :parameters (?x - callable) :task (ccall ?x) :ordered-subtasks (and (call ?x)))
+  (:method prefix_1 :parameters (?x - callable) :task (ccall ?x) :precondition (= ?x radio)
+     :ordered-subtasks (and (p_1call)))
+  (:method plain_report :parameters (?x - callable) :task (report ?x) :ordered-subtasks (and (call ?x)))
+  (:method prefix_2 :parameters (?x - callable) :task (report ?x) :precondition (= ?x radio)
+     :ordered-subtasks (and (p_2call)))
+  (:action visit :parameters (?s - spot) :effect (visited ?s))
+  (:action call :parameters (?x - callable))
+  (:action p_1call :parameters () :precondition (l1) :effect (and (l2) (not (l1))))
+  (:action p_2call :parameters () :precondition (l2) :effect (and (l3) (not (l2)))))
+"""
+
+
+def recognized_problem(spots: int) -> str:
+    names = " ".join(f"s{k}" for k in range(spots))
+    return (f"(define (problem p) (:domain recognized) (:objects {names} - spot power water - utility)"
+            " (:htn :parameters () :ordered-subtasks (and (t1 (tlt)))) (:init (l1)) (:goal (and (l3))))")
+
+
+@pytest.mark.parametrize("utype, calls", [("utility", "(ccall ?u) (report ?u)"),
+                                          ("callable", "(report ?u)")], ids=["typed", "chain"])
+def test_a_task_whose_arguments_cannot_bring_in_the_next_observation_is_not_searched(tmp_path, utype,
+                                                                                      calls):
+    """Every task reaches the observations by name; by their arguments only
+    `alert` does. Without looking at the arguments: 8,124 nodes (`typed`),
+    and 5,124 (`chain`, where `fix` can run the last observation but not
+    the first, which must come before it); every binding of fix's spots
+    was tried before the goal was found false."""
+    dom = RECOGNIZED_DOMAIN.replace("UTYPE", utype).replace("FIXCALLS", calls)
+    d, p = write(tmp_path, dom, recognized_problem(10))
+    r = load_domain(d, p).plan(time_limit=20)
+    assert r.solved and r.valid, r.status
+    assert r.plan == ["p_1call", "p_2call"]
+    assert r.stats.nodes <= 20, r.stats
+
+
+def test_a_free_parameter_that_can_be_the_observed_constant_keeps_its_task(tmp_path):
+    """The same with fix's ?u any callable and no `alert`: the free
+    parameter can be radio, so fix can bring in both observations, and it
+    is the only way."""
+    dom = (RECOGNIZED_DOMAIN.replace("UTYPE", "callable").replace("FIXCALLS", "(ccall ?u) (report ?u)")
+           .replace("(:method m_tlt_alert :parameters () :task (tlt) :ordered-subtasks (and (alert)))", ""))
+    d, p = write(tmp_path, dom, recognized_problem(4))
+    r = load_domain(d, p).plan(time_limit=20)
+    assert r.solved and r.valid, r.status
+    assert r.plan == ["visit(s0)", "visit(s0)", "visit(s0)", "p_1call", "p_2call"]
+
+
 HOPS_DOMAIN = """(define (domain hops)
   (:requirements :typing :hierarchy :negative-preconditions)
   (:types place item - object)
