@@ -825,7 +825,7 @@ ensure_defined(D) :-
                       '$test'/3, '$view'/2, '$view_obj'/3, '$derived_c'/2, '$method_src'/5, '$action_src'/4, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/5, '$answered'/4, '$table'/4, '$called'/1, '$body_assigns'/0, '$closed_slot'/3, '$closed_slots'/1,
                       '$reach_goal'/2, '$reach_sub'/3, '$reach_mono'/2, '$act_needs'/2, '$link'/2, '$near'/2, '$free_method'/2, '$focus_near'/3,
                       '$rigid'/2, '$rigid_set'/2, '$one_model'/2, '$sreach_miss'/2, '$sreach_breaks'/2,
-                      '$sreach_above'/2, '$sreach_args'/1, '$sreach_pat'/3]),
+                      '$sreach_above'/2, '$sreach_args'/1, '$sreach_pat'/3, '$sreach_ach'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

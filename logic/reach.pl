@@ -7,6 +7,8 @@
             assert_static_reach/1,   % +D
             static_reach_ok/6,       % +D, +Task, +S, +Miss, +Seen0, -Seen
             static_reach_on/1,       % +D
+            guidance/3,              % +D, +S, -Needs
+            guidance_key/4,          % +D, +Needs, +Inst, -Key
             code_misses/4,           % +D, +Code, +Miss0, -Miss
             pending_misses/3,        % +D, +Pending, -Miss
             static_breaks/2,         % +D, +Command
@@ -122,6 +124,7 @@ assert_static_reach(D) :-
     retractall(D:'$sreach_above'(_, _)),
     retractall(D:'$sreach_args'(_)),
     retractall(D:'$sreach_pat'(_, _, _)),
+    retractall(D:'$sreach_ach'(_, _)),
     (   D:'$goal_atom'(_), \+ unmodelled(D), \+ unknown_effects(D), \+ unknown_body_writes(D)
     ->  findall(G, D:'$goal_atom'(G), Goals),
         length(Goals, NG),
@@ -199,6 +202,7 @@ watch_chain([], _, _, W, W).
 watch_chain([G-Above|Todo], D, Bools, W0, W) :-
     length(W0, K),
     (   K < 64,
+        functor(G, GN, GA), \+ body_writes(D, GN, GA),   % (a method may set it)
         findall(H, achiever(D, G, H), Hs), Hs = [H1|Hs1],
         maplist(one_model_ground(D), Hs)
     ->  findall(X, ( needs_true(D, Bools, H1, X), X \== G,
@@ -240,11 +244,13 @@ needs_true(D, Bools, H, X) :-
 %  checked), so it prunes no plan. Not asserted for G if the patterns pass
 %  2,000 or the walk 200,000 steps.
 assert_arg_reach(D, G) :-
-    (   findall(H, achiever(D, G, H), Hs), Hs \== [],
+    (   functor(G, GN, GA), \+ body_writes(D, GN, GA),
+        findall(H, achiever(D, G, H), Hs), Hs \== [],
         maplist(one_model_ground(D), Hs),
         nb_setval(reach_arg_budget, 200000),
         catch(arg_close(Hs, D, Hs, Pats), reach_arg_budget, fail)
     ->  assertz(D:'$sreach_args'(G)),
+        forall(member(H, Hs), assertz(D:'$sreach_ach'(G, H))),
         forall(( member(P, Pats), callable(P), functor(P, N, A),
                  \+ \+ ( D:'$method'(task, T, _, _, _, _, _), functor(T, N, A) ) ),
                assertz(D:'$sreach_pat'(G, N/A, P)))
@@ -271,30 +277,67 @@ arg_up(D, P, T) :-
     copy_term(P, P1),
     member(S, Steps), S = P1,
     conjuncts(Pre, Cs),
-    maplist(equality_holds, Cs),               % (the bindings kept)
+    maplist(equality_holds(D), Cs),            % (the bindings kept)
     forall(member(V-Ty, Types), bound_isa(D, V, Ty)),
     forall(( member(C, Cs), nonvar(C), C = isa(V, Ty) ), bound_isa(D, V, Ty)).
 
 %  (an equality of two variables or objects is made; any other literal
-%  could hold)
-equality_holds(C) :-
-    (   nonvar(C), C = (X = Y), simple_arg(X), simple_arg(Y) -> X = Y ; true ).
+%  could hold: `holding = B` compares B with a state variable's value)
+equality_holds(D, C) :-
+    (   nonvar(C), C = (X = Y), simple_arg(D, X), simple_arg(D, Y) -> X = Y ; true ).
 
-simple_arg(X) :- ( var(X) -> true ; atomic(X) ).
+simple_arg(D, X) :-
+    (   var(X) -> true
+    ;   number(X) -> true
+    ;   atom(X), own_value(D, X), \+ D:'$derived'(X, _)
+    ).
 
 bound_isa(D, V, Ty) :- ( var(V) -> true ; atom(Ty) -> D:'$isa'(V, Ty) ; true ).
 
-%  add_pattern(+T, +Pats0-New0, -Pats-New): T added unless a pattern
-%  already covers it; the patterns it covers dropped.
+%  add_pattern(+T, +Pats0-New0, -Pats-New): T added unless it is a variant
+%  of a pattern already there. A pattern that a more general one covers
+%  is kept: the search is guided by the most specific one a candidate
+%  matches (guidance_key/4).
 add_pattern(T, Pats0-New0, Pats-New) :-
-    (   member(Q, Pats0), subsumes_term(Q, T)
+    (   member(Q, Pats0), Q =@= T
     ->  Pats = Pats0, New = New0
     ;   copy_term(T, T1),
-        exclude(subsumed_by(T1), Pats0, Pats1),
-        Pats = [T1|Pats1], New = [T1|New0]
+        Pats = [T1|Pats0], New = [T1|New0]
     ).
 
-subsumed_by(T, Q) :- subsumes_term(T, Q).
+%! guidance(+D, +S, -Needs) is semidet.
+%  The watched atoms with patterns that the tasks left must still bring
+%  an achiever of in from S (false, and not excused), the earliest needed
+%  first (the longest chain above it: Monroe's next observation); fails
+%  if there are none.
+guidance(D, S, Needs) :-
+    D:'$sreach_args'(_), !,
+    findall(K-G, ( D:'$sreach_args'(G), \+ state_var_value(D, S, G, t), \+ excused(D, S, G),
+                   D:'$sreach_above'(G, Above), length(Above, L), K is -L ), KGs),
+    KGs \== [],
+    keysort(KGs, Sorted), pairs_values(Sorted, Needs).
+
+%! guidance_key(+D, +Needs, +Inst, -Key) is det.
+%  How directly method instance Inst leads to an achiever of each atom of
+%  Needs, in order, negated (a smaller key is better, keysort/2 keeps
+%  ties in order): for each, the best step of its body, 1000 when the
+%  step is an achiever, else one more than the constants of the most
+%  specific pattern the step unifies with, 0 when none.
+guidance_key(D, Needs, inst(_, _, Body, _), Key) :-
+    body_steps(Body, D, Steps),
+    maplist(need_key(D, Steps), Needs, Key).
+
+need_key(D, Steps, G, K) :-
+    (   aggregate_all(max(Sc), ( member(S, Steps), step_score(D, G, S, Sc) ), M)
+    ->  K is -M
+    ;   K = 0
+    ).
+
+step_score(D, G, S, 1000) :- D:'$sreach_ach'(G, H), \+ H \= S, !.
+step_score(D, G, S, Sc) :-
+    callable(S), functor(S, N, A),
+    D:'$sreach_pat'(G, N/A, P), \+ P \= S,
+    P =.. [_|As], include(nonvar, As, Cs), length(Cs, Nc), Sc is Nc + 1.
 
 %  arg_misses(+D, +Step, +Names, +Miss0, +Known, -AMiss): the watched atoms
 %  of Miss0 (`all`, or an ordered set) with patterns, not among Names (the

@@ -548,7 +548,7 @@ ordered_candidate_(D, Task, S0, Inst) :-
 %  with no choice point left behind, which a long plan of lone candidates
 %  (Towers) kept one of for every node, and with it the node's frames.
 protected_candidate(D, Task, S0, Deferred, Inst) :-
-    solutions(2, Task-I, S, focus_candidate(D, Task, S, I), S0, Chunk),
+    solutions(2, Task-I, S, guided_candidate(D, Task, S, I), S0, Chunk),
     (   Chunk = [Task-Lone], arg(2, Deferred, first)
     ->  !, Inst = Lone                    % the only candidate: nothing to order
     ;   nb_setarg(2, Deferred, later),
@@ -569,6 +569,28 @@ protected_candidate(D, Task, S0, Deferred, Inst) :-
     member(_-Group, Groups),
     tie_broken(Group, D, S0, Ranked),
     member(Task-Inst, Ranked).            % a copy: its Task unifies back
+
+%  guided_candidate(+D, +Task, +S0, -Inst): focus_candidate/4, but where
+%  watched atoms have task patterns (reach.pl) and some must still be
+%  brought in, the instances whose bodies lead most directly to the
+%  achiever of the one needed first come first (guidance_key/4; Monroe:
+%  of the places a riot may be quelled at, the one the observed police
+%  van is driven to; of the two methods of `cnavegate_vehicle`, the one
+%  whose step is the observation). An order only: every instance is
+%  still tried. The instances are ordered 64 at a time.
+guided_candidate(D, Task, S0, Inst) :-
+    (   guidance(D, S0, Needs)
+    ->  solutions(64, Task-I, S, focus_candidate(D, Task, S, I), S0, Cands),
+        (   Cands = [_, _|_]
+        ->  map_list_to_pairs(guided_key(D, Needs), Cands, Keyed),
+            keysort(Keyed, Sorted),
+            member(_-(Task-Inst), Sorted)
+        ;   member(Task-Inst, Cands)
+        )
+    ;   focus_candidate(D, Task, S0, Inst)
+    ).
+
+guided_key(D, Needs, _-I, Key) :- guidance_key(D, Needs, I, Key).
 
 %  focus_candidate(+D, +Task, +S0, -Inst): candidate/4, the instances of
 %  each method nearest the focus first (focus.pl) when there is a focus
