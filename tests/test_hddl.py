@@ -945,13 +945,16 @@ def test_a_task_whose_arguments_cannot_bring_in_the_next_observation_is_not_sear
     `alert` does. Without looking at the arguments: 8,124 nodes (`typed`),
     and 5,124 (`chain`, where `fix` can run the last observation but not
     the first, which must come before it); every binding of fix's spots
-    was tried before the goal was found false."""
+    was tried before the goal was found false. Pruned by arguments but
+    tried in method order: 11 nodes (`regular`, first, calls instead of
+    observing); with the candidates guided to the next observation, no
+    backtracking at all."""
     dom = RECOGNIZED_DOMAIN.replace("UTYPE", utype).replace("FIXCALLS", calls)
     d, p = write(tmp_path, dom, recognized_problem(10))
     r = load_domain(d, p).plan(time_limit=20)
     assert r.solved and r.valid, r.status
     assert r.plan == ["p_1call", "p_2call"]
-    assert r.stats.nodes <= 20, r.stats
+    assert r.stats.nodes <= 8 and r.stats.backtracks == 0, r.stats
 
 
 def test_a_free_parameter_that_can_be_the_observed_constant_keeps_its_task(tmp_path):
