@@ -113,6 +113,15 @@ assert_goal_reach(D, As) :-
 %
 %      '$sreach_breaks'(N, A)    a command N/A may make one of them false
 %
+%      '$sreach_above'(G, Above) G is watched while G and the atoms Above
+%                                are false (watched_atoms/3; [] for a goal atom)
+%
+%      '$sreach_args'(G), '$sreach_ach'(G, H), '$sreach_pat'(G, N/A, P)
+%                                G's achievers are the ground actions H, and
+%                                a task of N/A can bring one in only if it
+%                                unifies with one of its patterns P
+%                                (assert_arg_reach/2)
+%
 %  Monroe (IPC 2020, partially observable): the observations are commands
 %  that move an automaton from l1 to l6, the goal; of the ten methods of
 %  the top task `tlt`, one leads to the task whose subtasks can run the
