@@ -211,9 +211,7 @@ watch_chain([], _, _, W, W).
 watch_chain([G-Above|Todo], D, Bools, W0, W) :-
     length(W0, K),
     (   K < 64,
-        functor(G, GN, GA), \+ body_writes(D, GN, GA),   % (a method may set it)
-        findall(H, achiever(D, G, H), Hs), Hs = [H1|Hs1],
-        maplist(one_model_ground(D), Hs)
+        ground_achievers(D, G, [H1|Hs1])
     ->  findall(X, ( needs_true(D, Bools, H1, X), X \== G,
                      \+ memberchk(X-_, W0),
                      forall(member(H, Hs1), needs_true(D, Bools, H, X)) ), Xs0),
@@ -224,6 +222,14 @@ watch_chain([G-Above|Todo], D, Bools, W0, W) :-
         watch_chain(Todo1, D, Bools, W1, W)
     ;   watch_chain(Todo, D, Bools, W0, W)
     ).
+
+%  ground_achievers(+D, +G, -Hs): the actions that can make G true, when
+%  there are some, all ground, each with one action model, and no method
+%  assigns G.
+ground_achievers(D, G, Hs) :-
+    functor(G, GN, GA), \+ body_writes(D, GN, GA),
+    findall(H, achiever(D, G, H), Hs), Hs \== [],
+    maplist(one_model_ground(D), Hs).
 
 one_model_ground(D, H) :- ground(H), functor(H, N, A), D:'$one_model'(N, A).
 
@@ -253,9 +259,7 @@ needs_true(D, Bools, H, X) :-
 %  checked), so it prunes no plan. Not asserted for G if the patterns pass
 %  2,000 or the walk 200,000 steps.
 assert_arg_reach(D, G) :-
-    (   functor(G, GN, GA), \+ body_writes(D, GN, GA),
-        findall(H, achiever(D, G, H), Hs), Hs \== [],
-        maplist(one_model_ground(D), Hs),
+    (   ground_achievers(D, G, Hs),
         nb_setval(reach_arg_budget, 200000),
         catch(arg_close(Hs, D, Hs, Pats), reach_arg_budget, fail)
     ->  assertz(D:'$sreach_args'(G)),
@@ -351,13 +355,15 @@ step_score(D, G, S, Sc) :-
 %  arg_misses(+D, +Step, +Names, +Miss0, +Known, -AMiss): the watched atoms
 %  of Miss0 (`all`, or an ordered set) with patterns, not among Names (the
 %  atoms Step misses by name) nor Known, that Step cannot bring in by its
-%  arguments; an ordered set.
+%  arguments: it is not one of their achievers (a command that follows)
+%  and unifies with none of their patterns; an ordered set.
 arg_misses(D, Step, Names, Miss0, Known, AMiss) :-
     (   D:'$sreach_args'(_)
     ->  ( compound(Step) -> functor(Step, N, A) ; N = Step, A = 0 ),
         findall(G, ( D:'$sreach_args'(G),
                      ( Miss0 == all -> true ; ord_memberchk(G, Miss0) ),
                      \+ ord_memberchk(G, Names), \+ ord_memberchk(G, Known),
+                     \+ ( D:'$sreach_ach'(G, H), \+ H \= Step ),
                      \+ ( D:'$sreach_pat'(G, N/A, P), \+ P \= Step ) ), AMiss0),
         sort(AMiss0, AMiss)
     ;   AMiss = []

@@ -957,6 +957,19 @@ def test_a_task_whose_arguments_cannot_bring_in_the_next_observation_is_not_sear
     assert r.stats.nodes <= 8 and r.stats.backtracks == 0, r.stats
 
 
+def test_a_command_after_the_task_can_be_the_achiever_it_waits_for(tmp_path):
+    """`alert` calls `ccall radio` and then runs the last observation
+    itself: below `ccall`, what follows can bring in l3, though it is a
+    command and has no patterns. (It was counted as missing it, and the
+    problem had no plan.)"""
+    dom = (RECOGNIZED_DOMAIN.replace("UTYPE", "utility").replace("FIXCALLS", "(report ?u)")
+           .replace("(and (ccall radio) (report radio))", "(and (ccall radio) (p_2call))"))
+    d, p = write(tmp_path, dom, recognized_problem(4))
+    r = load_domain(d, p).plan(time_limit=20)
+    assert r.solved and r.valid, r.status
+    assert r.plan == ["p_1call", "p_2call"]
+
+
 def test_a_free_parameter_that_can_be_the_observed_constant_keeps_its_task(tmp_path):
     """The same with fix's ?u any callable and no `alert`: the free
     parameter can be radio, so fix can bring in both observations, and it
