@@ -305,7 +305,8 @@ simple_arg(D, X) :-
     ;   atom(X), own_value(D, X), \+ D:'$derived'(X, _)
     ).
 
-bound_isa(D, V, Ty) :- ( var(V) -> true ; atom(Ty) -> D:'$isa'(V, Ty) ; true ).
+bound_isa(D, V, Ty) :-                  % (only object types: not integer, say)
+    ( var(V) -> true ; atom(Ty), D:'$type'(Ty) -> D:'$isa'(V, Ty) ; true ).
 
 %  add_pattern(+T, +Pats0-New0, -Pats-New): T added unless it is a variant
 %  of a pattern already there. A pattern that a more general one covers
