@@ -336,7 +336,8 @@ guidance(D, S, Needs) :-
 %  Needs, in order, negated (a smaller key is better, keysort/2 keeps
 %  ties in order): for each, the best step of its body, 1000 when the
 %  step is an achiever, else one more than the constants of the most
-%  specific pattern the step unifies with, 0 when none.
+%  specific pattern the step is an instance of, 1 when it only unifies
+%  with one (an unbound argument may still become anything), 0 when none.
 guidance_key(D, Needs, inst(_, _, Body, _), Key) :-
     body_steps(Body, D, Steps),
     maplist(need_key(D, Steps), Needs, Key).
@@ -351,7 +352,10 @@ step_score(D, G, S, 1000) :- D:'$sreach_ach'(G, H), \+ H \= S, !.
 step_score(D, G, S, Sc) :-
     callable(S), functor(S, N, A),
     D:'$sreach_pat'(G, N/A, P), \+ P \= S,
-    P =.. [_|As], include(nonvar, As, Cs), length(Cs, Nc), Sc is Nc + 1.
+    (   subsumes_term(P, S)                 % (S an instance of P: its constants
+    ->  P =.. [_|As], include(nonvar, As, Cs), length(Cs, Nc), Sc is Nc + 1
+    ;   Sc = 1                              % are S's own, not bindings still open)
+    ).
 
 %  arg_misses(+D, +Step, +Names, +Miss0, +Known, -AMiss): the watched atoms
 %  of Miss0 (`all`, or an ordered set) with patterns, not among Names (the
