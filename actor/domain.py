@@ -49,12 +49,14 @@ class Domain:
              time_limit: Optional[float] = None, node_limit: Optional[int] = None,
              depth_limit: Optional[int] = None, validate: bool = True,
              prune: bool = True, classical: str = "asp",
-             views: Union[bool, str] = True) -> PlanResult:
+             views: Union[bool, str] = True, reach: bool = True) -> PlanResult:
         """SeRPE on `task` from the initial state (or, with no task, on the
         problem's tasks in order). Strategy "dfs" (depth first in method
         order) or "id" (iterative deepening on the refinement depth).
         `prune=False` turns off the look-ahead pruning (logic/prune.pl),
-        to measure what it saves; the plans are the same, as with
+        to measure what it saves; `reach=False` turns off the checks of
+        what the tasks left can still bring in and the candidates' order
+        they guide (logic/reach.pl), to compare; the plans are the same, as with
         `views=False` (scans over a type answered afresh in every state,
         not by their views: logic/view.pl) and `views="always"` (every
         scan by its view, from its first answer on). `classical`: who
@@ -63,7 +65,7 @@ class Domain:
         "graph" (clingo on the control graph only, to compare) or "prolog"
         (iterative deepening up to 8 actions)."""
         opts = plan_options(strategy, time_limit, node_limit, depth_limit, prune=prune,
-                            classical=classical, views=views)
+                            classical=classical, views=views, reach=reach)
         out = self._bridge.call("rae_plan", self._atom(), task or "", opts)
         result = plan_result(out, self._bridge)
         if validate and result.solved:
@@ -131,7 +133,7 @@ def check_limits(**limits) -> None:
 def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=None, *,
                  outcomes: bool = False, stack: Optional[list[int]] = None,
                  prune: bool = True, classical: str = "asp",
-                 views: Union[bool, str] = True) -> str:
+                 views: Union[bool, str] = True, reach: bool = True) -> str:
     """The options of a planning call, as the logic engine reads them.
     `outcomes`: the planner may assume the outcomes the domain declares
     (outcome/3), as an actor that replans does; `stack`: element ids whose
@@ -149,7 +151,8 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
         raise RaeError(f"unknown views setting {views!r}: use True, False or 'always'")
     opts = {"strategy": strategy, "time_limit": time_limit, "node_limit": node_limit,
             "depth_limit": depth_limit, "horizon": horizon, "outcomes": outcomes, "stack": stack,
-            "prune": prune, "classical": classical, "views": views}
+            "prune": prune, "classical": classical, "views": views,
+            "reach": None if reach else False}
     return options_text(opts)
 
 

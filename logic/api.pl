@@ -339,7 +339,7 @@ options_text(Text, Opts) :-
 plan_option(O) :-
     compound(O), compound_name_arity(O, K, 1),
     memberchk(K, [strategy, depth_limit, node_limit, time_limit, horizon, outcomes,
-                  prune, classical, views, stack]),
+                  prune, reach, classical, views, stack]),
     arg(1, O, V), ground(V).
 
 status_text(solved, solved).

@@ -112,11 +112,16 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ->  b_setval(serpe_repeats, true)        % repeated answers: fresh_answer/10
     ;   b_setval(serpe_repeats, false)
     ),
-    (   D:'$reach_goal'(_, _), maplist(plain_task, Tasks)
+    (   option(reach(false), Options)          % (no reachability checks or
+    ->  Reach = false                            % guidance: to compare)
+    ;   Reach = true
+    ),
+    b_setval(serpe_guide, Reach),
+    (   Reach == true, D:'$reach_goal'(_, _), maplist(plain_task, Tasks)
     ->  b_setval(serpe_reach, true)
     ;   b_setval(serpe_reach, false)
     ),
-    (   static_reach_on(D), maplist(plain_task, Tasks)
+    (   Reach == true, static_reach_on(D), maplist(plain_task, Tasks)
     ->  b_setval(serpe_sreach, true),
         pending_misses(D, Tasks, PMs),
         b_setval(serpe_pending_misses, PMs),
@@ -132,7 +137,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ),
     b_setval(serpe_pending, []),
     b_setval(serpe_reach_dirty, true),
-    (   D:'$act_needs'(_, _) -> b_setval(serpe_needs, true) ; b_setval(serpe_needs, false) ),
+    (   Reach == true, D:'$act_needs'(_, _) -> b_setval(serpe_needs, true) ; b_setval(serpe_needs, false) ),
     (   D:'$link'(_, _) -> b_setval(serpe_focus, none) ; b_setval(serpe_focus, off) ),
     (   b_getval(serpe_repeats, true), b_getval(serpe_needs, false),
         b_getval(serpe_reach, false), \+ option(tables(false), Options),
@@ -579,7 +584,8 @@ protected_candidate(D, Task, S0, Deferred, Inst) :-
 %  whose step is the observation). An order only: every instance is
 %  still tried. The instances are ordered 64 at a time.
 guided_candidate(D, Task, S0, Inst) :-
-    (   guidance(D, S0, Needs)
+    (   b_getval(serpe_guide, true),
+        guidance(D, S0, Needs)
     ->  solutions(64, Task-I, S, focus_candidate(D, Task, S, I), S0, Cands),
         (   Cands = [_, _|_]
         ->  map_list_to_pairs(guided_key(D, Needs), Cands, Keyed),

@@ -1,6 +1,7 @@
 """HDDL import, planning the competition's problems, the competition's
 plan format, and malformed or unsupported HDDL."""
 import json
+import random
 import re
 from pathlib import Path
 
@@ -968,6 +969,95 @@ def test_a_command_after_the_task_can_be_the_achiever_it_waits_for(tmp_path):
     r = load_domain(d, p).plan(time_limit=20)
     assert r.solved and r.valid, r.status
     assert r.plan == ["p_1call", "p_2call"]
+
+
+def observed_random(seed: int) -> tuple[str, str]:
+    """A random domain of Monroe's shape: observations l1 -> ... -> lk+1
+    made by ground commands that only methods with a constant in their
+    precondition run, below two compiled tasks; random tasks whose methods
+    call later tasks, the compiled tasks, an observation itself and plain
+    commands, with their own parameters, constants or free parameters
+    (seeded)."""
+    rnd = random.Random(seed)
+    objs = {t: [f"{t}{i}" for i in range(rnd.randint(2, 4))] for t in ("ta", "tb", "tc")}
+    k, names = rnd.randint(2, 4), [f"t{i}" for i in range(rnd.randint(3, 6))]
+    targ = {t: [rnd.choice(list(objs)) for _ in range(rnd.randint(0, 2))] for t in names}
+    out = ["(define (domain rnd) (:requirements :typing :hierarchy :negative-preconditions :equality)",
+           "(:types ta tb tc - object)",
+           "(:predicates " + " ".join(f"(l{i})" for i in range(1, k + 2)) + " (m ?x - object))",
+           "(:task top :parameters ())", "(:task cpa :parameters (?x - ta))", "(:task cpb :parameters (?x - tb))"]
+    out += [f"(:task {t} :parameters ({' '.join(f'?a{i} - {ty}' for i, ty in enumerate(targ[t]))}))"
+            for t in names]
+    for t in names:
+        ps = " ".join(f"?a{i} - {ty}" for i, ty in enumerate(targ[t]))
+        out.append(f"(:method top_{t} :parameters ({ps}) :task (top) :ordered-subtasks "
+                   f"(and ({t} {' '.join(f'?a{i}' for i in range(len(targ[t])))})))")
+    for n, t in enumerate(names):
+        for m in range(rnd.randint(1, 2)):
+            pvars = {f"?a{i}": ty for i, ty in enumerate(targ[t])}
+
+            def arg(ty):
+                same = [v for v, vt in pvars.items() if vt == ty]
+                r = rnd.random()
+                if same and r < 0.4:
+                    return rnd.choice(same)
+                if r < 0.7:
+                    return rnd.choice(objs[ty])
+                v = f"?f{len(pvars)}"
+                pvars[v] = ty
+                return v
+            body = []
+            for _ in range(rnd.randint(1, 3)):
+                c = rnd.random()
+                if c < 0.35 and n + 1 < len(names):
+                    u = rnd.choice(names[n + 1:])
+                    body.append(f"({u} {' '.join(arg(ty) for ty in targ[u])})")
+                elif c < 0.75:
+                    ct, ty = rnd.choice([("cpa", "ta"), ("cpb", "tb")])
+                    body.append(f"({ct} {arg(ty)})")
+                elif c < 0.85:                       # an observation run directly
+                    body.append(f"(p_{rnd.randint(1, k)})")
+                else:
+                    body.append(f"(mark {rnd.choice([o for v in objs.values() for o in v])})")
+            ps = " ".join(f"{v} - {ty}" for v, ty in pvars.items())
+            out.append(f"(:method m_{t}_{m} :parameters ({ps}) :task ({t} "
+                       f"{' '.join(f'?a{i}' for i in range(len(targ[t])))}) :ordered-subtasks (and {' '.join(body)}))")
+    out += ["(:method reg_a :parameters (?x - ta) :task (cpa ?x) :ordered-subtasks (and (pa ?x)))",
+            "(:method reg_b :parameters (?x - tb) :task (cpb ?x) :ordered-subtasks (and (pb ?x)))"]
+    for i in range(1, k + 1):
+        ct, ty = rnd.choice([("cpa", "ta"), ("cpb", "tb")])
+        out.append(f"(:method prefix_{i} :parameters (?x - {ty}) :task ({ct} ?x) "
+                   f":precondition (= ?x {rnd.choice(objs[ty])}) :ordered-subtasks (and (p_{i})))")
+    out += ["(:action pa :parameters (?x - ta) :effect (m ?x))", "(:action pb :parameters (?x - tb) :effect (m ?x))",
+            "(:action mark :parameters (?x - object) :effect (m ?x))"]
+    out += [f"(:action p_{i} :parameters () :precondition (l{i}) :effect (and (l{i + 1}) (not (l{i}))))"
+            for i in range(1, k + 1)]
+    declared = " ".join(f"{' '.join(v)} - {t}" for t, v in objs.items())
+    problem = (f"(define (problem p) (:domain rnd) (:objects {declared}) (:htn :parameters () "
+               f":ordered-subtasks (and (top))) (:init (l1)) (:goal (and (l{k + 1}))))")
+    return "\n".join(out) + ")", problem
+
+
+def test_random_observed_domains_plan_alike_with_and_without_the_reachability_checks(tmp_path):
+    """160 seeded random domains of Monroe's shape, each planned with the
+    checks of what the tasks left can still bring in (by names, arguments
+    and precondition chains) and the order they guide, and with all of it
+    off (`reach=False`): the same answer every time (a plan, valid, or no
+    plan), and fewer nodes in all (they prune and order, so each search
+    may differ). A command that follows a task and is itself an
+    observation once counted as missing it: seeds 131 and 146 then had no
+    plan."""
+    seen, nodes_on, nodes_off = set(), 0, 0
+    for seed in range(160):
+        d, p = write(tmp_path, *observed_random(seed))
+        dom = load_domain(d, p)
+        on, off = dom.plan(time_limit=20), dom.plan(time_limit=20, reach=False)
+        assert on.status is off.status and on.status.value in ("solved", "no_plan"), (seed, on.status, off.status)
+        assert not on.solved or on.valid, seed
+        seen.add(on.status.value)
+        nodes_on, nodes_off = nodes_on + on.stats.nodes, nodes_off + off.stats.nodes
+    assert seen == {"solved", "no_plan"}
+    assert nodes_on < nodes_off, (nodes_on, nodes_off)
 
 
 def test_a_free_parameter_that_can_be_the_observed_constant_keeps_its_task(tmp_path):
