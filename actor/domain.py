@@ -151,8 +151,7 @@ def plan_options(strategy: str, time_limit, node_limit, depth_limit, horizon=Non
         raise RaeError(f"unknown views setting {views!r}: use True, False or 'always'")
     opts = {"strategy": strategy, "time_limit": time_limit, "node_limit": node_limit,
             "depth_limit": depth_limit, "horizon": horizon, "outcomes": outcomes, "stack": stack,
-            "prune": prune, "classical": classical, "views": views,
-            "reach": None if reach else False}
+            "prune": prune, "reach": reach, "classical": classical, "views": views}
     return options_text(opts)
 
 

@@ -357,17 +357,16 @@ step_score(D, G, S, Sc) :-
     ;   Sc = 1                              % are S's own, not bindings still open)
     ).
 
-%  arg_misses(+D, +Step, +Names, +Miss0, +Known, -AMiss): the watched atoms
+%  arg_misses(+D, +Step, +N/A, +Names, +Miss0, -AMiss): the watched atoms
 %  of Miss0 (`all`, or an ordered set) with patterns, not among Names (the
-%  atoms Step misses by name) nor Known, that Step cannot bring in by its
+%  atoms Step, of N/A, misses by name), that Step cannot bring in by its
 %  arguments: it is not one of their achievers (a command that follows)
 %  and unifies with none of their patterns; an ordered set.
-arg_misses(D, Step, Names, Miss0, Known, AMiss) :-
+arg_misses(D, Step, N/A, Names, Miss0, AMiss) :-
     (   D:'$sreach_args'(_)
-    ->  ( compound(Step) -> functor(Step, N, A) ; N = Step, A = 0 ),
-        findall(G, ( D:'$sreach_args'(G),
+    ->  findall(G, ( D:'$sreach_args'(G),
                      ( Miss0 == all -> true ; ord_memberchk(G, Miss0) ),
-                     \+ ord_memberchk(G, Names), \+ ord_memberchk(G, Known),
+                     \+ ord_memberchk(G, Names),
                      \+ ( D:'$sreach_ach'(G, H), \+ H \= Step ),
                      \+ ( D:'$sreach_pat'(G, N/A, P), \+ P \= Step ) ), AMiss0),
         sort(AMiss0, AMiss)
@@ -401,20 +400,13 @@ name_misses(D, N/A, Miss0, Miss) :-
 %  chain of tail calls of one task asks once), and Seen adds those found
 %  true now.
 static_reach_ok(D, Task, S, Miss, Seen0, Seen) :-
-    (   compound(Task) -> functor(Task, N, A) ; N = Task, A = 0 ),
-    (   D:'$sreach_miss'(N/A, Gs) -> true ; Gs = [] ),
-    arg_misses(D, Task, Gs, Miss, Seen0, AGs),
-    ord_union(Gs, AGs, Gs1),
-    (   Gs1 == []
+    step_misses(D, Task, Miss, Ask0),         % (by name and by arguments)
+    ord_subtract(Ask0, Seen0, Ask),
+    (   Ask == []
     ->  Seen = Seen0
-    ;   ( Miss == all -> Ask0 = Gs1 ; ord_intersection(Gs1, Miss, Ask0) ),
-        ord_subtract(Ask0, Seen0, Ask),
-        (   Ask == []
-        ->  Seen = Seen0
-        ;   \+ ( member(G, Ask), \+ state_var_value(D, S, G, t), \+ excused(D, S, G) ),
-            include(true_in(D, S), Ask, True),
-            ord_union(Seen0, True, Seen)
-        )
+    ;   \+ ( member(G, Ask), \+ state_var_value(D, S, G, t), \+ excused(D, S, G) ),
+        include(true_in(D, S), Ask, True),
+        ord_union(Seen0, True, Seen)
     ).
 
 %  excused(+D, +S, +G): G is needed only on the way to a watched atom that
@@ -437,7 +429,7 @@ step_misses(_, _, [], []) :- !.
 step_misses(D, S, Miss0, Miss) :-
     (   compound(S) -> functor(S, N, A) ; N = S, A = 0 ),
     name_misses(D, N/A, Miss0, Miss1),
-    arg_misses(D, S, Miss1, Miss0, [], AMiss),
+    arg_misses(D, S, N/A, Miss1, Miss0, AMiss),
     ord_union(Miss1, AMiss, Miss).
 
 %! static_breaks(+D, +Command) is semidet.
