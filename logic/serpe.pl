@@ -116,7 +116,10 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     ->  Reach = false                            % guidance: to compare)
     ;   Reach = true
     ),
-    b_setval(serpe_guide, Reach),
+    (   Reach == true, D:'$sreach_args'(_)      % (the guidance has patterns)
+    ->  b_setval(serpe_guide, true)
+    ;   b_setval(serpe_guide, false)
+    ),
     (   Reach == true, D:'$reach_goal'(_, _), maplist(plain_task, Tasks)
     ->  b_setval(serpe_reach, true)
     ;   b_setval(serpe_reach, false)
