@@ -63,19 +63,42 @@ compile_goal(D, Test, S, Goal) :-
 inline_reads(G, G) :- var(G), !.
 inline_reads(G0, G) :- sub_goals(G0, Parts0, G, Parts), !, maplist(inline_reads, Parts0, Parts).
 inline_reads(state:sv_value(D, S, Def, X, V),
-             (   S = state(T, _), ground(X) -> Lookup
-             ;   S = rec(state(T, _), Log), ground(X) -> view:noted(Log, X), Lookup
+             (   S = state(T, _), Ground -> Lookup
+             ;   S = rec(state(T, _), Log), Ground -> view:noted(Log, X), Lookup
              ;   state:state_var_value(D, S, X, V)
              )) :- !,
+    ground_check(X, Ground),
     absent_value(Def, V, Absent),
     tree_lookup(T, X, V, Absent, Lookup).
 inline_reads(state:true_f(S, D, X),          % a boolean whose default is f
-             (   S = state(T, _) -> ( ground(X) -> Lookup ; state:matching(X, T, t) )
-             ;   S = rec(state(T, _), Log), ground(X) -> view:noted(Log, X), Lookup
+             (   S = state(T, _) -> ( Ground -> Lookup ; state:matching(X, T, t) )
+             ;   S = rec(state(T, _), Log), Ground -> view:noted(Log, X), Lookup
              ;   state:holds_state_var(D, S, X)
              )) :- !,
+    ground_check(X, Ground),
     tree_lookup(T, X, t, fail, Lookup).
 inline_reads(G, G).
+
+%  ground_check(+X, -Goal): Goal succeeds only where state-variable term X
+%  is ground, and does where X's variables are bound to atoms or numbers
+%  (objects): nothing for a term ground already, atomic/1 on each variable
+%  that is an argument of its own (a test the compiler puts in the clause,
+%  not a call: ground/1 was one inference a read, 5% of a blocks plan's),
+%  ground/1 otherwise. A term it does not pass (an argument bound to a
+%  compound) is read by the general case after it, with the same answer.
+ground_check(X, true) :- ground(X), !.
+ground_check(X, Goal) :-
+    compound(X),
+    X =.. [_|Args],
+    term_variables(X, Vs),
+    forall(member(V, Vs), ( member(A, Args), A == V )),
+    !,
+    maplist([V, atomic(V)]>>true, Vs, Checks),
+    conj(Checks, Goal).
+ground_check(X, ground(X)).
+
+conj([G], G) :- !.
+conj([G|Gs], (G, C)) :- conj(Gs, C).
 
 %  absent_value(+Default, ?V, -Goal): Goal gives V the value of a state
 %  variable with no entry (its default; none: no value).
@@ -254,7 +277,8 @@ ct(forall(C, T), D, S, \+ (GC, \+ GT)) :- !, ct(C, D, S, GC), ct(T, D, S, GT).
 ct(true, _, _, true) :- !.
 ct(false, _, _, fail) :- !.
 ct(X = Y, D, S, (GX, GY, VX = VY)) :- !, ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY).
-ct(X \= Y, D, S, (GX, GY, VX \= VY)) :- !, ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY).
+ct(X \= Y, D, S, (GX, GY, Differ)) :- !, ce(X, D, S, VX, GX), ce(Y, D, S, VY, GY),
+    differ(VX, VY, Differ).
 ct(isa(X, T), D, S, (GX, ( nonvar(VX) -> ( '$isa'(VX, T) -> true ) ; '$isa'(VX, T) ))) :- !, ce(X, D, S, VX, GX).
 ct(free(R), D, S, state:holds(D, S, free(R))) :- !.
 ct(T, D, S, (GX, GY, state:compare_values(Op, T, VX, VY))) :-
@@ -273,6 +297,15 @@ ct(T, D, S, (GA, '$derived_c'(T1, S))) :-
     ca(T, D, S, T1, GA).
 ct(T, D, S, (GA, T1)) :-                   % a rigid relation of D itself
     ca(T, D, S, T1, GA).
+
+%  differ(?X, ?Y, -Goal): Goal is X \= Y. Values are mostly atoms or
+%  numbers, which \== compares in the clause itself; \=/2 is a call (one
+%  inference; 4% of a blocks plan's), kept for the others.
+differ(X, Y, Goal) :-
+    (   atomic(Y) -> Goal = ( atomic(X) -> X \== Y ; X \= Y )
+    ;   atomic(X) -> Goal = ( atomic(Y) -> X \== Y ; X \= Y )
+    ;   Goal = ( atomic(X), atomic(Y) -> X \== Y ; X \= Y )
+    ).
 
 %  ca(+T, +D, ?S, -T1, -Goal): T1 is T with its arguments evaluated.
 ca(T, D, S, T1, G) :-

@@ -76,4 +76,53 @@ test(chain_diff_from_an_earlier_difference) :-
              serpe:chain_diff(Base, Last-LastDiff, S, Diff), state_diff(Base, S, Ref),
              assertion(Diff == Ref) )).
 
+%  Compiled tests (compile.pl) against holds/3 interpreting the same
+%  test: the same answers, in the same order, in random states of a
+%  domain whose values may be atoms, numbers or compound terms (the
+%  compiled inequality compares atomic values with ==/2 in the clause and
+%  leaves the others to \=/2; a read's groundness test is atomic/1 on
+%  the term's variables).
+mixed(D) :-
+    tmp_file_stream(text, File, Out),
+    format(Out, "~w~n", ["type(obj, [a, b, c]).
+state_var(v(obj), any).
+state_var(w, any).
+state_var(on(obj, obj), boolean, f).
+init(v(a), f(1)). init(v(b), b). init(v(c), 3). init(w, g(a))."]),
+    close(Out),
+    load_domain([File], D, []),
+    delete_file(File).
+
+mixed_tests([ [v(X) \= b], [v(a) \= f(1)], [v(a) \= f(_)], [w \= g(_)],
+              [isa(X, obj), v(X) \= X], [isa(X, obj), isa(Y, obj), v(X) \= v(Y)],
+              [isa(X, obj), v(X) \= 3], [isa(X, obj), \+ v(X) \= b],
+              [isa(X, obj), isa(Y, obj), on(X, Y), X \= Y], [on(a, X), v(X) \= f(1)],
+              [isa(X, obj), w \= g(X)], [isa(X, obj), v(X) \= f(_)] ]).
+
+
+mixed_state(D, S) :-
+    domain_initial_state(D, S0),
+    random_between(0, 10, N),
+    length(L, N), foldl(mixed_step(D), L, S0, S).
+mixed_step(D, _, S0, S) :-
+    random_member(O, [a, b, c]), random_member(P, [a, b, c]),
+    random_member(V, [a, b, c, 3, 4, f(1), f(2), g(a), g(b)]),
+    random_member(Which, [v, w, on, off]),
+    (   Which == v -> state_set(D, S0, v(O), V, S)
+    ;   Which == w -> state_set(D, S0, w, V, S)
+    ;   Which == on -> state_set(D, S0, on(O, P), t, S)
+    ;   state_set(D, S0, on(O, P), f, S)
+    ).
+
+test(compiled_tests_answer_as_interpreted) :-
+    mixed(D), mixed_tests(Ts),
+    set_random(seed(21)),
+    forall(member(T, Ts),
+           ( copy_term(T, T1), compile:compile_test(D, T1, CT, Clause), assertz(D:Clause),
+             forall(between(1, 60, _),
+                    ( mixed_state(D, S),
+                      findall(T, holds(D, S, T), Want),
+                      findall(T1, holds(D, S, CT), Got),
+                      assertion(Got =@= Want) )) )).
+
 :- end_tests(state).

@@ -180,7 +180,15 @@ scan(v(View0, Cost, UQ, UI, Bar, W), D, S, Id, view(XPos, _, RId, _), Vars, E, A
         \+ \+ afresh(D, S, Id, Vars, _),
         statistics(inferences, I3),
         Cost1 is (Cost + I3 - I2) / 2,
-        (   UI1 > Cost1 * UQ1
+        % dropped when its upkeep costs more than twice what answering
+        % afresh would: the afresh cost is one state's sample averaged
+        % with the last estimate, and a view dropped too soon is built
+        % again over every object (1000 blocks: a view dropped at an
+        % upkeep of 834 inferences an answer against an estimate of
+        % 607, built again 166,000 inferences later; 1.42 G -> 1.48 G
+        % instructions a plan, where its estimate had been 1,725 before
+        % the tests' reads got cheaper)
+        (   UI1 > 2 * Cost1 * UQ1
         ->  Bar1 is Bar * 2, E1 = plain(0, 0, Bar1)
         ;   W1 is min(1024, 2 * W),          % compared less often as it keeps winning
             E1 = v(View, Cost1, 0, 0, Bar, W1)
