@@ -3,12 +3,14 @@
 The method structure is GTPyhop's own blocks_htn example (m_moveblocks,
 m_take, m_put); ours is domains/blocks.pl, written after it. For each size
 both plan the same generated problem, each in a fresh process; the script
-prints their times (the fastest of --repeat fresh processes each), peak
+prints their times (the fastest of --repeat fresh processes each, the two
+planners alternating; --small-repeat up to 50 blocks), peak
 memory, the ratio, our search's own time (the planning call without the
 bridge and the answer's text), and whether the two plans are the same. Needs gtpyhop (`pip install gtpyhop`, or `make bench-gtpyhop`).
 Not a test.
 
     python bench/vs_gtpyhop.py [--sizes 10,20,50,100,200,500,1000] [--seed 1] [--repeat 3]
+                               [--small-repeat 10]
 """
 from __future__ import annotations
 
@@ -46,10 +48,16 @@ def run(cmd: list[str]) -> dict:
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
-def best(cmd: list[str], repeat: int) -> dict:
-    """The fastest of `repeat` runs (this machine's speed varies from run to
-    run; the minimum is the least disturbed one)."""
-    return min((run(cmd) for _ in range(max(1, repeat))), key=lambda r: r["seconds"])
+def best_pair(g_cmd: list[str], o_cmd: list[str], repeat: int) -> tuple[dict, dict]:
+    """The fastest of `repeat` runs of each planner, the two alternating
+    (this machine's speed varies from minute to minute, for each planner
+    differently; alternating puts both in the same minutes, and the
+    minimum is the least disturbed run)."""
+    gs, os_ = [], []
+    for _ in range(max(1, repeat)):
+        gs.append(run(g_cmd))
+        os_.append(run(o_cmd))
+    return min(gs, key=lambda r: r["seconds"]), min(os_, key=lambda r: r["seconds"])
 
 
 def main() -> None:
@@ -58,6 +66,9 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--repeat", type=int, default=3,
                     help="fresh processes per size and planner; the fastest counts")
+    ap.add_argument("--small-repeat", type=int, default=10,
+                    help="the same for sizes up to 50 blocks, where a plan takes milliseconds "
+                         "and a disturbed run weighs most")
     args = ap.parse_args()
     try:
         import contextlib
@@ -69,10 +80,10 @@ def main() -> None:
     print(f"{'blocks':>6} {'actions':>8} {'GTPyhop s':>10} {'SeRPE s':>9} {'speed-up':>9} "
           f"{'search s':>9} {'GTPyhop MB':>10} {'SeRPE MB':>9} {'same plan':>9}")
     for n in map(int, args.sizes.split(",")):
-        g = best([sys.executable, str(ROOT / "bench" / "gtpyhop_blocks.py"), str(n), str(args.seed)],
-                 args.repeat)
-        o = best([sys.executable, "-c", OURS, str(n), str(args.seed), str(ROOT / "domains" / "blocks.pl")],
-                 args.repeat)
+        g, o = best_pair([sys.executable, str(ROOT / "bench" / "gtpyhop_blocks.py"), str(n), str(args.seed)],
+                         [sys.executable, "-c", OURS, str(n), str(args.seed),
+                          str(ROOT / "domains" / "blocks.pl")],
+                         args.small_repeat if n <= 50 else args.repeat)
         print(f"{n:>6} {len(o['plan']):>8} {g['seconds']:>10.3f} {o['seconds']:>9.3f} "
               f"{g['seconds'] / o['seconds']:>8.2f}x {o['search']:>9.3f} {g['peak_kb'] / 1024:>10.1f} "
               f"{o['peak_kb'] / 1024:>9.1f} {str(o['plan'] == g['plan']):>9}")
