@@ -551,16 +551,18 @@ ordered_candidate_(D, Task, S0, Inst) :-
     ).
 
 %  protected_candidate(+D, +Task, +S0, +Deferred, -Inst): the candidates in
-%  the order of goal protection. A first chunk of one is the only
-%  candidate (a chunk shorter than asked for is the last): it is taken
-%  with no choice point left behind, which a long plan of lone candidates
+%  the order of goal protection. A first candidate found with no choice
+%  point left is the only one: it is taken without being judged and with
+%  no choice point left behind, which a long plan of lone candidates
 %  (Towers) kept one of for every node, and with it the node's frames.
+%  (The candidates used to be found two at a time, findnsols/4 copying
+%  each, to see a lone one: a tenth of a Towers search. A lone candidate
+%  whose search leaves a choice point is judged, and tried as before.)
 protected_candidate(D, Task, S0, Deferred, Inst) :-
-    solutions(2, Task-I, S, guided_candidate(D, Task, S, I), S0, Chunk),
-    (   Chunk = [Task-Lone], arg(2, Deferred, first)
-    ->  !, Inst = Lone                    % the only candidate: nothing to order
+    call_cleanup(guided_candidate(D, Task, S0, I), Det = true),
+    (   Det == true, arg(2, Deferred, first)
+    ->  !, Inst = I                       % the only candidate: nothing to order
     ;   nb_setarg(2, Deferred, later),
-        member(Task-I, Chunk),
         protection_key(D, S0, I, K1),
         (   K1 > 0
         ->  arg(1, Deferred, L0),
