@@ -647,9 +647,12 @@ class Names:
         self.original: dict[str, str] = {}
         self.spelling = spelling or {}
 
-    def atom(self, name: str) -> str:
-        if name in self.atoms:
-            return self.atoms[name]
+    def atom(self, name: str, space: Optional[str] = None) -> str:
+        """The atom of `name`; names of another `space` (a 0-ary predicate
+        that shares its name with an object) get atoms of their own."""
+        key = name if space is None else f"{space}\0{name}"
+        if key in self.atoms:
+            return self.atoms[key]
         base = re.sub(r"[^a-z0-9_]", "_", name.lower())
         if not base or not base[0].isalpha():
             base = "h" + base
@@ -658,8 +661,9 @@ class Names:
             k += 1
             a = f"{base}_{k}"
         self.used.add(a)
-        self.atoms[name] = a
-        self.original[a] = self.spelling.get(name, name)
+        self.atoms[key] = a
+        if space is None:           # (a plan's names are read back by `original`)
+            self.original[a] = self.spelling.get(name, name)
         return a
 
     @staticmethod
@@ -685,6 +689,15 @@ class Translator:
         self.objects: dict[str, list[str]] = {
             o: [t for t in ts if not any(u != t and self.below(u, t) for u in ts)]
             for o, ts in declared.items()}
+        # HDDL keeps predicates, tasks, actions and objects apart; here an
+        # atom that names a 0-ary state variable is read as its value
+        # wherever it stands, and a state variable is no task or command:
+        # such a predicate gets an atom other than its namesake's
+        self.pred_space = {p for p, ts in model.predicates.items()
+                           if (not ts and p in self.objects) or p in model.tasks
+                           or p in model.actions}
+        for name in [*self.objects, *model.tasks, *model.actions]:
+            self.n.atom(name)       # before their predicate namesakes: the plain atoms
         self.var_types: dict[str, str] = {}
         self.type_warned: set = set()
         self._left: Optional[set[str]] = None        # left_recursive()
@@ -733,11 +746,14 @@ class Translator:
         if len(args) != len(self.m.predicates[pred]):
             raise reader.err(node, f"{pred} takes {len(self.m.predicates[pred])} arguments, "
                                    f"given {len(args)}")
-        name = self.n.atom(pred)
+        name = self.pred_atom(pred)
         if not args:
             return name
         self.check_var_types(pred, args, vars_, node, reader)
         return f"{name}({', '.join(self.arg(a, vars_, node, reader) for a in args)})"
+
+    def pred_atom(self, pred: str) -> str:
+        return self.n.atom(pred, "predicate" if pred in self.pred_space else None)
 
     # formulas -> (positives, negatives): lists of test texts
     def formula(self, node: Optional[Node], vars_: dict, reader: Reader, owner: str,
@@ -987,7 +1003,7 @@ class Translator:
     def rigid_atoms(self) -> set[str]:
         """The names (as atoms) of the predicates no action changes."""
         if self._rigid is None:
-            self._rigid = {self.n.atom(p) for p in self.m.predicates if p not in self.fluents}
+            self._rigid = {self.pred_atom(p) for p in self.m.predicates if p not in self.fluents}
         return self._rigid
 
     def left_recursive(self) -> set[str]:
@@ -1057,7 +1073,7 @@ class Translator:
         for pred, types in m.predicates.items():
             ts = [self.type_atom(t, self.rd.where_type(t), self.rd) for t in types]
             if pred in self.fluents:
-                sv = f"{n.atom(pred)}({', '.join(ts)})" if ts else n.atom(pred)
+                sv = f"{self.pred_atom(pred)}({', '.join(ts)})" if ts else self.pred_atom(pred)
                 out.append(f"state_var({sv}, boolean, f).")
         for types in m.tasks.values():      # an abstract task's parameter types exist too
             for t in types:
@@ -1128,7 +1144,7 @@ class Translator:
             if pred not in self.fluents and not any(q == pred for q, _ in p.init):
                 arity = len(m.predicates[pred])
                 args = ", ".join("_" for _ in range(arity))
-                out.append(f"{n.atom(pred)}({args}) :- fail." if arity else f"{n.atom(pred)} :- fail.")
+                out.append(f"{self.pred_atom(pred)}({args}) :- fail." if arity else f"{self.pred_atom(pred)} :- fail.")
         out.append("")
         rooted = bool(p.htn_params) or not p.htn or len(p.htn_orders) > 1
         if rooted:

@@ -411,6 +411,39 @@ def test_builtin_names_as_hddl_names_and_method_constraints(tmp_path):
     assert "get_to pu1 x" in text and "get_to pu2 x" in text
 
 
+NAMESAKE_DOMAIN = """(define (domain namesake)
+  (:requirements :typing)
+  (:types thing)
+  (:predicates (done) (top) (at ?x - thing) (used ?x - thing) (act ?x - thing))
+  (:task top :parameters ())
+  (:method m_top :parameters (?x - thing) :task (top) :precondition (at ?x)
+     :ordered-subtasks (and (t1 (act ?x))))
+  (:action act :parameters (?x - thing) :precondition (at ?x)
+     :effect (and (used ?x) (done) (top) (act ?x))))
+"""
+NAMESAKE_PROBLEM = """(define (problem p) (:domain namesake)
+  (:objects other done - thing)
+  (:htn :ordered-subtasks (and (t1 (top))))
+  (:init (at done))
+  (:goal (and (used done) (done) (top) (act done))))
+"""
+
+
+def test_predicates_named_like_an_object_a_task_or_an_action(tmp_path):
+    # HDDL keeps predicates, tasks, actions and objects apart: the object
+    # `done` is not the fact `(done)` (its argument was read as that fact's
+    # value: no plan), and the predicates `top` and `act` are not the task
+    # and the action (refused: declared twice)
+    d, p = write(tmp_path, NAMESAKE_DOMAIN, NAMESAKE_PROBLEM)
+    dom = load_domain(d, p)
+    r = dom.plan()
+    assert r.solved and r.valid
+    text = ipc_plan(r, dom.symbols())
+    assert "0 act done" in text and "-> m_top 0" in text
+    plan, _, errors = dom.validate_ipc(text)      # read back: `done` is the object
+    assert plan == ["act(done)"] and errors == []
+
+
 EITHER_DOMAIN = """(define (domain tiny)
   (:requirements :typing :hierarchy :negative-preconditions)
   (:types place cave - object)
