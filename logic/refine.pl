@@ -107,7 +107,10 @@ stmt_step(St, _, _, _, _, _, _) :- var(St), !,
     throw(error(instantiation_error, body)).
 stmt_step([], Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, Code).
 stmt_step([X|Xs], Rest, D, S, N, Step, Code) :- !,
-    body_step([X, Xs|Rest], D, S, N, Step, Code).
+    (   Xs == []                  % the block's last statement is followed by
+    ->  body_step([X|Rest], D, S, N, Step, Code)   % what follows the block:
+    ;   body_step([X, Xs|Rest], D, S, N, Step, Code)   % a task that ends an
+    ).                            % if's branch, at the body's end, is a last step
 stmt_step(true, Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, Code).
 stmt_step(if(C, Then), Rest, D, S, N, Step, Code) :- !,
     stmt_step(if(C, Then, []), Rest, D, S, N, Step, Code).
