@@ -132,7 +132,8 @@ shared_reads(G0, G) :-
 %  the test would not have made would split its answer on one more state
 %  variable).
 hoist((state:sv_value(_, S, Def, X, _))-P, G0,
-      (( S = state(T, _), ground(X), Lookup -> true ; true ), G0)) :-
+      (( S = state(T, _), Ground, Lookup -> true ; true ), G0)) :-
+    ground_check(X, Ground),
     absent_value(Def, P, Absent),
     tree_lookup(T, X, P, Absent, Lookup).
 

@@ -97,7 +97,10 @@ mixed_tests([ [v(X) \= b], [v(a) \= f(1)], [v(a) \= f(_)], [w \= g(_)],
               [isa(X, obj), v(X) \= X], [isa(X, obj), isa(Y, obj), v(X) \= v(Y)],
               [isa(X, obj), v(X) \= 3], [isa(X, obj), \+ v(X) \= b],
               [isa(X, obj), isa(Y, obj), on(X, Y), X \= Y], [on(a, X), v(X) \= f(1)],
-              [isa(X, obj), w \= g(X)], [isa(X, obj), v(X) \= f(_)] ]).
+              [isa(X, obj), w \= g(X)], [isa(X, obj), v(X) \= f(_)],
+              [isa(X, obj), ( v(X) = b ; v(X) = 3 )],            % read twice: hoisted
+              [on(a, X), \+ v(X) = f(1), v(X) \= 3],
+              [v(a) = f(Z), ( v(b) = Z ; v(c) = Z )] ]).
 
 
 mixed_state(D, S) :-
