@@ -648,8 +648,9 @@ class Names:
         self.spelling = spelling or {}
 
     def atom(self, name: str, space: Optional[str] = None) -> str:
-        """The atom of `name`; names of another `space` (a 0-ary predicate
-        that shares its name with an object) get atoms of their own."""
+        """The atom of `name`; a name in another `space` (a predicate named
+        like an object, a task or an action: Translator.pred_space) gets an
+        atom of its own."""
         key = name if space is None else f"{space}\0{name}"
         if key in self.atoms:
             return self.atoms[key]

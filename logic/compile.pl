@@ -93,12 +93,8 @@ ground_check(X, Goal) :-
     term_variables(X, Vs),
     forall(member(V, Vs), ( member(A, Args), A == V )),
     !,
-    maplist([V, atomic(V)]>>true, Vs, Checks),
-    conj(Checks, Goal).
+    foldl([V, G0, G]>>conj(G0, atomic(V), G), Vs, true, Goal).
 ground_check(X, ground(X)).
-
-conj([G], G) :- !.
-conj([G|Gs], (G, C)) :- conj(Gs, C).
 
 %  absent_value(+Default, ?V, -Goal): Goal gives V the value of a state
 %  variable with no entry (its default; none: no value).

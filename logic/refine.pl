@@ -106,11 +106,14 @@ body_step([St|Rest], D, S, N, Step, Code) :-
 stmt_step(St, _, _, _, _, _, _) :- var(St), !,
     throw(error(instantiation_error, body)).
 stmt_step([], Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, Code).
+%  A block's last statement is followed by what follows the block (not by
+%  an empty block): a task that ends an if's branch at the end of the body
+%  is a last step, whose code to come is [].
 stmt_step([X|Xs], Rest, D, S, N, Step, Code) :- !,
-    (   Xs == []                  % the block's last statement is followed by
-    ->  body_step([X|Rest], D, S, N, Step, Code)   % what follows the block:
-    ;   body_step([X, Xs|Rest], D, S, N, Step, Code)   % a task that ends an
-    ).                            % if's branch, at the body's end, is a last step
+    (   Xs == []
+    ->  body_step([X|Rest], D, S, N, Step, Code)
+    ;   body_step([X, Xs|Rest], D, S, N, Step, Code)
+    ).
 stmt_step(true, Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, Code).
 stmt_step(if(C, Then), Rest, D, S, N, Step, Code) :- !,
     stmt_step(if(C, Then, []), Rest, D, S, N, Step, Code).

@@ -102,7 +102,6 @@ mixed_tests([ [v(X) \= b], [v(a) \= f(1)], [v(a) \= f(_)], [w \= g(_)],
               [on(a, X), \+ v(X) = f(1), v(X) \= 3],
               [v(a) = f(Z), ( v(b) = Z ; v(c) = Z )] ]).
 
-
 mixed_state(D, S) :-
     domain_initial_state(D, S0),
     random_between(0, 10, N),
