@@ -106,14 +106,8 @@ body_step([St|Rest], D, S, N, Step, Code) :-
 stmt_step(St, _, _, _, _, _, _) :- var(St), !,
     throw(error(instantiation_error, body)).
 stmt_step([], Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, Code).
-%  A block's last statement is followed by what follows the block (not by
-%  an empty block): a task that ends an if's branch at the end of the body
-%  is a last step, whose code to come is [].
 stmt_step([X|Xs], Rest, D, S, N, Step, Code) :- !,
-    (   Xs == []
-    ->  body_step([X|Rest], D, S, N, Step, Code)
-    ;   body_step([X, Xs|Rest], D, S, N, Step, Code)
-    ).
+    body_step([X, Xs|Rest], D, S, N, Step, Code).
 stmt_step(true, Rest, D, S, N, Step, Code) :- !, body_step(Rest, D, S, N, Step, Code).
 stmt_step(if(C, Then), Rest, D, S, N, Step, Code) :- !,
     stmt_step(if(C, Then, []), Rest, D, S, N, Step, Code).

@@ -1300,7 +1300,7 @@ ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|K
     horizon_step(Ctx, A),
     progress_to_finish(Code, Task, Ctx, S1, Depth, Anc, S, P1, P, Kids).
 ptf_step(task(T), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, [Tree|Kids]) :-
-    (   Code == [], \+ goal_of(Task, _)     % T's continuation is Task's
+    (   empty_code(Code), \+ goal_of(Task, _)     % T's continuation is Task's
     ->  AncT = Anc
     ;   new_chain(Ctx, Anc, AncT0),
         Ctx = ctx(D, _, _, _, _),
@@ -1320,6 +1320,14 @@ ptf_step(acquire(_), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
 ptf_step(release(_), Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids) :-
     progress_to_finish(Code, Task, Ctx, S0, Depth, Anc, S, P0, P, Kids).
 % ptf_step(fail, ...) has no clause: the body fails.
+
+%  empty_code(+Code): nothing is left of Code but empty blocks (a task that
+%  ends an if's branch at the end of its body is followed by [[]]): the step
+%  before it is a last step. (GTPyhop's move_blocks, the last step of a
+%  branch, started a chain of its own at every turn: 1,071 calls of flag/3,
+%  which takes a mutex, in a 1000-block plan.)
+empty_code([]).
+empty_code([C|Cs]) :- C == [], empty_code(Cs).
 
 branches([], _, S, _, _, S, P, P, []).
 branches([B|Bs], Ctx, S0, Depth, Anc, S, P0, P, [K|Ks]) :-
