@@ -298,11 +298,7 @@ ct(T, D, S, (GA, T1)) :-                   % a rigid relation of D itself
 %  differ(?X, ?Y, -Goal): Goal is X \= Y. Values are mostly atoms or
 %  numbers, which \== compares in the clause itself; \=/2 is a call (one
 %  inference; 4% of a blocks plan's), kept for the others.
-differ(X, Y, Goal) :-
-    (   atomic(Y) -> Goal = ( atomic(X) -> X \== Y ; X \= Y )
-    ;   atomic(X) -> Goal = ( atomic(Y) -> X \== Y ; X \= Y )
-    ;   Goal = ( atomic(X), atomic(Y) -> X \== Y ; X \= Y )
-    ).
+differ(X, Y, ( atomic(X), atomic(Y) -> X \== Y ; X \= Y )).
 
 %  ca(+T, +D, ?S, -T1, -Goal): T1 is T with its arguments evaluated.
 ca(T, D, S, T1, G) :-
