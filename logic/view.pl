@@ -123,8 +123,8 @@ conjuncts(T, [T]).
 view_answer(D, S, Id, Spec, Vars, Answer) :-
     S = state(_, _),
     Spec = view(XPos, _, _, Bound),
-    nth1(XPos, Vars, X), var(X),
-    forall(member(P, Bound), ( nth1(P, Vars, B), ground(B) )),
+    el(XPos, Vars, X), var(X),
+    bound_ground(Bound, Vars),
     maplist(key_arg, Vars, KeyArgs),
     (   nb_current(rae_views, C) -> C = vc(K, Views0, Mode) ; K = 0, empty_assoc(Views0), Mode = auto ),
     !,                                       % (rae_views = off: no views)
@@ -216,6 +216,14 @@ viewed(view(_, Sol, _, _, Ans), _, _, _, Vars, E, E, Answer) :-
 afresh(D, S, Id, Vars, Answer) :-
     (   D:'$test'(Id, S, Vars) -> Answer = yes ; Answer = no ).
 
+%  el(+I, +List, -X): X is the I-th element of List (nth1/3 without its
+%  argument checks: a view's answer and every evaluation take one).
+el(1, [X|_], X) :- !.
+el(I, [_|T], X) :- I1 is I - 1, el(I1, T, X).
+
+bound_ground([], _).
+bound_ground([P|Ps], Vars) :- el(P, Vars, B), ground(B), bound_ground(Ps, Vars).
+
 key_arg(V, K) :- var(V), !, K = '$free'.
 key_arg(V, V) :- ground(V).
 
@@ -258,19 +266,22 @@ dep_pairs([SV|SVs], I, [SV-I|Ps0], Ps) :- dep_pairs(SVs, I, Ps0, Ps).
 
 %  eval_at(...): the answer for the I-th object (yes(Vars) with its first
 %  witness, or no) and the state variables it read; fails if it read a
-%  pattern. The evaluation runs inside findall/3, so that backtracking
-%  takes back everything it made but the answer and the reads it noted
-%  (see log_new/1). Reads past the 32nd that an evaluation cut short by an
+%  pattern. The evaluation is undone by backtracking, which takes back
+%  everything it made but the answer and the reads it noted (see
+%  log_new/1), copied out by nb_setarg/3 (findall/3 cost a tenth more: its
+%  bag). Reads past the 32nd that an evaluation cut short by an
 %  exception left in the recorded database are taken by the next one that
 %  has as many: extra dependencies, which cost a needless evaluation at
 %  most.
 eval_at(D, S, XPos, RId, Vars, I, Res, Reads) :-
     D:'$view_obj'(I, RId, O),
-    findall(R-Rs, eval_rec(D, S, XPos, RId, Vars, O, R, Rs), [Res-Reads]).
+    Out = out(none),
+    \+ ( eval_rec(D, S, XPos, RId, Vars, O, R, Rs), !, nb_setarg(1, Out, R-Rs), fail ),
+    arg(1, Out, Res-Reads).                  % (none if it failed: so does this)
 
 eval_rec(D, S, XPos, RId, Vars, O, Res, Reads) :-
     copy_term(Vars, V1),
-    nth1(XPos, V1, O),
+    el(XPos, V1, O),
     log_new(Log),
     (   D:'$test'(RId, rec(S, Log), V1) -> Res = yes(V1) ; Res = no ),
     arg(1, Log, ok),
