@@ -13,6 +13,7 @@
 :- use_module(compile).
 :- use_module(prune).
 :- use_module(reach).
+:- use_module(hreach).
 :- use_module(focus).
 
 /** <module> Reading, checking and loading domain and problem files
@@ -752,6 +753,7 @@ compile_domain(D) :-
     forall(member((N/A)-1, Counts), assertz(D:'$one_model'(N, A))),   % (reach.pl)
     assert_goal_reach(D, As),
     assert_static_reach(D),
+    assert_hreach(D),
     assert_focus_graph(D).
 
 %  Effects that only assign constants or parameters to state variables
@@ -825,7 +827,7 @@ ensure_defined(D) :-
                       '$test'/3, '$view'/2, '$view_obj'/3, '$derived_c'/2, '$method_src'/5, '$action_src'/4, '$lookahead'/3, '$writes'/2, '$answer'/7, '$closed'/5, '$answered'/4, '$table'/4, '$called'/1, '$body_assigns'/0, '$closed_slot'/3, '$closed_slots'/1,
                       '$reach_goal'/2, '$reach_sub'/3, '$reach_mono'/2, '$act_needs'/2, '$link'/2, '$near'/2, '$free_method'/2, '$focus_near'/3,
                       '$rigid'/2, '$rigid_set'/2, '$one_model'/2, '$sreach_miss'/2, '$sreach_breaks'/2,
-                      '$sreach_above'/2, '$sreach_args'/1, '$sreach_pat'/3, '$sreach_ach'/2]),
+                      '$sreach_above'/2, '$sreach_args'/1, '$sreach_pat'/3, '$sreach_ach'/2, '$hr_on'/0, '$hr_reach'/2, '$hf_on'/0, '$hr_feasible'/2]),
            ( P = N/A, functor(H, N, A), ( predicate_property(D:H, defined) -> true ; dynamic(D:N/A) ) )).
 
 %  Var-Type for each parameter not in the task, sharing the variables.

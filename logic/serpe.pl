@@ -7,6 +7,7 @@
 :- use_module(refine).
 :- use_module(prune).
 :- use_module(reach).
+:- use_module(hreach).
 :- use_module(focus).
 :- use_module(library(assoc)).
 :- use_module(library(pairs)).
@@ -134,7 +135,20 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
         )
     ;   b_setval(serpe_sreach, false)
     ),
-    (   ( b_getval(serpe_reach, true) ; b_getval(serpe_sreach, true) )
+    (   Reach == true, hreach_on(D), maplist(plain_task, Tasks)
+    ->  b_setval(serpe_hreach, true),       % (preconditions too: hreach.pl)
+        nb_setval(serpe_hreach_use, use(0, 0, 0)),
+        findall(G, ( D:'$goal_atom'(G), functor(G, GN, GA), D:'$sv'(GN, GA, _, boolean, _) ), GOrder),
+        nb_setval(serpe_hreach_order, GOrder)
+    ;   b_setval(serpe_hreach, false)
+    ),
+    b_setval(serpe_hreach_dirty, true),
+    (   Reach == true, hfeasible_on(D)
+    ->  b_setval(serpe_hfeas, true),        % (steps that can never be refined)
+        nb_setval(serpe_hfeas_use, use(0, 0))
+    ;   b_setval(serpe_hfeas, false)
+    ),
+    (   ( b_getval(serpe_reach, true) ; b_getval(serpe_sreach, true) ; b_getval(serpe_hreach, true) )
     ->  b_setval(serpe_lastness, true)      % (not_last/2 keeps track)
     ;   b_setval(serpe_lastness, false)
     ),
@@ -302,9 +316,10 @@ serpe(Ctx, S0, Task, Depth, Anc0, S, P0, P, Tree) :-
     arg(1, Counters, Stamp),                 % when: nodes so far (taint/1)
     chain_check(Class, D, Bound, Stamp, Counters, Task, S0, Anc0, Anc1),
     revisit_check(Class, D, Stamp, Task, S0, Seen, Anc1, Anc, Mark),
-    (   b_getval(serpe_lastness, true)      % (either check is on)
+    (   b_getval(serpe_lastness, true)      % (one of the checks is on)
     ->  reach_check(Class, D, Task, S0, Anc),
-        static_reach_check(D, Task, S0, Anc)
+        static_reach_check(D, Task, S0, Anc),
+        hreach_check(D, Task, S0, Anc)
     ;   true
     ),
     set_focus(Class, Task),
@@ -341,6 +356,7 @@ refine_task_(Slot, Ctx, Task, S0, Depth1, Anc, Mark, Seen, S, P0, P, Tree) :-
     Ctx = ctx(D, _, _, _, Counters),
     ordered_candidate(D, Task, S0, Inst),
     \+ noop_cycle(D, Task, S0, Inst),
+    feasible_candidate(D, Inst),
     \+ ( anc_needs(Anc, Needs), Inst = inst(_, _, Body, _),
          body_deletes_needed(D, Body, Needs) ),
     count_node(Ctx),
@@ -1198,6 +1214,60 @@ static_reach_check(D, Task, S0, Anc) :-
     ;   true
     ).
 
+%  feasible_candidate(+D, +Inst): no step of Inst's body can never be
+%  refined (hreach.pl, infeasible_inst/2: by rigid literals alone, so in
+%  no state). After 5,000 candidates none of which it dropped it is asked
+%  no more in this search.
+feasible_candidate(D, Inst) :-
+    (   b_getval(serpe_hfeas, true),
+        nb_getval(serpe_hfeas_use, use(Asked, Dropped)),
+        ( Dropped > 0 -> true ; Asked < 5000 )
+    ->  Asked1 is Asked + 1,
+        (   infeasible_inst(D, Inst)
+        ->  Dropped1 is Dropped + 1, nb_setval(serpe_hfeas_use, use(Asked1, Dropped1)), fail
+        ;   nb_setval(serpe_hfeas_use, use(Asked1, Dropped))
+        )
+    ;   true
+    ).
+
+%  hreach_check(+D, +Task, +S0, +Anc): the goal atoms false in S0 can
+%  still be made true, preconditions included, by what the tasks left can
+%  bring in (hreach.pl): asked where reach_check/5 asks (nothing pending
+%  in the bodies above Task), once a command has run since the last
+%  question. A check that prunes taints the open regions, as
+%  static_reach_check/4 does (hreach_affordable/2: how often).
+hreach_check(D, Task, S0, Anc) :-
+    (   b_getval(serpe_hreach, true),
+        b_getval(serpe_hreach_dirty, true),
+        Anc = anc(_, false, _, _),
+        nb_getval(serpe_hreach_use, use(Asked, Pruned, Cost)),
+        hreach_affordable(Asked, Pruned, Cost)
+    ->  b_getval(serpe_pending, Ts),
+        Asked1 is Asked + 1,
+        statistics(inferences, I0),
+        (   hreach_ok(D, S0, [Task|Ts])
+        ->  statistics(inferences, I1), Cost1 is Cost + I1 - I0,
+            nb_setval(serpe_hreach_use, use(Asked1, Pruned, Cost1)),
+            b_setval(serpe_hreach_dirty, false)
+        ;   statistics(inferences, I1), Cost1 is Cost + I1 - I0,
+            Pruned1 is Pruned + 1,
+            nb_setval(serpe_hreach_use, use(Asked1, Pruned1, Cost1)),
+            taint(0), fail
+        )
+    ;   true
+    ).
+
+%  hreach_affordable(+Asked, +Pruned, +Cost): hreach_check/4's questions
+%  may cost 5 million inferences in all; past that they go on only while
+%  one in 20 prunes (Rover and Blocksworld-GTOHP, whose goals their tasks
+%  keep reachable, paid 40 million for nothing in their largest problems,
+%  10 s; in Hiking, held out, the questions are most of the search, and
+%  what saves it).
+hreach_affordable(Asked, Pruned, Cost) :-
+    (   Cost < 5000000 -> true
+    ;   Pruned * 20 >= Asked
+    ).
+
 %  followers_miss(+After, +PendingMiss, -Miss): the goal atoms that
 %  nothing after the task can bring in, from Anc's second field (not
 %  `true`) and what the top-level tasks after miss.
@@ -1293,7 +1363,8 @@ ptf_step(command(A), Code, Task, Ctx, S0, Depth, Anc, S, [A|P1], P, [action(A)|K
     \+ ( anc_needs(Anc, Needs), deletes_needed(D, A, Needs) ),
     (   b_getval(serpe_lastness, true)
     ->  reach_note(D, A),
-        static_reach_note(D, A)
+        static_reach_note(D, A),
+        b_setval(serpe_hreach_dirty, true)
     ;   true
     ),
     count_node(Ctx),

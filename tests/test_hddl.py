@@ -1305,3 +1305,108 @@ def test_rigid_literals_of_later_actions_are_tested_with_the_method(tmp_path):
     # can get, from one table; (road ?a ?b) first would make a call per road
     via = text[text.index("method(m_via"):].split(").\n")[0]
     assert "road(" not in via
+
+
+# A guide leads walkers along spots; at each leg any of them may follow,
+# one after another, and `none` (no one more) is the first method tried.
+# The goal: everyone at the last spot. s0 also leads into a dead end
+# d1 -> d2, its `next` fact first.
+CONVOY_DOMAIN = """(define (domain convoy)
+  (:requirements :typing :hierarchy :negative-preconditions)
+  (:types walker spot - object)
+  (:predicates (at ?w - walker ?s - spot) (next ?a - spot ?b - spot) (guide ?w - walker))
+  (:task travel :parameters (?a - spot ?b - spot))
+  (:task leg :parameters (?a - spot ?b - spot))
+  (:task follow :parameters (?a - spot ?b - spot))
+  (:method here :parameters (?a - spot ?b - spot) :task (travel ?a ?b)
+     :precondition (= ?a ?b) :ordered-subtasks ())
+  (:method onward :parameters (?a - spot ?b - spot ?m - spot) :task (travel ?a ?b)
+     :precondition (next ?a ?m)
+     :ordered-subtasks (and (leg ?a ?m) (travel ?m ?b)))
+  (:method lead :parameters (?a - spot ?b - spot ?g - walker) :task (leg ?a ?b)
+     :precondition (and (guide ?g) (at ?g ?a) (next ?a ?b))
+     :ordered-subtasks (and (go ?g ?a ?b) (follow ?a ?b)))
+  (:method none :parameters (?a - spot ?b - spot) :task (follow ?a ?b) :ordered-subtasks ())
+  (:method one :parameters (?a - spot ?b - spot ?w - walker) :task (follow ?a ?b)
+     :precondition (and (at ?w ?a) (not (guide ?w)))
+     :ordered-subtasks (and (go ?w ?a ?b) (follow ?a ?b)))
+  (:action go :parameters (?w - walker ?a - spot ?b - spot)
+     :precondition (and (at ?w ?a) (next ?a ?b))
+     :effect (and (not (at ?w ?a)) (at ?w ?b))))
+"""
+
+
+def convoy_problem(walkers: int, spots: int, goal: bool = True, edges=None, start=None) -> str:
+    ws = ["g"] + [f"w{i}" for i in range(1, walkers + 1)]
+    ss = [f"s{i}" for i in range(spots)] + ["d1", "d2"]
+    if edges is None:
+        edges = [("s0", "d1"), ("d1", "d2")] + [(f"s{i}", f"s{i + 1}") for i in range(spots - 1)]
+    start = start or {}
+    last = f"s{spots - 1}"
+    at = " ".join(f"(at {w} {start.get(w, 's0')})" for w in ws)
+    nexts = " ".join(f"(next {a} {b})" for a, b in edges)
+    g = f" (:goal (and {' '.join(f'(at {w} {last})' for w in ws)}))" if goal else ""
+    return (f"(define (problem p) (:domain convoy) (:objects {' '.join(ws)} - walker {' '.join(ss)} - spot)"
+            f" (:htn :parameters () :ordered-subtasks (and (t1 (travel s0 {last}))))"
+            f" (:init (guide g) {at} {nexts}){g})")
+
+
+def test_walkers_left_behind_fail_the_branch_at_the_next_leg(tmp_path):
+    """A walker who does not follow on a leg can never reach the last spot:
+    only later legs remain, and they move walkers from later spots. The goal
+    says so at the very end; the check of what the tasks left can still make
+    true, preconditions included (hreach.pl), says so as the next leg is
+    entered. Without it (reach=False, and before hreach.pl) 6 walkers over
+    8 spots took 265,054 nodes, 14 s; with it 155."""
+    d, p = write(tmp_path, CONVOY_DOMAIN, convoy_problem(6, 8))
+    r = load_domain(d, p).plan(time_limit=20, node_limit=5000)
+    assert r.solved and r.valid, r.status
+    assert len(r.plan) == 7 * 7 and r.stats.nodes < 1000, (len(r.plan), r.stats.nodes)
+
+
+def test_a_step_that_no_refinement_can_finish_drops_its_instance(tmp_path):
+    """No spot leads back from the dead end d1 -> d2, so travel(d1, s5) has
+    no refinement whose rigid literals (`next`) hold, in any state: onward
+    through d1 is no candidate. Without a goal every leg succeeds at once,
+    and the walk into the dead end and out of it cost every way of following
+    on its two legs."""
+    d, p = write(tmp_path, CONVOY_DOMAIN, convoy_problem(5, 6, goal=False))
+    dom = load_domain(d, p)
+    on, off = dom.plan(time_limit=20), dom.plan(time_limit=20, reach=False)
+    assert on.solved and on.valid and off.solved and off.valid
+    assert not any("d1" in a for a in on.plan), on.plan
+    assert on.stats.nodes < off.stats.nodes, (on.stats.nodes, off.stats.nodes)
+
+
+def convoy_random(seed: int):
+    """Small random convoys: spots in a random DAG (edges forward only, some
+    dead ends), some walkers starting elsewhere (the goal may then be out
+    of reach), with or without the goal."""
+    rng = random.Random(seed)
+    spots = rng.randint(3, 5)
+    names = [f"s{i}" for i in range(spots)] + ["d1", "d2"]
+    edges = {(f"s{i}", f"s{i + 1}") for i in range(spots - 1)}
+    for _ in range(rng.randint(0, 4)):
+        a, b = sorted(rng.sample(range(len(names)), 2))
+        edges.add((names[a], names[b]))
+    edges = sorted(edges, key=lambda e: rng.random())
+    walkers = rng.randint(1, 3)
+    start = {f"w{i}": rng.choice(names) for i in range(1, walkers + 1) if rng.random() < 0.3}
+    return CONVOY_DOMAIN, convoy_problem(walkers, spots, goal=rng.random() < 0.8, edges=edges, start=start)
+
+
+def test_random_convoys_plan_alike_with_and_without_the_reachability_checks(tmp_path):
+    """80 seeded random convoys, planned with the checks and with all of
+    them off: the same answer every time (a valid plan or no plan), and
+    fewer nodes in all."""
+    seen, nodes_on, nodes_off = set(), 0, 0
+    for seed in range(80):
+        d, p = write(tmp_path, *convoy_random(seed))
+        dom = load_domain(d, p)
+        on, off = dom.plan(time_limit=20), dom.plan(time_limit=20, reach=False)
+        assert on.status is off.status and on.status.value in ("solved", "no_plan"), (seed, on.status, off.status)
+        assert not on.solved or on.valid, seed
+        seen.add(on.status.value)
+        nodes_on, nodes_off = nodes_on + on.stats.nodes, nodes_off + off.stats.nodes
+    assert seen == {"solved", "no_plan"}
+    assert nodes_on < nodes_off, (nodes_on, nodes_off)

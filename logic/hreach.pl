@@ -1,0 +1,431 @@
+:- module(hreach,
+          [ assert_hreach/1,         % +D
+            hreach_on/1,             % +D
+            hreach_ok/3,             % +D, +S, +Pending
+            hfeasible_on/1,          % +D
+            infeasible_inst/2        % +D, +Inst
+          ]).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(assoc)).
+:- use_module(library(varnumbers)).
+:- use_module(library(nb_set)).
+:- use_module(library(pairs)).
+:- use_module(state).
+:- use_module(prune, [conjuncts/2]).
+:- use_module(reach, []).
+
+/** <module> Goal atoms the tasks left cannot reach, preconditions included
+
+reach.pl fails a branch when no achiever of a false goal atom can still be
+brought in by the tasks left. An achiever that can be brought in may still
+be of no use: its precondition may need an atom that nothing left can make
+true. Hiking (IPC 2020): a couple that stays behind when the others walk
+on can never walk to the last place, since only the walks of later legs
+remain, all from later places; the goal says so at the very end, and
+depth-first search backtracks through every car and tent of every leg
+first.
+
+This module asks the question with preconditions, as relaxed planning
+does (delete effects ignored), over the actions the tasks left can bring
+in:
+
+- the *reach* of a task: the action patterns its refinements can contain,
+  found from the task down through every method whose rigid precondition
+  (rigid relations given by facts, types, equalities) has an instance,
+  its variables bound by that instance where it has at most 16; a step
+  of any branch of a body counts. It depends on the task alone (rigid
+  facts never change), so it is kept for each task ('$hr_reach'/2) for
+  the whole search;
+- a false goal atom is *reachable* when one of those actions can make it
+  true (its effect unifies with it) with a precondition whose fluent
+  atoms are true now, or reachable in turn, and whose rigid literals have
+  an instance: a least fixpoint, computed back from the goal atoms by
+  tabling (each atom a ground key, its variables numbered: some instance
+  will do, so a question is answered once, yes or no).
+  Negative literals, other state variables and anything else are taken
+  to hold.
+
+Both over-approximate what can happen, so a branch is failed only when no
+plan below it exists: relaxed planning from the state, over a superset
+of the actions that can still run, cannot make the atom true. The check
+is made where reach.pl makes its own (nothing is pending but the task
+entered and the top-level tasks after it), once a command has run since
+the last; a question past its budget of tabled keys is answered yes. It is off in
+domains where it cannot be sound: a step planned by classical planning
+(`achieve/1`, goal methods), events, declared outcomes, effects or body
+assignments of state variables named only when they run.
+
+Facts in the domain module D:
+
+    '$hr_on'                 the check applies to the problem
+    '$hf_on'                 some method could be infeasible (below)
+    '$hr_feasible'(Key, Yes) whether a step can be refined at all (below)
+    '$hr_reach'(Key, Achs)   the achievers a task can bring in, from its
+                             action patterns (achiever_pairs/3), by the
+                             variant_sha1/2 of the task; `all` when there
+                             were too many patterns to know
+*/
+
+%! assert_hreach(+D) is det.
+assert_hreach(D) :-
+    retractall(D:'$hr_on'),
+    retractall(D:'$hr_reach'(_, _)),
+    retractall(D:'$hf_on'),
+    retractall(D:'$hr_feasible'(_, _)),
+    (   \+ reach:unmodelled(D),
+        D:'$method'(task, T, H, _, Body, _, _),
+        D:'$method_src'(task, T, H, Pre, _),
+        plain_steps(Body, D, _),
+        conjuncts(Pre, Cs), member(C, Cs), rigid_literal(D, C), C \= isa(_, _)
+    ->  assertz(D:'$hf_on')
+    ;   true
+    ),
+    (   D:'$goal_atom'(_),
+        \+ reach:unmodelled(D),
+        \+ reach:unknown_effects(D),
+        \+ reach:unknown_body_writes(D),
+        \+ goal_written_by_body(D)
+    ->  assertz(D:'$hr_on')
+    ;   true
+    ).
+
+goal_written_by_body(D) :-
+    D:'$goal_atom'(G), functor(G, N, A), reach:body_writes(D, N, A), !.
+
+hreach_on(D) :- D:'$hr_on'.
+
+boolean_sv(D, G) :- functor(G, N, A), D:'$sv'(N, A, _, boolean, _).
+
+%! hreach_ok(+D, +S, +Pending) is semidet.
+%  Every goal atom false in S is reachable over the actions the Pending
+%  tasks (nothing else is left to refine) can bring in.
+hreach_ok(D, S, Pending) :-
+    (   length(Pending, N), N =< 4,          % (the reach of many tasks is most
+        pending_achievers(Pending, D, ByName) % often everything: not asked)
+    ->  catch(( check(D, S, ByName), R = ok ), hr_unreachable, R = unreachable),
+        R == ok
+    ;   true                                  % (too many to know: anything can come)
+    ).
+
+%  pending_achievers(+Tasks, +D, -ByName): the achievers the tasks can
+%  bring in, by name (by_name/2); a lone task's kept with its reach.
+pending_achievers([T], D, ByName) :- !,
+    task_reach(D, T, R), R \== all,
+    R = by_name(ByName).
+pending_achievers(Ts, D, ByName) :-
+    pending_reach(Ts, D, [], Achs),
+    by_name(Achs, ByName).
+
+check(D, S, ByName) :-
+    b_setval(hreach_ctx, ctx(D, S, ByName)),
+    abolish_all_tables,
+    nb_getval(serpe_hreach_order, Order),
+    (   first_unreachable(Order, D, S, Proven, Culprit)
+    ->  abolish_all_tables,
+        exclude(==(Culprit), Order, Rest0),
+        subtract(Rest0, Proven, Rest),
+        append([Culprit|Rest], Proven, Order1),
+        nb_setval(serpe_hreach_order, Order1),
+        throw(hr_unreachable)
+    ;   abolish_all_tables
+    ).
+
+%  first_unreachable(+Goals, +D, +S, -Proven, -G): G is a goal atom of
+%  Goals false in S that cannot be reached, Proven those found reachable
+%  before. The goal atoms are asked in rounds, each question within a
+%  budget of keys that grows fourfold from round to round (50 to 3,200),
+%  those past it asked again in the next: an atom that
+%  cannot be reached usually fails soon, its achievers few, while
+%  proving a reachable one can take long. The tables of the questions
+%  answered are kept for those after; a question past its budget drops
+%  them all, so that none is left open. The order of the goal atoms
+%  (serpe_hreach_order) puts the last one found unreachable first and
+%  those found reachable last.
+first_unreachable(Goals, D, S, Proven, G) :-
+    exclude(true_in(D, S), Goals, False),
+    nb_setval(hreach_keys, 0),
+    rounds([100, 1000], False, [], Proven0, G),
+    reverse(Proven0, Proven).
+
+rounds([B|Bs], Goals, P0, P, G) :-
+    ask(Goals, B, P0, P1, Open, Found),
+    (   Found = found(G) -> P = P1
+    ;   Open \== [], Bs \== [] -> rounds(Bs, Open, P1, P, G)
+    ).
+
+%  ask(+Goals, +Budget, ...): each goal atom asked with Budget more keys
+%  (reachable_key/1); one found reachable only by a key past the budget
+%  (answered yes, unasked) is asked again in the next round, after the
+%  tables are dropped; one found unreachable is (the budget only adds
+%  answers).
+ask([], _, P, P, [], none).
+ask([G|Gs], B, P0, P, Open, Found) :-
+    nb_getval(hreach_keys, N0), L is N0 + B,
+    nb_setval(hreach_limit, L), nb_setval(hreach_hit, false),
+    (   reachable(G)
+    ->  (   nb_getval(hreach_hit, true)
+        ->  abolish_all_tables,
+            Open = [G|Open1], ask(Gs, B, P0, P, Open1, Found)
+        ;   ask(Gs, B, [G|P0], P, Open, Found)
+        )
+    ;   P = P0, Open = [], Found = found(G)
+    ).
+
+true_in(D, S, G) :- state_var_value(D, S, G, t).
+
+%  by_name(+Pairs, -ByName): the achievers in an AVL by the name/arity of
+%  what they make true.
+by_name(Pairs, ByName) :-
+    keysort(Pairs, Sorted),
+    group_pairs_by_key(Sorted, Groups),
+    list_to_assoc(Groups, ByName).
+
+name_of(A, N/Ar) :- ( compound(A) -> functor(A, N, Ar) ; N = A, Ar = 0 ).
+
+%  pending_reach(+Tasks, +D, +Acts0, -Acts): the union of their reaches;
+%  fails when one is `all`.
+pending_reach([], _, Acts, Acts).
+pending_reach([T|Ts], D, Acts0, Acts) :-
+    task_reach(D, T, by_name(BN)),
+    assoc_to_list(BN, KAs),
+    findall(K-A, ( member(K-As, KAs), member(A, As) ), R),
+    append(R, Acts0, Acts1),
+    pending_reach(Ts, D, Acts1, Acts).
+
+task_reach(D, T0, R) :-
+    copy_term(T0, T, _),                      % (no attributes: type checks
+    variant_sha1(T, K),                       % waiting on a variable)
+    (   D:'$hr_reach'(K, R0)
+    ->  R = R0
+    ;   empty_nb_set(Seen),
+        add_nb_set(T, Seen),
+        (   call_with_inference_limit(close_reach([T], D, Seen, [], R0, 0), 2000000, L),
+            L \== inference_limit_exceeded
+        ->  R1 = R0
+        ;   R1 = all                          % (too costly to know)
+        ),
+        (   R1 == all -> R2 = all ; achiever_pairs(R1, D, Ps), by_name(Ps, BN), R2 = by_name(BN) ),
+        assertz(D:'$hr_reach'(K, R2)),
+        R = R2
+    ).
+
+%  achiever_pairs(+Acts, +D, -Pairs): for each add effect X of an action
+%  pattern of Acts, Key-ach(X, Rigid, Fluent), Key X's name/arity (`any`
+%  for an effect whose state variable is named only when it runs), Rigid
+%  and Fluent the rigid literals and the boolean atoms of its
+%  precondition, sharing X's variables.
+achiever_pairs(Acts, D, Pairs) :-
+    findall(Key-ach(X, Rs, Fs),
+            ( member(A0, Acts), copy_term(A0, A),
+              D:'$action_src'(A, Pre, Eff, _),
+              reach:effect_sets(Eff, X, V),
+              (   var(X) -> Key = any ; V \== f, name_of(X, Key) ),
+              conjuncts(Pre, Cs),
+              include(rigid_literal(D), Cs, Rs),
+              convlist(fluent_atom(D), Cs, Fs0),
+              partition(ground, Fs0, G, O), append(G, O, Fs) ),   % (ground ones fail soonest)
+            Pairs).
+
+%  close_reach(+Todo, +D, +Seen, +Acts0, -Acts, +N): the action patterns
+%  below the task patterns Todo (Seen: an nb_set of every pattern met, by
+%  variant). More than 4,000 patterns, or 2 million inferences
+%  (task_reach/3): `all`.
+close_reach([], _, _, Acts, Acts, _) :- !.
+close_reach(_, _, _, _, all, N) :- N > 4000, !.
+close_reach([P|Todo], D, Seen, Acts0, Acts, N) :-
+    (   is_command(D, P)
+    ->  Acts1 = [P|Acts0], New = []
+    ;   findall(S, method_step(D, P, S), Ss),
+        include(new_pattern(Seen), Ss, New),
+        Acts1 = Acts0
+    ),
+    append(Todo, New, Todo1),
+    length(New, K), N1 is N + K + 1,
+    close_reach(Todo1, D, Seen, Acts1, Acts, N1).
+
+new_pattern(Seen, S) :- add_nb_set(S, Seen, true).
+
+is_command(D, P) :-
+    (   compound(P) -> functor(P, N, A) ; atom(P), N = P, A = 0 ),
+    D:'$command'(N, A).
+
+%  method_step(+D, +P, -Step): a step of a method for task pattern P, with
+%  the bindings its rigid precondition makes.
+method_step(D, P, Step) :-
+    copy_term(P, T, _),
+    D:'$method'(task, T, H, _, Body, Types, _),
+    D:'$method_src'(task, T, H, Pre, _),
+    rigid_bind(D, Pre, Types),
+    reach:body_steps(Body, D, Steps),
+    member(Step, Steps).
+
+%  rigid_bind(+D, +Pre, +Types): Pre's rigid literals (rigid relations
+%  given by facts, equalities of objects and variables, inequalities,
+%  and the types of bound variables) have an instance; its variables are
+%  bound to it when there are at most 16 (else they stay unbound: any one
+%  may do). An unbound variable's type is not enumerated: it binds
+%  nothing that a fluent atom's match would not.
+rigid_bind(D, Pre, Types) :-
+    conjuncts(Pre, Cs),
+    include(rigid_literal(D), Cs, Rs),
+    findall(V-Ty, ( member(V-Ty, Types), atom(Ty), D:'$type'(Ty) ), TyCs),
+    term_variables(Rs-TyCs, Vs),
+    Goal = ( maplist(rigid_holds(D), Rs), maplist(type_holds(D), TyCs) ),
+    findnsols(17, Vs, Goal, Sols), !,
+    Sols = [_|_],
+    length(Sols, K),
+    ( K =< 16 -> member(Vs, Sols) ; true ).
+
+rigid_literal(D, C) :-
+    nonvar(C),
+    (   C = isa(_, _) -> true
+    ;   C = (_ = _) -> true
+    ;   C = (_ \= _) -> true
+    ;   callable(C), functor(C, N, A), D:'$rigid_set'(N, A)
+    ).
+
+rigid_holds(D, C) :-
+    (   C = isa(X, Ty) -> ( var(X) -> true ; atom(Ty), D:'$type'(Ty) -> D:'$isa'(X, Ty) ; true )
+    ;   C = (X = Y) -> ( simple(D, X), simple(D, Y) -> X = Y ; true )
+    ;   C = (X \= Y) -> ( ground(X-Y) -> X \== Y ; true )
+    ;   D:C
+    ).
+
+type_holds(D, V-Ty) :- ( var(V) -> true ; D:'$isa'(V, Ty) ).
+
+simple(D, X) :- ( var(X) -> true ; number(X) -> true ; atom(X), state:own_value(D, X), \+ D:'$derived'(X, _) ).
+
+%  reachable(+G): some instance of boolean atom G (partly bound) is true
+%  in the state of the check or can be made true by one of its achievers
+%  from atoms that are reachable in turn (hreach_ctx: ctx(D, S, ByName)).
+%  The question is a ground key (G with its variables numbered), tabled:
+%  the least fixpoint, cycles included, each key answered once a check.
+%  Below the top no cut or negation touches a tabled call, which would
+%  take the answers of a table still open in a cycle as final.
+reachable(G) :-
+    copy_term(G, K, _),
+    numbervars(K, 0, _),
+    reachable_key(K).
+
+:- table reachable_key/1.
+
+reachable_key(K) :-
+    nb_getval(hreach_keys, N0), N is N0 + 1, nb_setval(hreach_keys, N),
+    nb_getval(hreach_limit, L),
+    (   N > L
+    ->  nb_setval(hreach_hit, true)           % (past the budget: yes, not asked)
+    ;   reachable_key_(K)
+    ).
+
+reachable_key_(K) :-
+    b_getval(hreach_ctx, ctx(D, S, ByName)),
+    varnumbers(K, G),
+    (   ( ground(G) -> state_var_value(D, S, G, t) ; \+ \+ state:true_entries(D, S, G) )
+    ->  true
+    ;   achieved(D, ByName, G)
+    ).
+
+achieved(D, ByName, G) :-
+    name_of(G, Key),
+    (   get_assoc(Key, ByName, Achs) ; get_assoc(any, ByName, Achs) ),
+    member(Ach0, Achs),
+    \+ \+ ( Ach0 = ach(X0, _, _), ( var(X0) -> true ; X0 = G ) ),
+    copy_term(Ach0, ach(X, Rs, Fs)),
+    ( var(X) -> true ; X = G ),
+    rigid_holds_all(D, Rs),
+    maplist(reachable, Fs).                   % (no cut, no negation: the
+                                              % tables of a cycle complete)
+
+%  rigid_holds_all(+D, +Rs): rigid_bind/3 on literals already picked.
+rigid_holds_all(_, []) :- !.
+rigid_holds_all(D, Rs) :-
+    term_variables(Rs, Vs),
+    findnsols(17, Vs, maplist(rigid_holds(D), Rs), Sols), !,
+    Sols = [_|_],
+    length(Sols, K),
+    ( K =< 16 -> member(Vs, Sols) ; true ).
+
+%  fluent_atom(+D, +C, -L): literal C of a precondition asks that boolean
+%  state variable L be true (C is L or L = t).
+fluent_atom(D, C, L) :-
+    nonvar(C),
+    (   C = (L = V) -> V == t ; L = C ),
+    callable(L), \+ L = (_ = _), \+ L = (\+ _),
+    functor(L, N, A), D:'$sv'(N, A, _, boolean, _).
+
+%! hfeasible_on(+D) is semidet.
+%  Some method has a rigid literal in its precondition and a body that is
+%  a plain sequence of steps: infeasible_inst/2 has something to find.
+hfeasible_on(D) :- D:'$hf_on'.
+
+%! infeasible_inst(+D, +Inst) is semidet.
+%  Method instance Inst has a plain body one of whose steps can never be
+%  refined: no finite refinement of it has every method's rigid
+%  precondition and every command's hold (infeasible/2). Such an instance
+%  is no candidate in any state. Hiking (IPC 2020): of the two ways on
+%  from the first place, the walk to place1 through place10 was tried,
+%  every leg of it with every car and tent, though no way leads back.
+infeasible_inst(D, inst(_, _, Body, _)) :-
+    plain_steps(Body, D, Steps),
+    member(S, Steps),
+    infeasible(D, S), !.
+
+%  infeasible(+D, +Step): no instance of Step (a task or a command) has a
+%  finite refinement whose rigid literals hold. Kept for each step
+%  ('$hr_feasible'(Key, Yes)); found by the least fixpoint over ground
+%  keys (feasible_key/1, tabled: a step's variables numbered, some
+%  instance will do), within 2,000 keys (a key past them is feasible,
+%  unasked: no exception runs through the tables).
+%  A top-level tabled call completes its tables before it answers, so
+%  committing to its first answer is safe.
+infeasible(D, S) :-
+    copy_term(S, K, _), numbervars(K, 0, _),
+    variant_sha1(K, H),
+    (   D:'$hr_feasible'(H, Yes)
+    ->  Yes == false
+    ;   b_setval(hreach_dom, D),
+        nb_setval(hreach_keys, 0), nb_setval(hreach_limit, 2000),
+        ( feasible_key(K) -> Yes = true ; Yes = false ),
+        assertz(D:'$hr_feasible'(H, Yes)),
+        abolish_all_tables,
+        Yes == false
+    ).
+
+:- table feasible_key/1.
+
+feasible_key(K) :-
+    nb_getval(hreach_keys, N0), N is N0 + 1, nb_setval(hreach_keys, N),
+    nb_getval(hreach_limit, L),
+    (   N > L -> true                          % (past the budget: feasible, not asked)
+    ;   feasible_key_(K)
+    ).
+
+feasible_key_(K) :-
+    b_getval(hreach_dom, D),
+    varnumbers(K, S),
+    (   is_command(D, S)
+    ->  copy_term(S, A),
+        D:'$action_src'(A, Pre, _, _),
+        rigid_bind(D, Pre, [])
+    ;   copy_term(S, T),
+        D:'$method'(task, T, H, _, Body, Types, _),
+        D:'$method_src'(task, T, H, Pre, _),
+        rigid_bind(D, Pre, Types),
+        (   plain_steps(Body, D, Steps)
+        ->  maplist(step_feasible, Steps)
+        ;   true                              % (a body with control: not judged)
+        )
+    ).
+
+step_feasible(S) :- copy_term(S, K), numbervars(K, 0, _), feasible_key(K).
+
+%  plain_steps(+Body, +D, -Steps): Body is a sequence of subtasks and
+%  commands only (nested sequences flattened); fails for any other
+%  statement (a branch, a loop, an assignment, `achieve`, `fail`, ...).
+plain_steps(B, D, Steps) :- phrase(plain(B, D), Steps).
+
+plain(V, _) --> { var(V) }, !, { fail }.
+plain([], _) --> !.
+plain([X|Xs], D) --> !, plain(X, D), plain(Xs, D).
+plain(S, D) --> { callable(S), \+ reach:control(S), reach:generalise(D, S, G) }, [G].
