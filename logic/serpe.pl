@@ -145,7 +145,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     b_setval(serpe_hreach_dirty, true),
     (   Reach == true, hfeasible_on(D)
     ->  b_setval(serpe_hfeas, true),        % (steps that can never be refined)
-        nb_setval(serpe_hfeas_use, use(0, 0))
+        nb_setval(serpe_hfeas_use, use(0, 0, 0))
     ;   b_setval(serpe_hfeas, false)
     ),
     (   ( b_getval(serpe_reach, true) ; b_getval(serpe_sreach, true) ; b_getval(serpe_hreach, true) )
@@ -1216,16 +1216,21 @@ static_reach_check(D, Task, S0, Anc) :-
 
 %  feasible_candidate(+D, +Inst): no step of Inst's body can never be
 %  refined (hreach.pl, infeasible_inst/2: by rigid literals alone, so in
-%  no state). After 5,000 candidates none of which it dropped it is asked
-%  no more in this search.
+%  no state). Until it has dropped one, it is asked of 1,000 candidates
+%  within 300,000 inferences at most in a search (Barman's largest
+%  problem spent half its search on the question, for nothing).
 feasible_candidate(D, Inst) :-
     (   b_getval(serpe_hfeas, true),
-        nb_getval(serpe_hfeas_use, use(Asked, Dropped)),
-        ( Dropped > 0 -> true ; Asked < 5000 )
+        nb_getval(serpe_hfeas_use, use(Asked, Dropped, Cost)),
+        ( Dropped > 0 -> true ; Asked < 1000, Cost < 300000 )
     ->  Asked1 is Asked + 1,
+        statistics(inferences, I0),
         (   infeasible_inst(D, Inst)
-        ->  Dropped1 is Dropped + 1, nb_setval(serpe_hfeas_use, use(Asked1, Dropped1)), fail
-        ;   nb_setval(serpe_hfeas_use, use(Asked1, Dropped))
+        ->  statistics(inferences, I1), Cost1 is Cost + I1 - I0,
+            Dropped1 is Dropped + 1, nb_setval(serpe_hfeas_use, use(Asked1, Dropped1, Cost1)),
+            fail
+        ;   statistics(inferences, I1), Cost1 is Cost + I1 - I0,
+            nb_setval(serpe_hfeas_use, use(Asked1, Dropped, Cost1))
         )
     ;   true
     ).
@@ -1257,14 +1262,16 @@ hreach_check(D, Task, S0, Anc) :-
     ;   true
     ).
 
-%  hreach_affordable(+Asked, +Pruned, +Cost): hreach_check/4's questions
-%  may cost 5 million inferences in all; past that they go on only while
-%  one in 20 prunes (Rover and Blocksworld-GTOHP, whose goals their tasks
-%  keep reachable, paid 40 million for nothing in their largest problems,
-%  10 s; in Hiking, held out, the questions are most of the search, and
-%  what saves it).
+%  hreach_affordable(+Asked, +Pruned, +Cost): hreach_check/4 asks 20
+%  questions, within 5 million inferences, before the first that prunes;
+%  after one has, it goes on within 5 million, and past that while one
+%  question in 20 prunes (Rover, Blocksworld-GTOHP and Towers, whose
+%  goals their tasks keep reachable, paid up to 40 million inferences for
+%  nothing in their largest problems; in Hiking, held out, the questions
+%  are most of the search, and what saves it).
 hreach_affordable(Asked, Pruned, Cost) :-
-    (   Cost < 5000000 -> true
+    (   Pruned =:= 0 -> Asked < 20, Cost < 5000000
+    ;   Cost < 5000000 -> true
     ;   Pruned * 20 >= Asked
     ).
 
