@@ -1071,6 +1071,24 @@ def observed_random(seed: int) -> tuple[str, str]:
     return "\n".join(out) + ")", problem
 
 
+def plans_alike_with_and_without_reach(tmp_path, generate, seeds: int) -> None:
+    """Each seeded domain of `generate` planned with the reachability
+    checks and with all of them off (`reach=False`): the same answer every
+    time (a plan, valid, or no plan), both answers among the seeds, and
+    fewer nodes in all (they prune and order, so each search may differ)."""
+    seen, nodes_on, nodes_off = set(), 0, 0
+    for seed in range(seeds):
+        d, p = write(tmp_path, *generate(seed))
+        dom = load_domain(d, p)
+        on, off = dom.plan(time_limit=20), dom.plan(time_limit=20, reach=False)
+        assert on.status is off.status and on.status.value in ("solved", "no_plan"), (seed, on.status, off.status)
+        assert not on.solved or on.valid, seed
+        seen.add(on.status.value)
+        nodes_on, nodes_off = nodes_on + on.stats.nodes, nodes_off + off.stats.nodes
+    assert seen == {"solved", "no_plan"}
+    assert nodes_on < nodes_off, (nodes_on, nodes_off)
+
+
 def test_random_observed_domains_plan_alike_with_and_without_the_reachability_checks(tmp_path):
     """160 seeded random domains of Monroe's shape, each planned with the
     checks of what the tasks left can still bring in (by names, arguments
@@ -1080,17 +1098,7 @@ def test_random_observed_domains_plan_alike_with_and_without_the_reachability_ch
     may differ). A command that follows a task and is itself an
     observation once counted as missing it: seeds 131 and 146 then had no
     plan."""
-    seen, nodes_on, nodes_off = set(), 0, 0
-    for seed in range(160):
-        d, p = write(tmp_path, *observed_random(seed))
-        dom = load_domain(d, p)
-        on, off = dom.plan(time_limit=20), dom.plan(time_limit=20, reach=False)
-        assert on.status is off.status and on.status.value in ("solved", "no_plan"), (seed, on.status, off.status)
-        assert not on.solved or on.valid, seed
-        seen.add(on.status.value)
-        nodes_on, nodes_off = nodes_on + on.stats.nodes, nodes_off + off.stats.nodes
-    assert seen == {"solved", "no_plan"}
-    assert nodes_on < nodes_off, (nodes_on, nodes_off)
+    plans_alike_with_and_without_reach(tmp_path, observed_random, 160)
 
 
 def test_a_free_parameter_that_can_be_the_observed_constant_keeps_its_task(tmp_path):
@@ -1399,14 +1407,4 @@ def test_random_convoys_plan_alike_with_and_without_the_reachability_checks(tmp_
     """80 seeded random convoys, planned with the checks and with all of
     them off: the same answer every time (a valid plan or no plan), and
     fewer nodes in all."""
-    seen, nodes_on, nodes_off = set(), 0, 0
-    for seed in range(80):
-        d, p = write(tmp_path, *convoy_random(seed))
-        dom = load_domain(d, p)
-        on, off = dom.plan(time_limit=20), dom.plan(time_limit=20, reach=False)
-        assert on.status is off.status and on.status.value in ("solved", "no_plan"), (seed, on.status, off.status)
-        assert not on.solved or on.valid, seed
-        seen.add(on.status.value)
-        nodes_on, nodes_off = nodes_on + on.stats.nodes, nodes_off + off.stats.nodes
-    assert seen == {"solved", "no_plan"}
-    assert nodes_on < nodes_off, (nodes_on, nodes_off)
+    plans_alike_with_and_without_reach(tmp_path, convoy_random, 80)
