@@ -133,9 +133,8 @@ check(D, S, ByName) :-
 
 %  first_unreachable(+Goals, +D, +S, -Proven, -G): G is a goal atom of
 %  Goals false in S that cannot be reached, Proven those found reachable
-%  before. The goal atoms are asked in rounds, each question within a
-%  budget of keys that grows fourfold from round to round (50 to 3,200),
-%  those past it asked again in the next: an atom that
+%  before. The goal atoms are asked in two rounds, each question within a
+%  budget of 100 keys, then of 1,000 for those past it: an atom that
 %  cannot be reached usually fails soon, its achievers few, while
 %  proving a reachable one can take long. The tables of the questions
 %  answered are kept for those after; a question past its budget drops
