@@ -2,6 +2,7 @@
           [ assert_hreach/1,         % +D
             hreach_on/1,             % +D
             hreach_ok/3,             % +D, +S, +Pending
+            hreach_goals/2,          % +D, -Goals
             hfeasible_on/1,          % +D
             infeasible_inst/2        % +D, +Inst
           ]).
@@ -97,12 +98,16 @@ hreach_on(D) :- D:'$hr_on'.
 
 boolean_sv(D, G) :- functor(G, N, A), D:'$sv'(N, A, _, boolean, _).
 
+%! hreach_goals(+D, -Goals) is det.
+%  The goal atoms the check asks about (boolean state variables), in the
+%  order a search starts them with (serpe_hreach_order, check/3).
+hreach_goals(D, Goals) :- findall(G, ( D:'$goal_atom'(G), boolean_sv(D, G) ), Goals).
+
 %! hreach_ok(+D, +S, +Pending) is semidet.
 %  Every goal atom false in S is reachable over the actions the Pending
 %  tasks (nothing else is left to refine) can bring in.
 hreach_ok(D, S, Pending) :-
-    (   length(Pending, N), N =< 4,          % (the reach of many tasks is most
-        pending_achievers(Pending, D, ByName) % often everything: not asked)
+    (   pending_achievers(Pending, D, ByName) % (kept for each task: not budgeted)
     ->  catch(( check(D, S, ByName), R = ok ), hr_unreachable, R = unreachable),
         R == ok
     ;   true                                  % (too many to know: anything can come)

@@ -138,7 +138,7 @@ serpe_plan(D, S0, Tasks, Options, Result) :-
     (   Reach == true, hreach_on(D), maplist(plain_task, Tasks)
     ->  b_setval(serpe_hreach, true),       % (preconditions too: hreach.pl)
         nb_setval(serpe_hreach_use, use(0, 0, 0)),
-        findall(G, ( D:'$goal_atom'(G), functor(G, GN, GA), D:'$sv'(GN, GA, _, boolean, _) ), GOrder),
+        hreach_goals(D, GOrder),
         nb_setval(serpe_hreach_order, GOrder)
     ;   b_setval(serpe_hreach, false)
     ),
@@ -1224,38 +1224,45 @@ feasible_candidate(D, Inst) :-
         nb_getval(serpe_hfeas_use, use(Asked, Dropped, Cost)),
         ( Dropped > 0 -> true ; Asked < 1000, Cost < 300000 )
     ->  Asked1 is Asked + 1,
-        statistics(inferences, I0),
-        (   infeasible_inst(D, Inst)
-        ->  statistics(inferences, I1), Cost1 is Cost + I1 - I0,
-            Dropped1 is Dropped + 1, nb_setval(serpe_hfeas_use, use(Asked1, Dropped1, Cost1)),
+        metered(infeasible_inst(D, Inst), Infeasible, C),
+        Cost1 is Cost + C,
+        (   Infeasible == true
+        ->  Dropped1 is Dropped + 1, nb_setval(serpe_hfeas_use, use(Asked1, Dropped1, Cost1)),
             fail
-        ;   statistics(inferences, I1), Cost1 is Cost + I1 - I0,
-            nb_setval(serpe_hfeas_use, use(Asked1, Dropped, Cost1))
+        ;   nb_setval(serpe_hfeas_use, use(Asked1, Dropped, Cost1))
         )
     ;   true
     ).
 
+%  metered(:Goal, -Succeeded, -Inferences): Goal run once; whether it
+%  succeeded (true or false) and the inferences it took.
+metered(G, R, N) :-
+    statistics(inferences, I0),
+    ( call(G) -> R = true ; R = false ),
+    statistics(inferences, I1),
+    N is I1 - I0.
+
 %  hreach_check(+D, +Task, +S0, +Anc): the goal atoms false in S0 can
 %  still be made true, preconditions included, by what the tasks left can
 %  bring in (hreach.pl): asked where reach_check/5 asks (nothing pending
-%  in the bodies above Task), once a command has run since the last
-%  question. A check that prunes taints the open regions, as
+%  in the bodies above Task), with at most three top-level tasks after it,
+%  once a command has run since the last question. A check that prunes taints the open regions, as
 %  static_reach_check/4 does (hreach_affordable/2: how often).
 hreach_check(D, Task, S0, Anc) :-
     (   b_getval(serpe_hreach, true),
         b_getval(serpe_hreach_dirty, true),
         Anc = anc(_, false, _, _),
-        nb_getval(serpe_hreach_use, use(Asked, Pruned, Cost)),
+        b_getval(serpe_pending, Ts),
+        length(Ts, NT), NT < 4,                % (the reach of many tasks is most
+        nb_getval(serpe_hreach_use, use(Asked, Pruned, Cost)),   % often all: not asked)
         hreach_affordable(Asked, Pruned, Cost)
-    ->  b_getval(serpe_pending, Ts),
-        Asked1 is Asked + 1,
-        statistics(inferences, I0),
-        (   hreach_ok(D, S0, [Task|Ts])
-        ->  statistics(inferences, I1), Cost1 is Cost + I1 - I0,
-            nb_setval(serpe_hreach_use, use(Asked1, Pruned, Cost1)),
+    ->  Asked1 is Asked + 1,
+        metered(hreach_ok(D, S0, [Task|Ts]), Ok, C),
+        Cost1 is Cost + C,
+        (   Ok == true
+        ->  nb_setval(serpe_hreach_use, use(Asked1, Pruned, Cost1)),
             b_setval(serpe_hreach_dirty, false)
-        ;   statistics(inferences, I1), Cost1 is Cost + I1 - I0,
-            Pruned1 is Pruned + 1,
+        ;   Pruned1 is Pruned + 1,
             nb_setval(serpe_hreach_use, use(Asked1, Pruned1, Cost1)),
             taint(0), fail
         )
