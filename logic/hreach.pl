@@ -54,8 +54,9 @@ is made where reach.pl makes its own (nothing is pending but the task
 entered and the top-level tasks after it), once a command has run since
 the last; a question past its budget of tabled keys is answered yes. It is off in
 domains where it cannot be sound: a step planned by classical planning
-(`achieve/1`, goal methods), events, declared outcomes, effects or body
-assignments of state variables named only when they run.
+(`achieve/1`, goal methods), events, declared outcomes, effects of state
+variables named only when they run, state assignments in method bodies
+(an achiever the check would not see).
 
 Facts in the domain module D:
 
@@ -86,13 +87,10 @@ assert_hreach(D) :-
         \+ reach:unmodelled(D),
         \+ reach:unknown_effects(D),
         \+ reach:unknown_body_writes(D),
-        \+ goal_written_by_body(D)
-    ->  assertz(D:'$hr_on')
+        \+ D:'$body_assigns'                  % (a body's assignment would be an
+    ->  assertz(D:'$hr_on')                   % achiever the check does not see)
     ;   true
     ).
-
-goal_written_by_body(D) :-
-    D:'$goal_atom'(G), functor(G, N, A), reach:body_writes(D, N, A), !.
 
 hreach_on(D) :- D:'$hr_on'.
 
@@ -325,7 +323,9 @@ reachable_key(K) :-
 reachable_key_(K) :-
     b_getval(hreach_ctx, ctx(D, S, ByName)),
     varnumbers(K, G),
-    (   ( ground(G) -> state_var_value(D, S, G, t) ; \+ \+ state:true_entries(D, S, G) )
+    (   (   ground(G) -> state_var_value(D, S, G, t)
+        ;   \+ \+ state:true_entries(D, S, G)  % (defaults included)
+        )
     ->  true
     ;   achieved(D, ByName, G)
     ).

@@ -344,3 +344,33 @@ task(down).
     assert len(flat) == 1 and len(flat[0]) == 140001
     text = result_text(r)
     assert len(text) < 40_000_000 and text.rstrip().endswith("down  ⇐ m_done")
+
+
+def test_a_body_assignment_counts_as_making_a_goal_reachable(tmp_path):
+    """Only the method body's `key := t` gives the key that unlock needs for
+    the goal `open`. The check of what the tasks left can still make true,
+    preconditions included (hreach.pl), sees actions only; in a domain whose
+    bodies assign state it must stay off (it failed this problem at once,
+    no plan, before it did)."""
+    f = tmp_path / "keys.pl"
+    f.write_text("state_var(key, boolean, f).\nstate_var(open, boolean, f).\n"
+                 "action(unlock, [key = t], [open := t]).\n"
+                 "method(m_get, get_key, [], [key := t]).\n"
+                 "method(m_go, go, [], [get_key, unlock]).\n"
+                 "task(go).\ngoal([open]).\n")
+    r = load_domain(f).plan(validate=False)   # (the validator replays the actions alone)
+    assert r.solved and r.plan == ["unlock"], r.status
+
+
+def test_a_boolean_true_by_default_is_reachable_as_a_pattern(tmp_path):
+    """`lit(L)` is true by default (no entry), so the pattern lit(_) that
+    the achiever of `done` needs holds in the initial state though no entry
+    says so (hreach.pl asks state:true_entries/3, which reads defaults)."""
+    f = tmp_path / "lamps.pl"
+    f.write_text("type(lamp, [l1, l2]).\n"
+                 "state_var(lit(lamp), boolean, t).\nstate_var(done, boolean, f).\n"
+                 "action(finish(L), [lit(L) = t], [done := t]).\n"
+                 "method(m_work, work, [], [finish(_)]).\n"
+                 "task(work).\ngoal([done]).\n")
+    r = load_domain(f).plan()
+    assert r.solved and r.valid, r.status
