@@ -58,6 +58,11 @@ domains where it cannot be sound: a step planned by classical planning
 variables named only when they run, state assignments in method bodies
 (an achiever the check would not see).
 
+The same tabled fixpoint, over rigid literals alone, answers a second
+question at every candidate: can each step of its body be refined at
+all, in any state (infeasible_inst/2)? A method instance with a step
+that cannot is dropped: a walk into a dead end of a static map.
+
 Facts in the domain module D:
 
     '$hr_on'                 the check applies to the problem
