@@ -1216,13 +1216,17 @@ static_reach_check(D, Task, S0, Anc) :-
 
 %  feasible_candidate(+D, +Inst): no step of Inst's body can never be
 %  refined (hreach.pl, infeasible_inst/2: by rigid literals alone, so in
-%  no state). Until it has dropped one, it is asked of 1,000 candidates
-%  within 300,000 inferences at most in a search (Barman's largest
-%  problem spent half its search on the question, for nothing).
+%  no state). Until it drops one, it is asked of 1,000 candidates within
+%  300,000 inferences at most in a search (Barman's largest problem spent
+%  half its search on the question, for nothing); after that, within
+%  300,000 inferences, and past them while it drops one candidate in 100.
 feasible_candidate(D, Inst) :-
     (   b_getval(serpe_hfeas, true),
         nb_getval(serpe_hfeas_use, use(Asked, Dropped, Cost)),
-        ( Dropped > 0 -> true ; Asked < 1000, Cost < 300000 )
+        (   Dropped =:= 0 -> Asked < 1000, Cost < 300000
+        ;   Cost < 300000 -> true
+        ;   Dropped * 100 >= Asked
+        )
     ->  Asked1 is Asked + 1,
         metered(infeasible_inst(D, Inst), Infeasible, C),
         Cost1 is Cost + C,
