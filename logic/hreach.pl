@@ -277,8 +277,13 @@ rigid_bind(D, Pre, Types) :-
     conjuncts(Pre, Cs),
     include(rigid_literal(D), Cs, Rs),
     findall(V-Ty, ( member(V-Ty, Types), atom(Ty), D:'$type'(Ty) ), TyCs),
-    term_variables(Rs-TyCs, Vs),
-    Goal = ( maplist(rigid_holds(D), Rs), maplist(type_holds(D), TyCs) ),
+    bind_instances(Rs-TyCs, ( maplist(rigid_holds(D), Rs), maplist(type_holds(D), TyCs) )).
+
+%  bind_instances(+Term, :Goal): Goal has a solution; Term's variables are
+%  bound to each of its solutions in turn when it has at most 16, else
+%  left unbound.
+bind_instances(T, Goal) :-
+    term_variables(T, Vs),
     findnsols(17, Vs, Goal, Sols), !,
     Sols = [_|_],
     length(Sols, K),
@@ -318,12 +323,17 @@ reachable(G) :-
 :- table reachable_key/1.
 
 reachable_key(K) :-
+    (   within_budget
+    ->  reachable_key_(K)
+    ;   nb_setval(hreach_hit, true)           % (past the budget: yes, not asked)
+    ).
+
+%  within_budget: one more tabled key fits the question's budget
+%  (hreach_keys counted against hreach_limit).
+within_budget :-
     nb_getval(hreach_keys, N0), N is N0 + 1, nb_setval(hreach_keys, N),
     nb_getval(hreach_limit, L),
-    (   N > L
-    ->  nb_setval(hreach_hit, true)           % (past the budget: yes, not asked)
-    ;   reachable_key_(K)
-    ).
+    N =< L.
 
 reachable_key_(K) :-
     b_getval(hreach_ctx, ctx(D, S, ByName)),
@@ -348,12 +358,7 @@ achieved(D, ByName, G) :-
 
 %  rigid_holds_all(+D, +Rs): rigid_bind/3 on literals already picked.
 rigid_holds_all(_, []) :- !.
-rigid_holds_all(D, Rs) :-
-    term_variables(Rs, Vs),
-    findnsols(17, Vs, maplist(rigid_holds(D), Rs), Sols), !,
-    Sols = [_|_],
-    length(Sols, K),
-    ( K =< 16 -> member(Vs, Sols) ; true ).
+rigid_holds_all(D, Rs) :- bind_instances(Rs, maplist(rigid_holds(D), Rs)).
 
 %  fluent_atom(+D, +C, -L): literal C of a precondition asks that boolean
 %  state variable L be true (C is L or L = t).
@@ -404,11 +409,7 @@ infeasible(D, S) :-
 :- table feasible_key/1.
 
 feasible_key(K) :-
-    nb_getval(hreach_keys, N0), N is N0 + 1, nb_setval(hreach_keys, N),
-    nb_getval(hreach_limit, L),
-    (   N > L -> true                          % (past the budget: feasible, not asked)
-    ;   feasible_key_(K)
-    ).
+    (   within_budget -> feasible_key_(K) ; true ).   % (past the budget: feasible, not asked)
 
 feasible_key_(K) :-
     b_getval(hreach_dom, D),
