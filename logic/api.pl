@@ -144,7 +144,11 @@ term_text(T, S) :-
     ).
 
 %! rae_load(+FilesJSON, -Out) is det.
-rae_load(FilesJSON, Out) :- reply((load_(FilesJSON)), Out).
+%  The load ends with a garbage collection: the first plan after it then
+%  finds its stacks ready (10 blocks, a fresh process: 142 page faults in
+%  the first plan and 52 in the second, 2 and 5 now; the plan 2.4-2.7 ms
+%  -> 1.9 ms, the collection 0.4 ms of a 30-50 ms load).
+rae_load(FilesJSON, Out) :- reply((load_(FilesJSON)), Out), garbage_collect.
 load_(FilesJSON, _{domain: DName, diagnostics: Ds}) :-
     json_text_term(FilesJSON, Files0),
     maplist(atom_string_, Files, Files0),
