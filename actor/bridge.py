@@ -143,6 +143,13 @@ class PrologBridge:
             # deep refinements (a recursive task per step of a long plan) need
             # deep stacks; a search that fills them ends as memory_limit
             "set_prolog_flag(stack_limit, 4_294_967_296)",
+            # the local stack grows a megabyte at a time: it shares one block
+            # with the global stack, and every growth copies both (after a
+            # load, 8 MB of mostly free global stack). A deep search grew it
+            # from 64 KB in four steps of 7 ms each (1000 blocks: 40 ms of
+            # stack shifts in a 260-290 ms plan, now 10 ms; 12,500 page
+            # faults, now 4,100)
+            "set_prolog_stack(local, min_free(131072))",
             # the engine's own arithmetic compiled into its clauses (swipl
             # -O): 2.5% fewer instructions a search (Towers p12, SharpSAT).
             # Not a domain's: a domain's bad arithmetic stays an error of
