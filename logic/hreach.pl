@@ -12,6 +12,7 @@
 :- use_module(library(varnumbers)).
 :- use_module(library(nb_set)).
 :- use_module(library(pairs)).
+:- use_module(library(ordsets)).
 :- use_module(state).
 :- use_module(prune, [conjuncts/2]).
 :- use_module(reach, []).
@@ -142,13 +143,18 @@ check(D, S, ByName) :-
 %  first_unreachable(+Goals, +D, +S, -Proven, -G): G is a goal atom of
 %  Goals false in S that cannot be reached, Proven those found reachable
 %  before. The goal atoms are asked in two rounds, each question within a
-%  budget of 100 keys, then of 1,000 for those past it: an atom that
+%  budget of 100 keys, then of 1,000 for those left open: an atom that
 %  cannot be reached usually fails soon, its achievers few, while
-%  proving a reachable one can take long. The tables of the questions
-%  answered are kept for those after; a question past its budget drops
-%  them all, so that none is left open. The order of the goal atoms
-%  (serpe_hreach_order) puts the last one found unreachable first and
-%  those found reachable last.
+%  proving a reachable one can take long. A key past the budget is
+%  answered yes unasked, and its table keeps that answer for the rest of
+%  the round: a question after it then finds the keys the atoms share
+%  answered at once (a no is still a no: an answer yes that was not
+%  proved only makes more atoms reachable), and one answered yes after it
+%  is left open for the next round, which starts from empty tables. The
+%  order of the goal atoms (serpe_hreach_order) puts the last one found
+%  unreachable first and those found reachable last. (Hiking p30: 30
+%  couples, each asked within 100 keys and the tables dropped after each
+%  question past them, 5,600 keys a check, 0.35 s; now 140.)
 first_unreachable(Goals, D, S, Proven, G) :-
     exclude(true_in(D, S), Goals, False),
     nb_setval(hreach_keys, 0),
@@ -156,24 +162,25 @@ first_unreachable(Goals, D, S, Proven, G) :-
     reverse(Proven0, Proven).
 
 rounds([B|Bs], Goals, P0, P, G) :-
+    nb_setval(hreach_hit, false),
     ask(Goals, B, P0, P1, Open, Found),
     (   Found = found(G) -> P = P1
-    ;   Open \== [], Bs \== [] -> rounds(Bs, Open, P1, P, G)
+    ;   Open \== [], Bs \== []
+    ->  abolish_all_tables,
+        rounds(Bs, Open, P1, P, G)
     ).
 
 %  ask(+Goals, +Budget, ...): each goal atom asked with Budget more keys
-%  (reachable_key/1); one found reachable only by a key past the budget
-%  (answered yes, unasked) is asked again in the next round, after the
-%  tables are dropped; one found unreachable is (the budget only adds
-%  answers).
+%  (reachable_key/1); one found reachable once a key went past a budget
+%  in this round (hreach_hit) is asked again in the next round; one found
+%  unreachable is not (the budget only adds answers).
 ask([], _, P, P, [], none).
 ask([G|Gs], B, P0, P, Open, Found) :-
     nb_getval(hreach_keys, N0), L is N0 + B,
-    nb_setval(hreach_limit, L), nb_setval(hreach_hit, false),
+    nb_setval(hreach_limit, L),
     (   reachable(G)
     ->  (   nb_getval(hreach_hit, true)
-        ->  abolish_all_tables,
-            Open = [G|Open1], ask(Gs, B, P0, P, Open1, Found)
+        ->  Open = [G|Open1], ask(Gs, B, P0, P, Open1, Found)
         ;   ask(Gs, B, [G|P0], P, Open, Found)
         )
     ;   P = P0, Open = [], Found = found(G)
@@ -182,11 +189,59 @@ ask([G|Gs], B, P0, P, Open, Found) :-
 true_in(D, S, G) :- state_var_value(D, S, G, t).
 
 %  by_name(+Pairs, -ByName): the achievers in an AVL by the name/arity of
-%  what they make true.
+%  what they make true, each name's as list(Achs), or, when there are 8
+%  or more and an argument position tells them apart (4 or more objects
+%  there), as ix(I, ByValue, Open, Achs): ByValue an AVL from the object
+%  at position I to the achievers that have it there, Open those with a
+%  variable there, both as N-Ach in the order of Achs (N its position),
+%  so that an atom with an object at I meets only the achievers that can
+%  make it true (Hiking p30: an atom at_person(guy0, place12) among some
+%  35 achievers of at_person/2 by leg and person, 40 million steps of a
+%  list in a 26 s search).
 by_name(Pairs, ByName) :-
     keysort(Pairs, Sorted),
     group_pairs_by_key(Sorted, Groups),
-    list_to_assoc(Groups, ByName).
+    maplist(index_achievers, Groups, Indexed),
+    list_to_assoc(Indexed, ByName).
+
+index_achievers(Key-Achs, Key-E) :-
+    (   Key = _/Ar, integer(Ar), Ar > 0,
+        length(Achs, Len), Len >= 8,
+        best_position(Ar, Achs, I)
+    ->  findall(N-A, nth1(N, Achs, A), NAs),
+        partition(bound_at(I), NAs, Bound, Open),
+        findall(V-NA, ( member(NA, Bound), NA = _-ach(X, _, _), arg(I, X, V) ), VPs),
+        keysort(VPs, SortedVPs),
+        group_pairs_by_key(SortedVPs, VGroups),
+        list_to_assoc(VGroups, ByValue),
+        E = ix(I, ByValue, Open, Achs)
+    ;   E = list(Achs)
+    ).
+
+bound_at(I, _-ach(X, _, _)) :- nonvar(X), arg(I, X, V), atomic(V).
+
+%  best_position(+Arity, +Achs, -I): the argument position where the
+%  achievers' effects have the most distinct objects, at least 4.
+best_position(Ar, Achs, I) :-
+    findall(K-I0, ( between(1, Ar, I0),
+                    findall(V, ( member(ach(X, _, _), Achs), nonvar(X), arg(I0, X, V), atomic(V) ), Vs),
+                    sort(Vs, Set), length(Set, K0), K is -K0 ), Ks),
+    keysort(Ks, [NegK-I|_]),
+    NegK =< -4.
+
+%  achievers(+Entry, +G, -Achs): the achievers of an entry of by_name/2
+%  whose effect can be G.
+achievers(list(Achs), _, Achs).
+achievers(ix(I, ByValue, Open, All), G, Achs) :-
+    arg(I, G, V),
+    (   atomic(V)
+    ->  ( get_assoc(V, ByValue, Bound) -> ord_union(Bound, Open, NAs) ; NAs = Open ),
+        pairs_values(NAs, Achs)
+    ;   Achs = All
+    ).
+
+entry_achievers(list(Achs), Achs).
+entry_achievers(ix(_, _, _, Achs), Achs).
 
 name_of(A, N/Ar) :- ( compound(A) -> functor(A, N, Ar) ; N = A, Ar = 0 ).
 
@@ -195,8 +250,8 @@ name_of(A, N/Ar) :- ( compound(A) -> functor(A, N, Ar) ; N = A, Ar = 0 ).
 pending_reach([], _, Acts, Acts).
 pending_reach([T|Ts], D, Acts0, Acts) :-
     task_reach(D, T, by_name(BN)),
-    assoc_to_list(BN, KAs),
-    findall(K-A, ( member(K-As, KAs), member(A, As) ), R),
+    assoc_to_list(BN, KEs),
+    findall(K-A, ( member(K-E, KEs), entry_achievers(E, As), member(A, As) ), R),
     append(R, Acts0, Acts1),
     pending_reach(Ts, D, Acts1, Acts).
 
@@ -316,7 +371,7 @@ simple(D, X) :- ( var(X) -> true ; number(X) -> true ; atom(X), state:own_value(
 %  Below the top no cut or negation touches a tabled call, which would
 %  take the answers of a table still open in a cycle as final.
 reachable(G) :-
-    copy_term(G, K, _),
+    copy_term_nat(G, K),                      % (attributes left behind)
     numbervars(K, 0, _),
     reachable_key(K).
 
@@ -347,7 +402,9 @@ reachable_key_(K) :-
 
 achieved(D, ByName, G) :-
     name_of(G, Key),
-    (   get_assoc(Key, ByName, Achs) ; get_assoc(any, ByName, Achs) ),
+    (   get_assoc(Key, ByName, E), achievers(E, G, Achs)
+    ;   get_assoc(any, ByName, E), entry_achievers(E, Achs)
+    ),
     member(Ach0, Achs),
     \+ \+ ( Ach0 = ach(X0, _, _), ( var(X0) -> true ; X0 = G ) ),
     copy_term(Ach0, ach(X, Rs, Fs)),
@@ -358,7 +415,11 @@ achieved(D, ByName, G) :-
 
 %  rigid_holds_all(+D, +Rs): rigid_bind/3 on literals already picked.
 rigid_holds_all(_, []) :- !.
-rigid_holds_all(D, Rs) :- bind_instances(Rs, maplist(rigid_holds(D), Rs)).
+rigid_holds_all(D, Rs) :-
+    (   ground(Rs)                            % (a test: nothing to bind)
+    ->  maplist(rigid_holds(D), Rs)
+    ;   bind_instances(Rs, maplist(rigid_holds(D), Rs))
+    ).
 
 %  fluent_atom(+D, +C, -L): literal C of a precondition asks that boolean
 %  state variable L be true (C is L or L = t).
