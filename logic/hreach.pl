@@ -284,10 +284,43 @@ achiever_pairs(Acts, D, Pairs) :-
               reach:effect_sets(Eff, X, V),
               (   var(X) -> Key = any ; V \== f, name_of(X, Key) ),
               conjuncts(Pre, Cs),
-              include(rigid_literal(D), Cs, Rs),
+              include(rigid_literal(D), Cs, Rs0),
+              simplify_rigid(Rs0, D, X, Rs),
               convlist(fluent_atom(D), Cs, Fs0),
               partition(ground, Fs0, G, O), append(G, O, Fs) ),   % (ground ones fail soonest)
             Pairs).
+
+%  simplify_rigid(+Rs0, +D, +X, -Rs): an achiever's rigid literals as
+%  rigid_holds_all/2 would test them once its effect X is bound, without
+%  those it never needs to: a ground one is tested now (the achiever is
+%  dropped if it fails), and a type test or an inequality whose variables
+%  neither X nor an earlier literal can bind holds whenever it is tested
+%  (rigid_holds/2: it has nothing to compare). Fails if a ground literal
+%  fails. (Hiking: nine literals of walk_together, three left; 16 calls
+%  of rigid_holds/2 a key, 5.)
+simplify_rigid(Rs0, D, X, Rs) :-
+    term_variables(X, Bound0),
+    simplify_rigid_(Rs0, D, Bound0, Rs).
+
+simplify_rigid_([], _, _, []).
+simplify_rigid_([R|Rs0], D, Bound, Rs) :-
+    (   ground(R)
+    ->  rigid_holds(D, R),
+        simplify_rigid_(Rs0, D, Bound, Rs)
+    ;   vacuous(R, Bound)
+    ->  simplify_rigid_(Rs0, D, Bound, Rs)
+    ;   Rs = [R|Rs1],
+        term_variables(R, Vs),
+        append(Vs, Bound, Bound1),
+        simplify_rigid_(Rs0, D, Bound1, Rs1)
+    ).
+
+%  vacuous(+R, +Bound): R holds by rigid_holds/2 whatever its unbound
+%  variables are, as long as none of Bound is among them.
+vacuous(isa(V, _), Bound) :- var(V), \+ var_member(V, Bound).
+vacuous((A \= B), Bound) :- term_variables(A-B, Vs), member(V, Vs), \+ var_member(V, Bound), !.
+
+var_member(V, Vs) :- member(W, Vs), W == V, !.
 
 %  close_reach(+Todo, +D, +Seen, +Acts0, -Acts, +N): the action patterns
 %  below the task patterns Todo (Seen: an nb_set of every pattern met, by
