@@ -1386,6 +1386,54 @@ def test_a_step_that_no_refinement_can_finish_drops_its_instance(tmp_path):
     assert on.stats.nodes < off.stats.nodes, (on.stats.nodes, off.stats.nodes)
 
 
+# The convoy at night: the guide lights each spot it walks to (golight),
+# and a walker may only go to a lit spot. Every walker's way to the last
+# spot now needs the guide's own way there: achievers the walkers share.
+LIT_CONVOY_DOMAIN = """(define (domain litconvoy)
+  (:requirements :typing :hierarchy :negative-preconditions)
+  (:types walker spot - object)
+  (:predicates (at ?w - walker ?s - spot) (next ?a - spot ?b - spot) (guide ?w - walker)
+               (lit ?s - spot))
+  (:task travel :parameters (?a - spot ?b - spot))
+  (:task leg :parameters (?a - spot ?b - spot))
+  (:task follow :parameters (?a - spot ?b - spot))
+  (:method here :parameters (?a - spot ?b - spot) :task (travel ?a ?b)
+     :precondition (= ?a ?b) :ordered-subtasks ())
+  (:method onward :parameters (?a - spot ?b - spot ?m - spot) :task (travel ?a ?b)
+     :precondition (next ?a ?m)
+     :ordered-subtasks (and (leg ?a ?m) (travel ?m ?b)))
+  (:method lead :parameters (?a - spot ?b - spot ?g - walker) :task (leg ?a ?b)
+     :precondition (and (guide ?g) (at ?g ?a) (next ?a ?b))
+     :ordered-subtasks (and (golight ?g ?a ?b) (follow ?a ?b)))
+  (:method none :parameters (?a - spot ?b - spot) :task (follow ?a ?b) :ordered-subtasks ())
+  (:method one :parameters (?a - spot ?b - spot ?w - walker) :task (follow ?a ?b)
+     :precondition (and (at ?w ?a) (not (guide ?w)))
+     :ordered-subtasks (and (go ?w ?a ?b) (follow ?a ?b)))
+  (:action golight :parameters (?w - walker ?a - spot ?b - spot)
+     :precondition (and (at ?w ?a) (next ?a ?b) (guide ?w))
+     :effect (and (not (at ?w ?a)) (at ?w ?b) (lit ?b)))
+  (:action go :parameters (?w - walker ?a - spot ?b - spot)
+     :precondition (and (at ?w ?a) (next ?a ?b) (lit ?b))
+     :effect (and (not (at ?w ?a)) (at ?w ?b))))
+"""
+
+
+def test_walkers_left_behind_are_found_when_their_achievers_share_a_long_way(tmp_path):
+    """Each question of the check (hreach.pl) has a budget of tabled keys.
+    Here proving that a walker who followed can still arrive takes more keys
+    than the first budget (the guide's way to the last spot, lit spot by lit
+    spot, and the walker's), so the question goes past it; the questions
+    after it in the same round reuse those answers and find the walker left
+    behind at once, and a walker answered reachable with their help is
+    asked again in the next round. If such a walker counted as proven, the
+    walker left behind was missed often enough that 10 walkers over 40
+    spots took more than 20,000 nodes (1,327 with the rounds as they are)."""
+    d, p = write(tmp_path, LIT_CONVOY_DOMAIN, convoy_problem(10, 40))
+    r = load_domain(d, p).plan(time_limit=60, node_limit=5000)
+    assert r.solved and r.valid, r.status
+    assert len(r.plan) == 11 * 39 and r.stats.nodes < 2000, (len(r.plan), r.stats.nodes)
+
+
 def convoy_random(seed: int):
     """Small random convoys: spots in a random DAG (edges forward only, some
     dead ends), some walkers starting elsewhere (the goal may then be out
