@@ -130,60 +130,64 @@ check(D, S, ByName) :-
     b_setval(hreach_ctx, ctx(D, S, ByName)),
     abolish_all_tables,
     nb_getval(serpe_hreach_order, Order),
-    (   first_unreachable(Order, D, S, Proven, Culprit)
+    (   first_unreachable(Order, D, S, Yes, Culprit)
     ->  abolish_all_tables,
         exclude(==(Culprit), Order, Rest0),
-        subtract(Rest0, Proven, Rest),
-        append([Culprit|Rest], Proven, Order1),
+        subtract(Rest0, Yes, Rest),
+        append([Culprit|Rest], Yes, Order1),
         nb_setval(serpe_hreach_order, Order1),
         throw(hr_unreachable)
     ;   abolish_all_tables
     ).
 
-%  first_unreachable(+Goals, +D, +S, -Proven, -G): G is a goal atom of
-%  Goals false in S that cannot be reached, Proven those found reachable
-%  before. The goal atoms are asked in two rounds, each question within a
+%  first_unreachable(+Goals, +D, +S, -Yes, -G): G is a goal atom of
+%  Goals false in S that cannot be reached, Yes those answered yes before
+%  it. The goal atoms are asked in two rounds, each question within a
 %  budget of 100 keys, then of 1,000 for those left open: an atom that
-%  cannot be reached usually fails soon, its achievers few, while
-%  proving a reachable one can take long. A key past the budget is
-%  answered yes unasked, and its table keeps that answer for the rest of
-%  the round: a question after it then finds the keys the atoms share
-%  answered at once (a no is still a no: an answer yes that was not
-%  proved only makes more atoms reachable), and one answered yes after it
-%  is left open for the next round, which starts from empty tables. The
-%  order of the goal atoms (serpe_hreach_order) puts the last one found
-%  unreachable first and those found reachable last. (Hiking p30: 30
-%  couples, each asked within 100 keys and the tables dropped after each
-%  question past them, 5,600 keys a check, 0.35 s; now 140.)
-first_unreachable(Goals, D, S, Proven, G) :-
+%  cannot be reached usually fails soon, its achievers few, while proving
+%  a reachable one can take long. A key past the budget is answered yes
+%  unasked, and its table keeps that answer for the rest of the round: a
+%  question after it then finds the keys the atoms share answered at once
+%  (a no is still a no: an answer yes that was not proved only makes more
+%  atoms reachable), and one answered yes after it is left open for the
+%  next round, which starts from empty tables. The order of the goal atoms
+%  (serpe_hreach_order) puts the last one found unreachable first, then
+%  those not asked, then those answered yes. (Hiking p30: 30 couples, each
+%  asked within 100 keys and the tables dropped after each question past
+%  them, 5,600 keys a check, 0.35 s; now 190 where it prunes. Those
+%  answered yes but left open used to stay ahead of those not asked, and
+%  were asked again first, one more at each leg: 119 M -> 100 M
+%  inferences in all.)
+first_unreachable(Goals, D, S, Yes, G) :-
     exclude(true_in(D, S), Goals, False),
     nb_setval(hreach_keys, 0),
-    rounds([100, 1000], False, [], Proven0, G),
-    reverse(Proven0, Proven).
+    rounds([100, 1000], False, [], Yes0, G),
+    reverse(Yes0, Yes1),
+    list_to_set(Yes1, Yes).
 
-rounds([B|Bs], Goals, P0, P, G) :-
+rounds([B|Bs], Goals, Y0, Y, G) :-
     nb_setval(hreach_hit, false),
-    ask(Goals, B, P0, P1, Open, Found),
-    (   Found = found(G) -> P = P1
+    ask(Goals, B, Y0, Y1, Open, Found),
+    (   Found = found(G) -> Y = Y1
     ;   Open \== [], Bs \== []
     ->  abolish_all_tables,
-        rounds(Bs, Open, P1, P, G)
+        rounds(Bs, Open, Y1, Y, G)
     ).
 
-%  ask(+Goals, +Budget, ...): each goal atom asked with Budget more keys
-%  (reachable_key/1); one found reachable once a key went past a budget
-%  in this round (hreach_hit) is asked again in the next round; one found
-%  unreachable is not (the budget only adds answers).
-ask([], _, P, P, [], none).
-ask([G|Gs], B, P0, P, Open, Found) :-
+%  ask(+Goals, +Budget, +Yes0, -Yes, -Open, -Found): each goal atom asked
+%  with Budget more keys (reachable_key/1); one found reachable once a key
+%  went past a budget in this round (hreach_hit) is asked again in the
+%  next round; one found unreachable is not (the budget only adds answers).
+ask([], _, Y, Y, [], none).
+ask([G|Gs], B, Y0, Y, Open, Found) :-
     nb_getval(hreach_keys, N0), L is N0 + B,
     nb_setval(hreach_limit, L),
     (   reachable(G)
     ->  (   nb_getval(hreach_hit, true)
-        ->  Open = [G|Open1], ask(Gs, B, P0, P, Open1, Found)
-        ;   ask(Gs, B, [G|P0], P, Open, Found)
+        ->  Open = [G|Open1], ask(Gs, B, [G|Y0], Y, Open1, Found)
+        ;   ask(Gs, B, [G|Y0], Y, Open, Found)
         )
-    ;   P = P0, Open = [], Found = found(G)
+    ;   Y = Y0, Open = [], Found = found(G)
     ).
 
 true_in(D, S, G) :- state_var_value(D, S, G, t).
