@@ -1319,10 +1319,19 @@ def test_rigid_literals_of_later_actions_are_tested_with_the_method(tmp_path):
 # one after another, and `none` (no one more) is the first method tried.
 # The goal: everyone at the last spot. s0 also leads into a dead end
 # d1 -> d2, its `next` fact first.
-CONVOY_DOMAIN = """(define (domain convoy)
+def convoy_domain(lit: bool = False) -> str:
+    """The convoy domain; with `lit`, the convoy at night (below)."""
+    lead_step, lit_pred, lit_pre, golight = "go", "", "", ""
+    if lit:
+        lead_step, lit_pred, lit_pre = "golight", " (lit ?s - spot)", " (lit ?b)"
+        golight = """
+  (:action golight :parameters (?w - walker ?a - spot ?b - spot)
+     :precondition (and (at ?w ?a) (next ?a ?b) (guide ?w))
+     :effect (and (not (at ?w ?a)) (at ?w ?b) (lit ?b)))"""
+    return f"""(define (domain convoy)
   (:requirements :typing :hierarchy :negative-preconditions)
   (:types walker spot - object)
-  (:predicates (at ?w - walker ?s - spot) (next ?a - spot ?b - spot) (guide ?w - walker))
+  (:predicates (at ?w - walker ?s - spot) (next ?a - spot ?b - spot) (guide ?w - walker){lit_pred})
   (:task travel :parameters (?a - spot ?b - spot))
   (:task leg :parameters (?a - spot ?b - spot))
   (:task follow :parameters (?a - spot ?b - spot))
@@ -1333,15 +1342,18 @@ CONVOY_DOMAIN = """(define (domain convoy)
      :ordered-subtasks (and (leg ?a ?m) (travel ?m ?b)))
   (:method lead :parameters (?a - spot ?b - spot ?g - walker) :task (leg ?a ?b)
      :precondition (and (guide ?g) (at ?g ?a) (next ?a ?b))
-     :ordered-subtasks (and (go ?g ?a ?b) (follow ?a ?b)))
+     :ordered-subtasks (and ({lead_step} ?g ?a ?b) (follow ?a ?b)))
   (:method none :parameters (?a - spot ?b - spot) :task (follow ?a ?b) :ordered-subtasks ())
   (:method one :parameters (?a - spot ?b - spot ?w - walker) :task (follow ?a ?b)
      :precondition (and (at ?w ?a) (not (guide ?w)))
-     :ordered-subtasks (and (go ?w ?a ?b) (follow ?a ?b)))
+     :ordered-subtasks (and (go ?w ?a ?b) (follow ?a ?b))){golight}
   (:action go :parameters (?w - walker ?a - spot ?b - spot)
-     :precondition (and (at ?w ?a) (next ?a ?b))
+     :precondition (and (at ?w ?a) (next ?a ?b){lit_pre})
      :effect (and (not (at ?w ?a)) (at ?w ?b))))
 """
+
+
+CONVOY_DOMAIN = convoy_domain()
 
 
 def convoy_problem(walkers: int, spots: int, goal: bool = True, edges=None, start=None) -> str:
@@ -1389,33 +1401,7 @@ def test_a_step_that_no_refinement_can_finish_drops_its_instance(tmp_path):
 # The convoy at night: the guide lights each spot it walks to (golight),
 # and a walker may only go to a lit spot. Every walker's way to the last
 # spot now needs the guide's own way there: achievers the walkers share.
-LIT_CONVOY_DOMAIN = """(define (domain litconvoy)
-  (:requirements :typing :hierarchy :negative-preconditions)
-  (:types walker spot - object)
-  (:predicates (at ?w - walker ?s - spot) (next ?a - spot ?b - spot) (guide ?w - walker)
-               (lit ?s - spot))
-  (:task travel :parameters (?a - spot ?b - spot))
-  (:task leg :parameters (?a - spot ?b - spot))
-  (:task follow :parameters (?a - spot ?b - spot))
-  (:method here :parameters (?a - spot ?b - spot) :task (travel ?a ?b)
-     :precondition (= ?a ?b) :ordered-subtasks ())
-  (:method onward :parameters (?a - spot ?b - spot ?m - spot) :task (travel ?a ?b)
-     :precondition (next ?a ?m)
-     :ordered-subtasks (and (leg ?a ?m) (travel ?m ?b)))
-  (:method lead :parameters (?a - spot ?b - spot ?g - walker) :task (leg ?a ?b)
-     :precondition (and (guide ?g) (at ?g ?a) (next ?a ?b))
-     :ordered-subtasks (and (golight ?g ?a ?b) (follow ?a ?b)))
-  (:method none :parameters (?a - spot ?b - spot) :task (follow ?a ?b) :ordered-subtasks ())
-  (:method one :parameters (?a - spot ?b - spot ?w - walker) :task (follow ?a ?b)
-     :precondition (and (at ?w ?a) (not (guide ?w)))
-     :ordered-subtasks (and (go ?w ?a ?b) (follow ?a ?b)))
-  (:action golight :parameters (?w - walker ?a - spot ?b - spot)
-     :precondition (and (at ?w ?a) (next ?a ?b) (guide ?w))
-     :effect (and (not (at ?w ?a)) (at ?w ?b) (lit ?b)))
-  (:action go :parameters (?w - walker ?a - spot ?b - spot)
-     :precondition (and (at ?w ?a) (next ?a ?b) (lit ?b))
-     :effect (and (not (at ?w ?a)) (at ?w ?b))))
-"""
+LIT_CONVOY_DOMAIN = convoy_domain(lit=True)
 
 
 def test_walkers_left_behind_are_found_when_their_achievers_share_a_long_way(tmp_path):
