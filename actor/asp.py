@@ -541,15 +541,16 @@ def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline,
 
 def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode]]:
     """The plan and the refinement trees from the shown atoms of a model
-    (as plain (name, args) data): act/3, call/4, clcall/3, reached/3, ret/2,
+    (as plain (name, args) data): act/3, call/5, clcall/3, reached/3, ret/2,
     pop/3, fork/4, replayed per thread in time order."""
-    # within a step: its event first, then the return of the top frame,
-    # then the frames left as it unwinds (pop/3), from the top down
-    rank = {"act": 0, "call": 0, "clcall": 0, "reached": 0, "fork": 0, "ret": 1, "pop": 2}
+    # within a step: the calls of its chain, from the bottom up, then the
+    # outcome that ends it, then the return of the top frame, then the
+    # frames left as it unwinds (pop/3), from the top down
+    rank = {"call": 0, "act": 1, "clcall": 1, "reached": 1, "fork": 1, "ret": 2, "pop": 3}
     events = []
     for name, args in symbols:
         t = args[-1]
-        level = -args[1] if name == "pop" else 0
+        level = -args[1] if name == "pop" else args[3] if name == "call" else 0
         events.append((t, rank[name], level, name, args))
     events.sort(key=lambda e: e[:3])
     roots: list[list[TreeNode]] = [[] for _ in range(ntasks)]

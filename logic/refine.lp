@@ -61,37 +61,44 @@ instance(T, M, K) :- query_task(T), cleaf(T, C, M), holds(C, 0), cpos(T, C, M, K
 % one active thread moves
 { move(Th, t-1) : active(Th, t-1) } = 1 :- someactive(t-1).
 
+% A step is a chain: the top frame's node first; a call that pushes an
+% instance goes on with that instance's entry in the same step (a call
+% changes no state: the instance is chosen in the state its first step
+% runs in, no other thread steps between), and so on down; the chain ends
+% with the first outcome that is not such a push (a command, an
+% assignment, a return, a goal that holds, a fork). So a command under k
+% levels of tasks takes one step, not k + 1.
 cur(Th, L, N, t-1) :- move(Th, t-1), top(Th, L, t-1), fr(Th, L, N, t-1).
-take(Th, N, I, t-1) :- cur(Th, _, N, t-1), out(N, I, C), holds(C, t-1).
+cur(Th, L, E, t-1) :- pick(Th, L, M, t-1), entry(M, E).
+take(Th, L, N, I, t-1) :- cur(Th, L, N, t-1), out(N, I, C), holds(C, t-1).
 
 % fail: the body fails here
-:- take(Th, N, I, t-1), o_fail(N, I).
+:- take(Th, _, N, I, t-1), o_fail(N, I).
 
 % a command: applicable, its effects; the frame goes on
-occ(A, t-1) :- take(Th, N, I, t-1), o_act(N, I, A, _).
-act(Th, A, t-1) :- take(Th, N, I, t-1), o_act(N, I, A, _).
+occ(A, t-1) :- take(Th, _, N, I, t-1), o_act(N, I, A, _).
+act(Th, A, t-1) :- take(Th, _, N, I, t-1), o_act(N, I, A, _).
 :- occ(A, t-1), not poss(A, t-1).
 set(S, V, t) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), aeff(A, C, S, V).
-fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_act(N, I, _, N2).
+fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_act(N, I, _, N2).
 
 % a state assignment
-set(S, V, t) :- take(Th, N, I, t-1), o_set(N, I, S, V, _).
-fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_set(N, I, _, _, N2).
+set(S, V, t) :- take(Th, _, N, I, t-1), o_set(N, I, S, V, _).
+fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_set(N, I, _, _, N2).
 
 % a step that changes nothing (acquire, release)
-fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_nop(N, I, N2).
+fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_nop(N, I, N2).
 
 % a task: the frame keeps its return point; a goal that holds needs no
 % method; otherwise one applicable instance is pushed
-calling(Th, L, T, t-1) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_call(N, I, T, _).
-fr(Th, L, N2, t) :- take(Th, N, I, t-1), cur(Th, L, N, t-1), o_call(N, I, _, N2).
+calling(Th, L, T, t-1) :- take(Th, L, N, I, t-1), o_call(N, I, T, _).
+fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_call(N, I, _, N2).
 reached(Th, T, t-1) :- calling(Th, _, T, t-1), gtrue(T, t-1).
 { pick(Th, L + 1, M, t-1) : inst(T, M), app(T, M, t-1) } = 1 :-
     calling(Th, L, T, t-1), not gtrue(T, t-1), someapp(T, t-1), L < maxlevel.
 :- calling(Th, maxlevel, T, t-1), not gtrue(T, t-1).
 :- calling(Th, L, T, t-1), not gtrue(T, t-1), not someapp(T, t-1), not goal_task(T).
-fr(Th, L, E, t) :- pick(Th, L, M, t-1), entry(M, E).
-call(Th, T, M, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1).
+call(Th, T, M, L, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1).
 
 % the classical fallback: a goal with no applicable method gets a frame
 % cl(T) that runs any applicable action (cl_action/1) until the goal holds
@@ -109,20 +116,24 @@ pushed(Th, L, t-1) :- pick(Th, L, _, t-1).
 pushed(Th, L, t-1) :- clpush(Th, L, _, t-1).
 
 % a return (the body ended, or its goal was reached)
-ret(Th, t-1) :- take(Th, N, I, t-1), o_ret(N, I).
-ret(Th, t-1) :- take(Th, N, I, t-1), o_goal(N, I).
+ret(Th, t-1) :- take(Th, _, N, I, t-1), o_ret(N, I).
+ret(Th, t-1) :- take(Th, _, N, I, t-1), o_goal(N, I).
 
 % concurrent branches: child threads, the parent waits at its return point
-fork(Th, N, I, t-1) :- take(Th, N, I, t-1), o_fork(N, I, _).
-fr(Th, L, N2, t) :- fork(Th, N, I, t-1), cur(Th, L, N, t-1), o_fork(N, I, N2).
+fork(Th, N, I, t-1) :- take(Th, _, N, I, t-1), o_fork(N, I, _).
+fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_fork(N, I, N2).
 :- fork(Th, N, I, t-1), o_branch(N, I, B, _), not thread(c(Th, N, I, B)).
 fr(c(Th, N, I, B), 1, E, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, E), thread(c(Th, N, I, B)).
 ntop(c(Th, N, I, B), 1, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, _), thread(c(Th, N, I, B)).
 
-% the stack height after the step, then frames that only return are left
-ntop(Th, L + 1, t) :- pushed(Th, L + 1, t-1).
-ntop(Th, L, t) :- move(Th, t-1), top(Th, L, t-1), not pushed(Th, L + 1, t-1), not ret(Th, t-1).
-ntop(Th, L - 1, t) :- ret(Th, t-1), top(Th, L, t-1).
+% the stack height after the step (the last level of the chain, one more
+% for a classical frame pushed, one less for a return), then frames that
+% only return are left
+last(Th, L, t-1) :- take(Th, L, _, _, t-1), not pushed(Th, L + 1, t-1).
+last(Th, L, t-1) :- clcur(Th, L, _, t-1).
+ntop(Th, L, t) :- clpush(Th, L, _, t-1).
+ntop(Th, L, t) :- last(Th, L, t-1), not ret(Th, t-1).
+ntop(Th, L - 1, t) :- last(Th, L, t-1), ret(Th, t-1).
 ntop(Th, L, t) :- top(Th, L, t-1), not move(Th, t-1), not spawned(Th, t-1).
 popped(Th, L, t) :- ntop(Th, L, t), L > 0, fr(Th, L, N, t), pureret(N).
 popped(Th, L - 1, t) :- popped(Th, L, t), L > 1, fr(Th, L - 1, N, t), pureret(N).
@@ -155,7 +166,7 @@ gtrue(T, t) :- gleaf(T, C), holds(C, t).
 % what the other reads or writes can be done in either order; only the one
 % with the smaller thread first is kept (every plan has such a form, so no
 % plan is lost, and the solver does not prove every ordering impossible).
-reads(S, t-1) :- take(_, N, I, t-1), out(N, I, C), lit(C, S, _).
+reads(S, t-1) :- take(_, _, N, I, t-1), out(N, I, C), lit(C, S, _).
 reads(S, t-1) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), lit(C, S, _).
 reads(S, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1), cleaf(T, C, M),
                  holds(C, t-1), lit(C, S, _).
@@ -180,7 +191,7 @@ finished(t) :- not running(_, t), pgoal(C), holds(C, t).
 :- query(t), not finished(t).
 
 #show act/3.
-#show call/4.
+#show call/5.
 #show reached/3.
 #show ret/2.
 #show pop/3.

@@ -389,15 +389,17 @@ def test_classical_fallback_gives_up_within_its_horizon():
     assert r.stats.seconds < 20
 
 
-DEEP = """% the cheap plan is deep: one action under 13 levels of tasks
+DEEP = """% the cheap plan is deep: one action under 13 levels of tasks, each of
+% which marks its way back with a state assignment (a step, but no cost)
 state_var(done, boolean, f).
+state_var(mark, boolean, f).
 action(a1, [], [done := t]).
 action(a2, [], []).
 action(a3, [], []).
 action(b, [], [done := t]).
 method(m_shallow, top, [], [a1, a2, a3]).
 method(m_deep, top, [], [d1]).
-""" + "".join(f"method(m_d{i}, d{i}, [], [d{i + 1}]).\n" for i in range(1, 13)) + """
+""" + "".join(f"method(m_d{i}, d{i}, [], [d{i + 1}, mark := t]).\n" for i in range(1, 13)) + """
 method(m_d13, d13, [], [b]).
 task(top).
 """
@@ -411,7 +413,7 @@ def test_optimal_covers_every_plan_where_the_graph_bounds_the_steps(tmp_path):
     steps, levels = step_bound(ground(dom).facts)
     assert levels == 15 and steps >= 28     # the root frame and 14 methods deep
     # the first horizon with a plan holds only the shallow one (3 actions);
-    # the cheap one needs a step per call and per return on the way down
+    # the cheap one needs a step per assignment on the way back up
     r = plan_asp(dom, optimal=True, slack=0)
     assert r.solved and r.valid and r.plan == ["b"]
     assert r.stats.asp["optimal"] and r.stats.asp["optimal_over"] == "all plans"
