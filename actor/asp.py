@@ -388,11 +388,12 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
     complete plan of the control graph can take, and the deepest stack it
     can need; None if that is unbounded: a call that can reach itself (a
     recursive task, a loop), or a goal that may fall back on classical
-    planning (any number of actions). Each outcome is one step (a call,
-    with the step that pushes the instance; a return); frames that only
-    return are left in the step that reaches them, so a plan may take
-    fewer. Solving at this horizon covers every plan, so an optimum proved
-    there is the least cost of all plans, not only of the short ones."""
+    planning (any number of actions). Each outcome is one step, except a
+    call that pushes an instance: the instance's body goes on in the same
+    step. Frames that only return are left in the step that reaches them,
+    so a plan may take fewer. Solving at this horizon covers every plan, so
+    an optimum proved there is the least cost of all plans, not only of the
+    short ones."""
     outs: dict[int, list[tuple[str, list[int]]]] = {}
     insts: dict[int, list[int]] = {}
     entry: dict[int, int] = {}
@@ -460,7 +461,9 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
             elif name == "o_call":
                 body = [memo[entry[i]] for i in insts.get(a[2], []) if i in entry]
                 s2, l2 = memo[a[3]]
-                steps = max(steps, 1 + max((b[0] for b in body), default=0) + s2)
+                # the push and the body's first step are one step; a goal
+                # that already holds takes one
+                steps = max(steps, max([1, *(b[0] for b in body)]) + s2)
                 levels = max(levels, l2, 1 + max((b[1] for b in body), default=0))
             elif name == "o_fork":
                 bs = [memo[e] for e in branches.get((a[0], a[1]), [])]
