@@ -236,7 +236,7 @@ def _solve_in_child(facts: str, opts: dict, memory_limit_mb: int) -> dict:
         if mine.poll(wait):
             try:
                 out = mine.recv()
-            except EOFError:
+            except (EOFError, OSError):      # it died (a reset pipe, as well as an ended one)
                 out = None
         else:
             out = {"status": Status.TIME_LIMIT.value}

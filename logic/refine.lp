@@ -43,6 +43,13 @@ haspgoal :- pgoal(_).
 haslit(C) :- lit(C, _, _).
 pureret(N) :- out(N, 1, C), o_ret(N, 1), not haslit(C), not out(N, 2, _).
 
+% the state variables a question may read (for the symmetry breaking below)
+nreads(N, I, S) :- out(N, I, C), lit(C, S, _).
+areads(A, S) :- aleaf(A, C), lit(C, S, _).
+greads(T, S) :- gleaf(T, C), lit(C, S, _).
+treads(T, S) :- greads(T, S).
+treads(T, S) :- cleaf(T, C, _), lit(C, S, _).
+
 running(Th, 0) :- top(Th, L, 0), L > 0.
 waiting(P, 0) :- thread(c(P, N, I, B)), running(c(P, N, I, B), 0).
 active(Th, 0) :- running(Th, 0), not waiting(Th, 0).
@@ -143,9 +150,12 @@ pop(Th, L, t-1) :- popped(Th, L, t).
 spawned(c(Th, N, I, B), t-1) :- fork(Th, N, I, t-1), o_branch(N, I, B, _).
 
 % frames below the top stay; a thread that did not move keeps its stack
-fr(Th, L, N, t) :- fr(Th, L, N, t-1), move(Th, t-1), top(Th, Lt, t-1), L < Lt.
-fr(Th, L, N, t) :- fr(Th, L, N, t-1), top(Th, Lt, t-1), L <= Lt, not move(Th, t-1),
-                   not spawned(Th, t-1).
+% (keep/3 walks down the levels once, so that a frame's inertia is one
+% rule, not one for every height the stack may have)
+keep(Th, L - 1, t-1) :- move(Th, t-1), top(Th, L, t-1), L > 1.
+keep(Th, L, t-1) :- top(Th, L, t-1), L > 0, not move(Th, t-1), not spawned(Th, t-1).
+keep(Th, L - 1, t-1) :- keep(Th, L, t-1), L > 1.
+fr(Th, L, N, t) :- fr(Th, L, N, t-1), keep(Th, L, t-1).
 
 % the state: inertia, except where set
 changed(S, t) :- set(S, _, t).
@@ -166,13 +176,16 @@ gtrue(T, t) :- gleaf(T, C), holds(C, t).
 % what the other reads or writes can be done in either order; only the one
 % with the smaller thread first is kept (every plan has such a form, so no
 % plan is lost, and the solver does not prove every ordering impossible).
-reads(S, t-1) :- take(_, _, N, I, t-1), out(N, I, C), lit(C, S, _).
-reads(S, t-1) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), lit(C, S, _).
-reads(S, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1), cleaf(T, C, M),
-                 holds(C, t-1), lit(C, S, _).
-reads(S, t-1) :- calling(_, _, T, t-1), gleaf(T, C), lit(C, S, _).
-reads(S, t-1) :- calling(_, _, T, t-1), cleaf(T, C, _), lit(C, S, _), not someapp(T, t-1).
-reads(S, t-1) :- clcur(_, _, T, t-1), gleaf(T, C), lit(C, S, _).
+% What a step reads is over-approximated by what its questions may read
+% (the state variables of all their leaves: base's nreads/3, areads/2,
+% treads/2), first projected on the node, action and task, so that a read
+% is one rule per state variable, not one per thread, level and leaf.
+taken(N, I, t-1) :- take(_, _, N, I, t-1).
+called(T, t-1) :- calling(_, _, T, t-1).
+reads(S, t-1) :- taken(N, I, t-1), nreads(N, I, S).
+reads(S, t-1) :- occ(A, t-1), areads(A, S).
+reads(S, t-1) :- called(T, t-1), treads(T, S).
+reads(S, t-1) :- clcur(_, _, T, t-1), greads(T, S).
 wrote(S, t-1) :- set(S, _, t).
 dep(t-2) :- wrote(S, t-2), reads(S, t-1), t > 1.
 dep(t-2) :- reads(S, t-2), wrote(S, t-1), t > 1.

@@ -159,7 +159,7 @@ def test_horizon_and_time_limits_are_reported():
 
 def test_memory_limit_stops_clingo_with_a_status():
     dom = load_domain(DOMAINS / "containers_interleave.pl")
-    r = plan_asp(dom, memory_limit_mb=30)          # clingo in a child process
+    r = plan_asp(dom, memory_limit_mb=10)          # clingo in a child process
     assert r.status is Status.MEMORY_LIMIT
     r = plan_asp(dom, memory_limit_mb=2048)
     assert r.solved and r.valid
@@ -178,7 +178,7 @@ def test_a_solver_started_ahead_serves_the_next_solve_and_a_dead_one_is_replaced
     asp._warm[0].join()
     r = plan_asp(dom, memory_limit_mb=2048)
     assert r.solved and r.valid
-    r = plan_asp(dom, memory_limit_mb=30)                    # the limit still holds
+    r = plan_asp(dom, memory_limit_mb=10)                    # the limit still holds
     assert r.status is Status.MEMORY_LIMIT
 
 
