@@ -271,7 +271,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     time_limit = opts.get("time_limit")
     t_start = time.perf_counter()
     deadline = None if time_limit is None else t_start + time_limit
-    ctl = clingo.Control(["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"])
+    ctl = clingo.Control(["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"] + opts.get("clingo_args", []))
     ctl.configuration.solve.opt_mode = "opt" if optimal else "ignore"
     ctl.add("base", [], facts)
     if opts.get("encoding") != "flat":   # flat rules (logic/flat.pl) come whole
@@ -544,17 +544,47 @@ def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline,
 
 def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode]]:
     """The plan and the refinement trees from the shown atoms of a model
-    (as plain (name, args) data): act/3, call/5, clcall/3, reached/3, ret/2,
-    pop/3, fork/4, replayed per thread in time order."""
-    # within a step: the calls of its chain, from the bottom up, then the
-    # outcome that ends it, then the return of the top frame, then the
-    # frames left as it unwinds (pop/3), from the top down
-    rank = {"call": 0, "act": 1, "clcall": 1, "reached": 1, "fork": 1, "ret": 2, "pop": 3}
+    (as plain (name, args) data): act/3, call/5, scall/6, reached/5,
+    clcall/3, ret/2, pop/3, fork/4 (skipto/5 orders a step's skips),
+    replayed per thread in time order."""
+    # A step is a chain (refine.lp): level by level from the bottom up, the
+    # calls that did not push (a goal that held, a body that returned at
+    # once: scall, reached) in the order of their return points (skipto),
+    # then the call that pushed the next level; then the outcome that ends
+    # the step, the return of the top frame, and the frames left as it
+    # unwinds (pop/3), from the top down.
+    succ: dict = {}
+    for name, args in symbols:
+        if name == "skipto":
+            th, level, n, n2, t = args
+            succ[(th, level, t, n)] = n2
+    order: dict = {}
+    for (th, level, t, n) in succ:
+        if (th, level, t) in order:
+            continue
+        nodes = {k[3] for k in succ if k[:3] == (th, level, t)}
+        first = next(iter(nodes - {succ[(th, level, t, k)] for k in nodes}), None)
+        seq, k = [], first
+        while k in nodes and k not in seq:
+            seq.append(k)
+            k = succ[(th, level, t, k)]
+        order[(th, level, t)] = {k: i for i, k in enumerate(seq)}
+    rank = {"call": 0, "scall": 0, "reached": 0, "act": 1, "clcall": 1, "fork": 1, "ret": 2, "pop": 3}
     events = []
     for name, args in symbols:
+        if name == "skipto":
+            continue
         t = args[-1]
-        level = -args[1] if name == "pop" else args[3] if name == "call" else 0
-        events.append((t, rank[name], level, name, args))
+        if name == "call":                      # the push from level L - 1: after its skips
+            key = (args[3] - 1, float("inf"))
+        elif name in ("scall", "reached"):
+            level, n = args[-3], args[-2]
+            key = (level, order.get((args[0], level, t), {}).get(n, 0))
+        elif name == "pop":
+            key = (-args[1], 0)
+        else:
+            key = (0, 0)
+        events.append((t, rank[name], key, name, args))
     events.sort(key=lambda e: e[:3])
     roots: list[list[TreeNode]] = [[] for _ in range(ntasks)]
     stacks: dict = {("r", (k + 1,)): [roots[k]] for k in range(ntasks)}
@@ -571,18 +601,19 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
             st = stacks[th] = [node.branches[b - 1]]
         return st
 
-    for _, _, _, name, args in events:
+    for *_, name, args in events:
         th = args[0]
         st = frames(th)
         if name == "act":
             a = g.actions[args[1]]
             plan.append(a)
             st[-1].append(TreeNode(kind="action", action=a))
-        elif name == "call":
+        elif name in ("call", "scall"):        # scall: a body that returned at once
             head, task, bindings = g.methods[args[2]]
             node = TreeNode(kind="method", task=task, method=head, bindings=dict(bindings))
             st[-1].append(node)
-            st.append(node.children)
+            if name == "call":
+                st.append(node.children)
         elif name == "clcall":                   # the classical fallback for a goal
             node = TreeNode(kind="method", task=g.task_names[args[1]], method="classical")
             st[-1].append(node)

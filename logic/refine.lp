@@ -43,6 +43,10 @@ haspgoal :- pgoal(_).
 haslit(C) :- lit(C, _, _).
 pureret(N) :- out(N, 1, C), o_ret(N, 1), not haslit(C), not out(N, 2, _).
 
+% the conditions under which an instance's body returns at once
+eret(M, C) :- entry(M, E), out(E, I, C), o_ret(E, I).
+eret(M, C) :- entry(M, E), out(E, I, C), o_goal(E, I).
+
 % the state variables a question may read (for the symmetry breaking below)
 nreads(N, I, S) :- out(N, I, C), lit(C, S, _).
 areads(A, S) :- aleaf(A, C), lit(C, S, _).
@@ -68,16 +72,24 @@ instance(T, M, K) :- query_task(T), cleaf(T, C, M), holds(C, 0), cpos(T, C, M, K
 % one active thread moves
 { move(Th, t-1) : active(Th, t-1) } = 1 :- someactive(t-1).
 
-% A step is a chain: the top frame's node first; a call that pushes an
-% instance goes on with that instance's entry in the same step (a call
-% changes no state: the instance is chosen in the state its first step
-% runs in, no other thread steps between), and so on down; the chain ends
-% with the first outcome that is not such a push (a command, an
-% assignment, a return, a goal that holds, a fork). So a command under k
-% levels of tasks takes one step, not k + 1.
+% A step is a chain of visits: the top frame's node first; a call that
+% pushes an instance goes on with that instance's entry in the same step
+% (a call changes no state: the instance is chosen in the state its first
+% step runs in, no other thread steps between), and so on down. A call
+% whose goal holds, or whose chosen instance's body returns at once (its
+% entry's outcome here is a return), is not pushed: the chain goes on at
+% its return point, at the same level (skip/4). The chain ends with the
+% first outcome that is neither (a command, an assignment, a return, a
+% fork, a classical frame). So a command under k levels of tasks takes
+% one step, and tasks already done take none.
 cur(Th, L, N, t-1) :- move(Th, t-1), top(Th, L, t-1), fr(Th, L, N, t-1).
-cur(Th, L, E, t-1) :- pick(Th, L, M, t-1), entry(M, E).
+cur(Th, L + 1, E, t-1) :- pick(Th, L, N, M, t-1), entry(M, E), not skip(Th, L, N, t-1).
+cur(Th, L, N2, t-1) :- skipto(Th, L, _, N2, t-1).
 take(Th, L, N, I, t-1) :- cur(Th, L, N, t-1), out(N, I, C), holds(C, t-1).
+% a step ends (not in a loop of calls that return at once)
+ended(Th, t-1) :- last(Th, _, t-1).
+ended(Th, t-1) :- clpush(Th, _, _, t-1).
+:- move(Th, t-1), not ended(Th, t-1).
 
 % fail: the body fails here
 :- take(Th, _, N, I, t-1), o_fail(N, I).
@@ -98,19 +110,26 @@ fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_nop(N, I, N2).
 
 % a task: the frame keeps its return point; a goal that holds needs no
 % method; otherwise one applicable instance is pushed
-calling(Th, L, T, t-1) :- take(Th, L, N, I, t-1), o_call(N, I, T, _).
-fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_call(N, I, _, N2).
-reached(Th, T, t-1) :- calling(Th, _, T, t-1), gtrue(T, t-1).
-{ pick(Th, L + 1, M, t-1) : inst(T, M), app(T, M, t-1) } = 1 :-
-    calling(Th, L, T, t-1), not gtrue(T, t-1), someapp(T, t-1), L < maxlevel.
-:- calling(Th, maxlevel, T, t-1), not gtrue(T, t-1).
-:- calling(Th, L, T, t-1), not gtrue(T, t-1), not someapp(T, t-1), not goal_task(T).
-call(Th, T, M, L, t-1) :- pick(Th, L, M, t-1), calling(Th, L - 1, T, t-1).
+calling(Th, L, N, T, t-1) :- take(Th, L, N, I, t-1), o_call(N, I, T, _).
+reached(Th, T, L, N, t-1) :- calling(Th, L, N, T, t-1), gtrue(T, t-1).
+{ pick(Th, L, N, M, t-1) : inst(T, M), app(T, M, t-1) } = 1 :-
+    calling(Th, L, N, T, t-1), not gtrue(T, t-1), someapp(T, t-1), L < maxlevel.
+:- calling(Th, maxlevel, _, T, t-1), not gtrue(T, t-1).
+:- calling(Th, L, N, T, t-1), not gtrue(T, t-1), not someapp(T, t-1), not goal_task(T).
+skip(Th, L, N, t-1) :- pick(Th, L, N, M, t-1), eret(M, C), holds(C, t-1).
+skip(Th, L, N, t-1) :- reached(Th, _, L, N, t-1).
+skipto(Th, L, N, N2, t-1) :- skip(Th, L, N, t-1), take(Th, L, N, I, t-1), o_call(N, I, _, N2).
+fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_call(N, I, _, N2), not skip(Th, L, N, t-1).
+call(Th, T, M, L + 1, t-1) :- pick(Th, L, N, M, t-1), calling(Th, L, N, T, t-1),
+                              not skip(Th, L, N, t-1).
+scall(Th, T, M, L, N, t-1) :- pick(Th, L, N, M, t-1), calling(Th, L, N, T, t-1),
+                              skip(Th, L, N, t-1).
 
 % the classical fallback: a goal with no applicable method gets a frame
 % cl(T) that runs any applicable action (cl_action/1) until the goal holds
-clpush(Th, L + 1, T, t-1) :- calling(Th, L, T, t-1), goal_task(T), not gtrue(T, t-1),
-                             not someapp(T, t-1), L < maxlevel.
+clvisit(Th, L, N, t-1) :- calling(Th, L, N, T, t-1), goal_task(T), not gtrue(T, t-1),
+                           not someapp(T, t-1), L < maxlevel.
+clpush(Th, L + 1, T, t-1) :- clvisit(Th, L, N, t-1), calling(Th, L, N, T, t-1).
 fr(Th, L, cl(T), t) :- clpush(Th, L, T, t-1).
 clcall(Th, T, t-1) :- clpush(Th, _, T, t-1).
 clcur(Th, L, T, t-1) :- cur(Th, L, cl(T), t-1).
@@ -119,8 +138,10 @@ ret(Th, t-1) :- clcur(Th, _, T, t-1), gtrue(T, t-1).
 occ(A, t-1) :- clocc(_, A, t-1).
 act(Th, A, t-1) :- clocc(Th, A, t-1).
 fr(Th, L, cl(T), t) :- clcur(Th, L, T, t-1), not gtrue(T, t-1).
-pushed(Th, L, t-1) :- pick(Th, L, _, t-1).
-pushed(Th, L, t-1) :- clpush(Th, L, _, t-1).
+% a visit that goes on: a call that pushes or skips, a classical frame
+cont(Th, L, N, t-1) :- pick(Th, L, N, _, t-1).
+cont(Th, L, N, t-1) :- reached(Th, _, L, N, t-1).
+cont(Th, L, N, t-1) :- clvisit(Th, L, N, t-1).
 
 % a return (the body ended, or its goal was reached)
 ret(Th, t-1) :- take(Th, _, N, I, t-1), o_ret(N, I).
@@ -136,7 +157,7 @@ ntop(c(Th, N, I, B), 1, t) :- fork(Th, N, I, t-1), o_branch(N, I, B, _), thread(
 % the stack height after the step (the last level of the chain, one more
 % for a classical frame pushed, one less for a return), then frames that
 % only return are left
-last(Th, L, t-1) :- take(Th, L, _, _, t-1), not pushed(Th, L + 1, t-1).
+last(Th, L, t-1) :- take(Th, L, N, _, t-1), not cont(Th, L, N, t-1).
 last(Th, L, t-1) :- clcur(Th, L, _, t-1).
 ntop(Th, L, t) :- clpush(Th, L, _, t-1).
 ntop(Th, L, t) :- last(Th, L, t-1), not ret(Th, t-1).
@@ -181,10 +202,12 @@ gtrue(T, t) :- gleaf(T, C), holds(C, t).
 % treads/2), first projected on the node, action and task, so that a read
 % is one rule per state variable, not one per thread, level and leaf.
 taken(N, I, t-1) :- take(_, _, N, I, t-1).
-called(T, t-1) :- calling(_, _, T, t-1).
+called(T, t-1) :- calling(_, _, _, T, t-1).
+picked(M, t-1) :- pick(_, _, _, M, t-1).
 reads(S, t-1) :- taken(N, I, t-1), nreads(N, I, S).
 reads(S, t-1) :- occ(A, t-1), areads(A, S).
 reads(S, t-1) :- called(T, t-1), treads(T, S).
+reads(S, t-1) :- picked(M, t-1), entry(M, E), nreads(E, _, S).
 reads(S, t-1) :- clcur(_, _, T, t-1), greads(T, S).
 wrote(S, t-1) :- set(S, _, t).
 dep(t-2) :- wrote(S, t-2), reads(S, t-1), t > 1.
@@ -205,7 +228,9 @@ finished(t) :- not running(_, t), pgoal(C), holds(C, t).
 
 #show act/3.
 #show call/5.
-#show reached/3.
+#show reached/5.
+#show scall/6.
+#show skipto/5.
 #show ret/2.
 #show pop/3.
 #show fork/4.
