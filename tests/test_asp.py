@@ -439,3 +439,32 @@ def test_the_step_bound_is_never_below_a_plan(name):
     r = plan_asp(dom, optimal=True)
     assert r.solved and r.stats.asp["horizon"] <= steps
     assert r.stats.asp["optimal_over"] == "all plans"
+
+
+DONE_ALREADY = """% tasks already done on the way to one command: each costs no step
+state_var(lit, boolean, t).
+state_var(moved, boolean, f).
+action(go, [], [moved := t]).
+method(m_top, top, [], [first, achieve(lit = t), second, go, third]).
+method(m_first, first, [], []).
+method(m_second_done, second, [lit = t], []).
+method(m_second, second, [lit = f], [go]).
+method(m_third, third, [], [inner]).
+method(m_inner, inner, [moved = t], []).
+task(top).
+"""
+
+
+def test_calls_that_return_at_once_take_no_step_and_keep_their_order(tmp_path):
+    f = tmp_path / "done.pl"
+    f.write_text(DONE_ALREADY)
+    r = plan_asp(load_domain(f))
+    assert r.solved and r.valid, r.validation_errors
+    assert r.plan == ["go"]
+    # two steps: first, the goal, second and go; then third, whose inner
+    # task is done once go has run (a step a call would be five)
+    assert r.stats.asp["horizon"] == 2
+    kids = r.trees[0].children
+    assert [k.kind for k in kids] == ["method", "reached", "method", "action", "method"]
+    assert [k.method for k in kids if k.kind == "method"] == ["m_first", "m_second_done", "m_third"]
+    assert [k.method for k in kids[4].children] == ["m_inner"]
