@@ -362,9 +362,12 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
 
     ground_size = None
     if status is not Status.MEMORY_LIMIT:
-        with contextlib.suppress(KeyError, TypeError, RuntimeError):
-            lp = ctl.statistics["problem"]["lp"]
-            ground_size = {"atoms": int(lp["atoms"]), "rules": int(lp["rules"])}
+        with contextlib.suppress(Exception):
+            ground_size = {k: int(_statistic(ctl, ("problem", "lp", k))) for k in ("atoms", "rules")}
+        if ground_size is None:
+            with contextlib.suppress(KeyError, TypeError, RuntimeError):
+                lp = ctl.statistics["problem"]["lp"]
+                ground_size = {"atoms": int(lp["atoms"]), "rules": int(lp["rules"])}
     if status is Status.SOLVED and "symbols" not in best:
         status = Status.TIME_LIMIT
     out = {"status": status.value, "horizon": best.get("horizon", t),
@@ -498,10 +501,26 @@ def _solve(ctl, on_model, seconds: Optional[float], conflicts: Optional[int] = N
 
 
 def _conflicts(ctl) -> int:
-    """The conflicts of the last solve call."""
+    """The conflicts of the last solve call. `ctl.statistics` builds the
+    whole tree of about 600 values as dicts (1.3 ms a call, a tenth of a
+    small plan's solving); this walks clingo's C interface to the one value,
+    and falls back on the dict where that interface is not as expected."""
+    with contextlib.suppress(Exception):
+        return int(_statistic(ctl, ("solving", "solvers", "conflicts")))
     with contextlib.suppress(KeyError, TypeError, RuntimeError):
         return int(ctl.statistics["solving"]["solvers"]["conflicts"])
     return 0
+
+
+def _statistic(ctl, path: tuple[str, ...]) -> float:
+    """One value of the last solve call's statistics, by its path of keys."""
+    from clingo._internal import _c_call, _ffi, _lib
+
+    stats = _c_call("clingo_statistics_t*", _lib.clingo_control_statistics, ctl._rep)
+    key = _c_call(_ffi.new("uint64_t*"), _lib.clingo_statistics_root, stats)
+    for name in path:
+        key = _c_call(_ffi.new("uint64_t*"), _lib.clingo_statistics_map_at, stats, key, name.encode())
+    return _c_call("double", _lib.clingo_statistics_value_get, stats, key)
 
 
 def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline,
