@@ -367,7 +367,7 @@ program(D, S0, program(Text, Symbols, Stats)) :-
              domain_of(SV, Vs),
              forall(member(V, Vs), ( value_id(V, K), fact(value(I, K)) )) )),
     findall(F, ( g_fact(_, F), F \= method_info(_, _, _, _), F \== cl_actions_done ), Fs),
-    with_output_to(string(Text), forall(member(F, Fs), ( write_canonical(F), write('.\n') ))),
+    with_output_to(string(Text), forall(member(F, Fs), ( write_canonical(F), write('. ') ))),
     findall(I-A, g_id(_, action, A, I), As),
     findall(I-T, ( g_id(_, task, K, I), unnumber(K, T) ), Ts),
     findall(M-info(H, T, Bs), g_fact(_, method_info(M, H, T, Bs)), Ms),
