@@ -150,6 +150,9 @@ def _solve_child(conn) -> None:
 
     import clingo  # noqa: F401  (loaded before the limit: the limit is for solving)
 
+    from .child import end_with_parent
+    end_with_parent()
+
     try:
         facts, opts, memory_limit_mb = conn.recv()
     except (EOFError, OSError):       # the parent went away, or needed none

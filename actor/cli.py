@@ -466,6 +466,8 @@ def act(domain: DomainArg, problem: ProblemArg = None,
 def _interrupted(signum, frame) -> None:
     typer.echo("interrupted", err=True)
     sys.stdout.flush()
+    from .child import end_children
+    end_children()                # clingo's process, the portfolio's engines
     os._exit(130)                 # the engine's thread may be mid-search: do not wait for it
 
 

@@ -30,7 +30,10 @@ from .rae import record_kind, RunResult, TaskRecord, TaskStatus
 
 def _planner(conn, files: list[str], horizon: Optional[int], time_limit: float) -> None:
     """The planner process: newest state in, plan out, until told to stop."""
+    from .child import end_with_parent
     from .domain import load_domain
+
+    end_with_parent()
     from .rae import ActingSession
 
     dom = load_domain(*files)

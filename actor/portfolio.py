@@ -21,6 +21,8 @@ from .results import FlatTrees, PlanResult, Stats, Status
 
 
 def _engine(conn, engine: str, files: list[str], task: Optional[str], opts: dict) -> None:
+    from .child import end_with_parent
+    end_with_parent()
     try:
         from .domain import load_domain
         dom = load_domain(*files)

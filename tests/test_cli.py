@@ -233,3 +233,53 @@ def test_interrupt_stops_a_search_at_once(loops):
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=20)
     assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is `pid` (from /proc)."""
+    import os
+    kids = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as f:
+                    if int(f.read().rsplit(")", 1)[1].split()[1]) == pid:
+                        kids.append(int(d))
+            except (OSError, IndexError, ValueError):
+                pass
+    return kids
+
+
+@pytest.mark.parametrize("how", ["SIGINT", "SIGTERM", "SIGKILL"])
+@pytest.mark.parametrize("backend", ["asp", "portfolio"])
+def test_the_solver_processes_end_with_the_command_however_it_ends(tmp_path, backend, how):
+    """clingo runs in a process of its own (and the portfolio's engines in
+    theirs): they end with the command, also when it is killed by a signal
+    it cannot handle, not solving on as orphans."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from actor.generate import containers_problem
+    f = tmp_path / "c4.pl"
+    f.write_text(containers_problem(4, 7))          # --optimal runs to its time limit
+    p = subprocess.Popen([sys.executable, "-m", "actor", "plan", str(f), "--backend", backend,
+                          "--optimal", "--time-limit", "100"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    deadline = time.time() + 20
+    while not _children(p.pid) and time.time() < deadline:
+        time.sleep(0.1)
+    kids = _children(p.pid)
+    assert kids, "no solver process started"
+    time.sleep(1)
+    p.send_signal(getattr(signal, how))
+    p.communicate(timeout=20)
+    deadline = time.time() + 10
+    alive = kids
+    while alive and time.time() < deadline:
+        time.sleep(0.1)
+        alive = [k for k in kids if os.path.exists(f"/proc/{k}") and
+                 open(f"/proc/{k}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"]
+    assert not alive, f"left running after {how}: {alive}"
