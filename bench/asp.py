@@ -9,7 +9,8 @@ Three tables:
             way, one part per step)
   engines   generated containers problems with 1 to N put_in_pile tasks:
             SeRPE's time and plan length, the ASP engine's (first plan, and
-            --optimal), their ratio
+            --optimal), their ratio; then the same problems from the command
+            line (`rae plan FILE --backend prolog|asp`, start to end)
   dead ends n independent choices checked only at the end: depth-first
             search meets 2^n - 1 failing checks, clingo propagates the check
   instances Instances(M, τ, s0) for put_in_pile on generated problems of
@@ -29,6 +30,7 @@ Three tables:
 from __future__ import annotations
 
 import argparse
+import subprocess
 import sys
 import tempfile
 import time
@@ -79,6 +81,28 @@ def engines_table(max_tasks: int, tmp: Path) -> None:
         o, to = timed(lambda: plan_asp(dom, validate=False, optimal=True, time_limit=60))
         print(f"{k:>3} {ts:>8.3f} {len(s.plan):>4} {ta:>7.2f} {len(a.plan):>4} {ta / ts:>7.0f} "
               f"{to:>7.2f} {len(o.plan):>4} {str(o.stats.asp.get('optimal')):>6}")
+
+
+def command_line_table(max_tasks: int, tmp: Path) -> None:
+    """What a user waits for: `rae plan FILE --backend B` from start to end
+    (a fresh Python, the logic engine, the domain read; for asp, clingo in
+    its own process under the default memory limit), the least of 2 runs."""
+    print("\nthe same problems from the command line (rae plan FILE --backend B; least of 2 runs)")
+    print(f"{'k':>3} {'prolog s':>9} {'asp s':>7} {'ratio':>6}")
+    for k in range(1, max_tasks + 1):
+        f = tmp / f"c{k}.pl"
+        f.write_text(containers_problem(k, 7))
+        times = []
+        for backend in ("prolog", "asp"):
+            best = None
+            for _ in range(2):
+                t0 = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "actor", "plan", str(f), "--backend", backend,
+                                "--time-limit", "60"], capture_output=True, check=False)
+                dt = time.perf_counter() - t0
+                best = dt if best is None else min(best, dt)
+            times.append(best)
+        print(f"{k:>3} {times[0]:>9.2f} {times[1]:>7.2f} {times[1] / times[0]:>6.1f}")
 
 
 def dead_ends_text(n: int) -> str:
@@ -188,10 +212,11 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         horizon_table(load_domain(ROOT / "domains" / "containers_interleave.pl"),
-                      "interleaving example", [8, 12, 13, 14, 16, 20, 30])
+                      "interleaving example", [4, 6, 8, 9, 12, 16, 20, 30])
         horizon_table(problem(tmp, "c2.pl", containers_problem(2, 7)), "containers, 2 tasks",
-                      [5, 10, 15, 20, 30, 40])
+                      [5, 9, 10, 15, 20, 30, 40])
         engines_table(args.max_tasks, tmp)
+        command_line_table(args.max_tasks, tmp)
         dead_ends_table([8, 12, 16, 18, 20], tmp)
         instances_table([int(x) for x in args.sizes.split(",")], tmp)
         dispatch_table([int(x) for x in args.places.split(",")], tmp)
