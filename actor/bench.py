@@ -13,6 +13,7 @@ import math
 import os
 import re
 import resource
+import signal
 import subprocess
 import sys
 import time
@@ -85,9 +86,17 @@ def domain_for(problem: Path, domains: list[Path]) -> Optional[Path]:
 
 
 def _limit_memory(gib: float) -> Callable[[], None]:
+    """The set-up of a problem's process: its memory limit, and (Linux) its
+    end when the thread that started it ends, so that a stopped benchmark
+    leaves no planner running."""
     def f():
         b = int(gib * 2**30)
         resource.setrlimit(resource.RLIMIT_AS, (b, b))
+        try:
+            import ctypes
+            ctypes.CDLL(None).prctl(1, signal.SIGKILL)    # PR_SET_PDEATHSIG
+        except (OSError, AttributeError):
+            pass
     return f
 
 
