@@ -18,6 +18,10 @@ one given) and a few beyond; where the control graph has no cycle, also at
 step_bound(), past which no plan goes, so that the least cost is over all
 plans (within the stack limit).
 
+For a first plan with several tasks, a second search with the tasks one
+after the other (refine.lp's seq(t)) runs beside the interleaved one,
+sharing the solver's effort (see solve_facts).
+
 What comes back has the Prolog engine's shape (PlanResult: status, plan,
 refinement trees, stats), with the ASP figures in `stats.asp`.
 """
@@ -103,13 +107,15 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     info["step_bound"] = bound[0] if bound else None
     opts = dict(optimal=optimal, horizon=horizon, max_horizon=max_horizon,
                 time_limit=None if time_limit is None else max(0.0, time_limit - g.seconds),
-                max_level=max_level, slack=slack, bound=bound[0] if bound else None)
+                max_level=max_level, slack=slack, bound=bound[0] if bound else None,
+                tasks=len(g.tasks))
     if memory_limit_mb:
         out = _solve_in_child(g.facts, opts, memory_limit_mb)
     else:
         out = solve_facts(g.facts, opts, progress)
     status = Status(out["status"])
-    for k in ("horizon", "grounding_seconds", "solving_seconds", "ground_size", "undecided_horizons"):
+    for k in ("horizon", "grounding_seconds", "solving_seconds", "ground_size", "undecided_horizons",
+              "sequential"):
         info[k] = out.get(k)
     if out.get("error"):
         info["error"] = out["error"]
@@ -274,11 +280,21 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     time_limit = opts.get("time_limit")
     t_start = time.perf_counter()
     deadline = None if time_limit is None else t_start + time_limit
-    ctl = clingo.Control(["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"] + opts.get("clingo_args", []))
-    ctl.configuration.solve.opt_mode = "opt" if optimal else "ignore"
-    ctl.add("base", [], facts)
-    if opts.get("encoding") != "flat":   # flat rules (logic/flat.pl) come whole
-        ctl.load(str(ENCODING))
+    args = ["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"] + opts.get("clingo_args", [])
+    flat = opts.get("encoding") == "flat"      # flat rules (logic/flat.pl) come whole
+    main = _Search(clingo.Control(args), facts, flat, optimal)
+    searches = [main]
+    # A first plan for several tasks: a second search, over a second
+    # control with the tasks one after the other (refine.lp's seq(t)), runs
+    # beside the interleaved one, each horizon by horizon; the one that has
+    # spent less (in the solver's conflicts) goes next. Sequential plans
+    # are a far smaller search, so where one exists it is found long
+    # before the interleaved search has refuted the short horizons; where
+    # none does (the notes' two robots), its refutations cost next to
+    # nothing and the interleaved search goes on at its own pace.
+    if not optimal and horizon is None and opts.get("tasks", 1) > 1 and not flat \
+            and opts.get("sequential_first", True):
+        searches.insert(0, _Search(clingo.Control(args), facts, flat, False, sequential=True))
     grounding = solving = 0.0
     best: dict = {}
 
@@ -290,26 +306,25 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     def timed_out() -> bool:
         return deadline is not None and time.perf_counter() > deadline
 
+    def remaining() -> Optional[float]:
+        return None if deadline is None else max(0.0, deadline - time.perf_counter())
+
     status: Optional[Status] = None
-    unknown: list[int] = []          # horizons left undecided (see budget below)
-    conflicts = 0                    # the solver's conflicts so far
     error = None
-    t = 0
+    found: Optional[_Search] = None
+    sr = main
     try:
         g0 = time.perf_counter()
-        if horizon is not None:
-            parts = [("base", [])] + [("step", [clingo.Number(k)]) for k in range(1, horizon + 1)]
-            ctl.ground(parts + [("check", [clingo.Number(horizon)])])
-            t = horizon
-        else:
-            ctl.ground([("base", []), ("check", [clingo.Number(0)])])
+        for sr in searches:
+            sr.grow(0, horizon if horizon is not None else 0)
         grounding += time.perf_counter() - g0
         while True:
-            if progress:
+            sr = min((x for x in searches if x.alive), key=lambda x: x.effort)
+            t = sr.t
+            if progress and sr is main:
                 progress(t)
-            ctl.assign_external(clingo.Function("query", [clingo.Number(t)]), True)
+            sr.ctl.assign_external(clingo.Function("query", [clingo.Number(t)]), True)
             s0 = time.perf_counter()
-            remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
             # a horizon below the last one tried may take long to prove
             # plan-free: give it as much search as was done so far, counted
             # in conflicts (so that the answer does not depend on how busy
@@ -317,45 +332,44 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
             # plan is easier found)
             budget = None
             if horizon is None and t < max_horizon:
-                budget = max(MIN_CONFLICTS, conflicts)
-            finished, res = _solve(ctl, on_model, remaining, budget)
-            conflicts += _conflicts(ctl)
+                budget = max(MIN_CONFLICTS, sr.conflicts)
+            finished, res = _solve(sr.ctl, on_model, remaining(), budget)
+            sr.spent(_conflicts(sr.ctl))
             solving += time.perf_counter() - s0
             if budget is not None and res.unknown and not res.satisfiable and not timed_out():
-                unknown.append(t)              # undecided: try further out
+                sr.undecided.append(t)         # undecided: try further out
             if res.satisfiable and optimal and not (finished and res.exhausted) \
                     and budget is not None and not timed_out():
                 # a plan at this horizon: now the whole remaining time
                 # for proving the least cost
                 s0 = time.perf_counter()
-                remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-                finished, res2 = _solve(ctl, on_model, remaining)
+                finished, res2 = _solve(sr.ctl, on_model, remaining())
                 solving += time.perf_counter() - s0
                 if res2.satisfiable:
                     res = res2
             if res.satisfiable:
-                status = Status.SOLVED
+                status, found = Status.SOLVED, sr
                 best["exhausted"] = res.exhausted and finished
                 best["horizon"] = t
                 if optimal and horizon is None and (slack > 0 or opts.get("bound")):
-                    _widen(ctl, t, slack, best, on_model, deadline, opts.get("bound"))
+                    _widen(sr.ctl, t, slack, best, on_model, deadline, opts.get("bound"))
                 break
             if not finished:
                 status = Status.TIME_LIMIT
                 break
             if horizon is not None or t >= max_horizon:
-                status = Status.DEPTH_LIMIT     # no plan within the horizon
-                break
+                sr.alive = False               # no plan within the horizon
+                if sr is main:
+                    status = Status.DEPTH_LIMIT
+                    break
+                continue
             if timed_out():
                 status = Status.TIME_LIMIT
                 break
-            ctl.release_external(clingo.Function("query", [clingo.Number(t)]))
-            t_next = min(max_horizon, t + 1 if t < 4 else t + max(1, t // 2))
+            sr.ctl.release_external(clingo.Function("query", [clingo.Number(t)]))
             g0 = time.perf_counter()
-            ctl.ground([("step", [clingo.Number(k)]) for k in range(t + 1, t_next + 1)]
-                       + [("check", [clingo.Number(t_next)])])
+            sr.grow(t + 1, min(max_horizon, t + 1 if t < 4 else t + max(1, t // 2)))
             grounding += time.perf_counter() - g0
-            t = t_next
     except RuntimeError as e:
         if not _memory_error(e):
             raise EngineError(f"clingo: {e}") from None
@@ -363,19 +377,22 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     except MemoryError as e:
         status, error = Status.MEMORY_LIMIT, str(e) or "out of memory"
 
+    # the figures of the search that found the plan (else the interleaved one)
+    sr = found or main
     ground_size = None
     if status is not Status.MEMORY_LIMIT:
         with contextlib.suppress(Exception):
-            ground_size = {k: int(_statistic(ctl, ("problem", "lp", k))) for k in ("atoms", "rules")}
+            ground_size = {k: int(_statistic(sr.ctl, ("problem", "lp", k))) for k in ("atoms", "rules")}
         if ground_size is None:
             with contextlib.suppress(KeyError, TypeError, RuntimeError):
-                lp = ctl.statistics["problem"]["lp"]
+                lp = sr.ctl.statistics["problem"]["lp"]
                 ground_size = {"atoms": int(lp["atoms"]), "rules": int(lp["rules"])}
     if status is Status.SOLVED and "symbols" not in best:
         status = Status.TIME_LIMIT
-    out = {"status": status.value, "horizon": best.get("horizon", t),
+    out = {"status": status.value, "horizon": best.get("horizon", sr.t),
            "grounding_seconds": round(grounding, 6), "solving_seconds": round(solving, 6),
-           "ground_size": ground_size, "undecided_horizons": unknown, "error": error}
+           "ground_size": ground_size, "undecided_horizons": sr.undecided, "error": error,
+           "sequential": sr.sequential}
     if status is Status.SOLVED:
         out.update(symbols=best["symbols"], cost=best["cost"], proven=best.get("proven"),
                    exhausted=best.get("exhausted"), covered=best.get("covered"),
@@ -384,6 +401,40 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
 
 
 MIN_CONFLICTS = 2000       # the least a horizon below a plan gets
+
+
+class _Search:
+    """One multi-shot search of solve_facts: a control over the facts and
+    the encoding (with refine.lp's seq(t) when `sequential`), the horizon
+    it is at, and what it has spent."""
+
+    def __init__(self, ctl, facts: str, flat: bool, optimal: bool, sequential: bool = False):
+        self.ctl, self.sequential = ctl, sequential
+        ctl.configuration.solve.opt_mode = "opt" if optimal else "ignore"
+        ctl.add("base", [], facts)
+        if not flat:
+            ctl.load(str(ENCODING))
+        self.t = 0
+        self.conflicts = 0             # the solver's conflicts so far
+        self.effort = 0                # conflicts, and one for each solve call
+        self.undecided: list[int] = [] # horizons left undecided (the budget ran out)
+        self.alive = True
+
+    def grow(self, first: int, last: int) -> None:
+        """Ground base (first = 0), the steps first..last and the check at last."""
+        import clingo
+
+        parts = [("base", [])] if first == 0 else []
+        for k in range(max(first, 1), last + 1):
+            parts.append(("step", [clingo.Number(k)]))
+            if self.sequential:
+                parts.append(("seq", [clingo.Number(k)]))
+        self.ctl.ground(parts + [("check", [clingo.Number(last)])])
+        self.t = last
+
+    def spent(self, conflicts: int) -> None:
+        self.conflicts += conflicts
+        self.effort += conflicts + 1
 
 _FACT = re.compile(r"\b(o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|"
                    r"inst|entry|root|goal_task)\(([-0-9,\s]*)\)\s*\.")

@@ -17,6 +17,7 @@
 %   step(t)     the step from t-1 to t
 %   check(t)    with the external query(t): every thread has finished at t,
 %               and the problem's goal (pgoal/1) holds there
+%   seq(t)      (a second search only) the root tasks one after the other
 % Constants: maxlevel (stack depth per thread), maxfork (nesting of
 % concurrent statements).
 
@@ -29,6 +30,10 @@ thread(r(K)) :- root(K, _).
 tdepth(r(K), 0) :- root(K, _).
 thread(c(P, N, I, B)) :- thread(P), tdepth(P, D), D < maxfork, o_branch(N, I, B, _).
 tdepth(c(P, N, I, B), D + 1) :- thread(c(P, N, I, B)), tdepth(P, D).
+
+% the root task a thread belongs to (for seq(t) below)
+root_of(r(K), K) :- root(K, _).
+root_of(c(P, N, I, B), K) :- thread(c(P, N, I, B)), root_of(P, K).
 
 fr(r(K), 1, N, 0) :- root(K, N).
 top(r(K), 1, 0) :- root(K, _).
@@ -219,6 +224,12 @@ dep(t-2) :- move(Th, t-1), not active(Th, t-2), t > 1.
 % cost of the plan (plan length when actions have the default cost 1)
 cost(A, K, t-1) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), acost(A, C, K).
 #minimize { K, A, t-1 : cost(A, K, t-1) }.
+
+% seq(t), grounded with step(t) by a second search only (actor/asp.py,
+% for a first plan with several tasks): the root tasks one after the
+% other, in order (their concurrent branches still interleave).
+#program seq(t).
+:- move(Th, t-1), root_of(Th, K), running(r(K2), t-1), K2 < K.
 
 #program check(t).
 #external query(t).

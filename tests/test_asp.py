@@ -47,6 +47,26 @@ def test_interleaving_finds_the_notes_plan_that_serpe_cannot():
     assert [t.task for t in r.trees] == ["put_in_pile(r1,c1,p2)", "put_in_pile(r2,c3,p1)"]
     for t, robot in zip(r.trees, ("r1", "r2")):
         assert all(f"({robot}," in n.action for n in t.walk() if n.kind == "action")
+    first = plan_asp(dom)                   # a first plan: no sequential one to find
+    assert first.solved and first.valid and first.stats.asp["sequential"] is False
+
+
+def test_a_first_plan_for_several_tasks_is_sought_one_task_after_the_other_too(tmp_path):
+    """Beside the interleaved search, one with the tasks in sequence: it
+    finds such a plan (as SeRPE's are) without refuting every short
+    interleaving first. Its plan is each tree's actions, tree after tree."""
+    from actor.generate import containers_problem
+    f = tmp_path / "c4.pl"
+    f.write_text(containers_problem(4, 7))
+    dom = load_domain(f)
+    r = plan_asp(dom, time_limit=60)
+    assert r.solved and r.valid, r.validation_errors
+    assert r.stats.asp["sequential"] is True
+    assert r.plan == [n.action for t in r.trees for n in t.walk() if n.kind == "action"]
+    f2 = tmp_path / "c2.pl"
+    f2.write_text(containers_problem(2, 7))
+    o = plan_asp(load_domain(f2), optimal=True)         # the least cost: interleaved only
+    assert o.solved and o.stats.asp["optimal"] and o.stats.asp["sequential"] is False
 
 
 def test_concurrent_branches_are_interleaved():
