@@ -87,14 +87,17 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
              time_limit: Optional[float] = 60.0, memory_limit_mb: Optional[int] = None,
              max_level: int = 40, validate: bool = True,
              progress: Optional[Callable[[int], None]] = None,
-             grounded: Optional[Grounded] = None, slack: int = 6) -> PlanResult:
+             grounded: Optional[Grounded] = None, slack: int = 6,
+             sequential: bool = True) -> PlanResult:
     """Plan with clingo. `horizon`: solve at exactly this many steps (a plan
     may finish earlier); otherwise grow it from 0 up to `max_horizon`. With
     `optimal` and no `horizon`, the least cost is sought up to `slack` steps
     beyond the first horizon with a plan (a cheaper plan may need more
     steps of the refinement stacks). With `memory_limit_mb`, clingo runs in
     a child process under that address-space limit: running out of memory
-    ends that process, and the answer is memory_limit."""
+    ends that process, and the answer is memory_limit. `sequential`
+    (several tasks, a first plan): also search with the tasks one after
+    the other, beside the interleaved search (False: that one alone)."""
     t_start = time.perf_counter()
     if memory_limit_mb:
         prestart_solver()             # its start overlaps the control graph's
@@ -108,7 +111,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     opts = dict(optimal=optimal, horizon=horizon, max_horizon=max_horizon,
                 time_limit=None if time_limit is None else max(0.0, time_limit - g.seconds),
                 max_level=max_level, slack=slack, bound=bound[0] if bound else None,
-                tasks=len(g.tasks))
+                tasks=len(g.tasks), sequential_first=sequential)
     if memory_limit_mb:
         out = _solve_in_child(g.facts, opts, memory_limit_mb)
     else:
@@ -272,7 +275,11 @@ def _plain(sym):
 def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]] = None) -> dict:
     """The multi-shot solving loop over the facts of a control graph; plain
     data out: status, the shown atoms of the best model, cost, horizon,
-    ground size and times."""
+    ground size and times. `opts`: optimal, horizon, max_horizon, slack,
+    time_limit, max_level, bound (step_bound's), tasks (how many root
+    tasks: more than one, and no optimum asked, adds the sequential
+    search), sequential_first (False: the interleaved search alone),
+    encoding ("flat": the facts are a whole flat program)."""
     import clingo
 
     optimal, horizon = opts.get("optimal", False), opts.get("horizon")
@@ -280,7 +287,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     time_limit = opts.get("time_limit")
     t_start = time.perf_counter()
     deadline = None if time_limit is None else t_start + time_limit
-    args = ["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"] + opts.get("clingo_args", [])
+    args = ["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"]
     flat = opts.get("encoding") == "flat"      # flat rules (logic/flat.pl) come whole
     main = _Search(clingo.Control(args), facts, flat, optimal)
     searches = [main]

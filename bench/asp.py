@@ -8,8 +8,9 @@ Three tables:
             exactly that horizon (the multi-shot solver grows it the same
             way, one part per step)
   engines   generated containers problems with 1 to N put_in_pile tasks:
-            SeRPE's time and plan length, the ASP engine's (first plan, and
-            --optimal), their ratio; then the same problems from the command
+            SeRPE's time and plan length, the ASP engine's (first plan, the
+            first plan by the interleaved search alone, and --optimal),
+            their ratio; then the same problems from the command
             line (`rae plan FILE --backend prolog|asp`, start to end)
   dead ends n independent choices checked only at the end: depth-first
             search meets 2^n - 1 failing checks, clingo propagates the check
@@ -73,14 +74,15 @@ def horizon_table(dom, name: str, horizons) -> None:
 def engines_table(max_tasks: int, tmp: Path) -> None:
     print("\ncontainers with k containers, a put_in_pile task each (seed 7): SeRPE against clingo")
     print(f"{'k':>3} {'serpe s':>8} {'len':>4} {'asp s':>7} {'len':>4} {'ratio':>7} "
-          f"{'opt s':>7} {'len':>4} {'proved':>6}")
+          f"{'inter s':>8} {'opt s':>7} {'len':>4} {'proved':>6}")
     for k in range(1, max_tasks + 1):
         dom = problem(tmp, f"c{k}.pl", containers_problem(k, 7))
         s, ts = timed(lambda: dom.plan(validate=False))
         a, ta = timed(lambda: plan_asp(dom, validate=False, time_limit=60))
+        _, ti = timed(lambda: plan_asp(dom, validate=False, time_limit=60, sequential=False))
         o, to = timed(lambda: plan_asp(dom, validate=False, optimal=True, time_limit=60))
         print(f"{k:>3} {ts:>8.3f} {len(s.plan):>4} {ta:>7.2f} {len(a.plan):>4} {ta / ts:>7.0f} "
-              f"{to:>7.2f} {len(o.plan):>4} {str(o.stats.asp.get('optimal')):>6}")
+              f"{ti:>8.2f} {to:>7.2f} {len(o.plan):>4} {str(o.stats.asp.get('optimal')):>6}")
 
 
 def command_line_table(max_tasks: int, tmp: Path) -> None:

@@ -65,8 +65,11 @@ def test_a_first_plan_for_several_tasks_is_sought_one_task_after_the_other_too(t
     assert r.plan == [n.action for t in r.trees for n in t.walk() if n.kind == "action"]
     f2 = tmp_path / "c2.pl"
     f2.write_text(containers_problem(2, 7))
-    o = plan_asp(load_domain(f2), optimal=True)         # the least cost: interleaved only
+    two = load_domain(f2)
+    o = plan_asp(two, optimal=True)                     # the least cost: interleaved only
     assert o.solved and o.stats.asp["optimal"] and o.stats.asp["sequential"] is False
+    i = plan_asp(two, sequential=False)                 # asked for the interleaved search alone
+    assert i.solved and i.valid and i.stats.asp["sequential"] is False
 
 
 def test_concurrent_branches_are_interleaved():
