@@ -182,11 +182,21 @@ parse_tasks(D, "", Tasks) :- !,
     (   Tasks == [] -> throw(bad_input("no task given: use --task, or task/1 facts in the problem")) ; true ).
 parse_tasks(D, Text, Tasks) :-
     catch(read_domain_term(Text, Term, [variable_names(_)]), E,
-          ( message_to_codes(E, M), format(string(Msg), "bad task ~w: ~w", [Text, M]),
+          ( task_error_text(E, M), format(string(Msg), "bad task ~w: ~w", [Text, M]),
             throw(bad_input(Msg)) )),
     (   ground(Term) -> true ; throw(bad_input("a task must be ground")) ),
     comma_list(Term, Tasks),              % "t1, t2": the tasks in sequence
     maplist(check_task(D), Tasks).
+
+%  A task's text that does not read, in one line: what is wrong and where.
+task_error_text(error(syntax_error(What), Ctx), M) :- !,
+    (   atom(What) -> atomic_list_concat(Ws, '_', What), atomic_list_concat(Ws, ' ', W)
+    ;   format(string(W), "~w", [What])
+    ),
+    (   Ctx = string(_, Off) -> Col is Off + 1, format(string(M), "syntax error: ~w near character ~w", [W, Col])
+    ;   format(string(M), "syntax error: ~w", [W])
+    ).
+task_error_text(E, M) :- message_to_codes(E, M).
 
 comma_list((A, B), [A|Ts]) :- !, comma_list(B, Ts).
 comma_list(T, [T]).

@@ -4,6 +4,7 @@ import re
 import textwrap
 
 import pytest
+from conftest import DOMAINS
 
 BASE = """\
 type(robot, [r1]).
@@ -141,6 +142,20 @@ def test_bad_task(rae, tmp_path, task, fragment):
     code, _, err = rae("plan", d, "--task", task)
     assert code == 20, err
     assert fragment in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1, err        # one line, saying where
+
+
+def test_a_task_that_does_not_read_says_where(rae, tmp_path):
+    d = tmp_path / "d.pl"
+    d.write_text(BASE)
+    code, _, err = rae("plan", d, "--task", "go(r1")
+    assert code == 20 and "syntax error: operator expected near character" in err
+
+
+def test_a_negative_memory_limit_is_a_usage_error(rae):
+    code, _, err = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)",
+                       "--backend", "asp", "--memory-limit", "-5")
+    assert code == 2 and "--memory-limit must be" in err and "Traceback" not in err
 
 
 def test_no_task_anywhere(rae, tmp_path):
