@@ -633,22 +633,19 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
     # then the call that pushed the next level; then the outcome that ends
     # the step, the return of the top frame, and the frames left as it
     # unwinds (pop/3), from the top down.
-    succ: dict = {}
+    succ: dict = {}                              # (thread, level, step) -> {node: return point}
     for name, args in symbols:
         if name == "skipto":
             th, level, n, n2, t = args
-            succ[(th, level, t, n)] = n2
-    order: dict = {}
-    for (th, level, t, n) in succ:
-        if (th, level, t) in order:
-            continue
-        nodes = {k[3] for k in succ if k[:3] == (th, level, t)}
-        first = next(iter(nodes - {succ[(th, level, t, k)] for k in nodes}), None)
-        seq, k = [], first
-        while k in nodes and k not in seq:
+            succ.setdefault((th, level, t), {})[n] = n2
+    order: dict = {}                             # (thread, level, step) -> {node: position}
+    for key, nxt in succ.items():
+        k = next(iter(set(nxt) - set(nxt.values())), None)   # the one no other leads to
+        seq: list = []
+        while k in nxt and k not in seq:
             seq.append(k)
-            k = succ[(th, level, t, k)]
-        order[(th, level, t)] = {k: i for i, k in enumerate(seq)}
+            k = nxt[k]
+        order[key] = {n: i for i, n in enumerate(seq)}
     rank = {"call": 0, "scall": 0, "reached": 0, "act": 1, "clcall": 1, "fork": 1, "ret": 2, "pop": 3}
     events = []
     for name, args in symbols:

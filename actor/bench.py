@@ -7,6 +7,7 @@ competition's agile score: 1 if solved in under a second, else
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
@@ -92,11 +93,9 @@ def _limit_memory(gib: float) -> Callable[[], None]:
     def f():
         b = int(gib * 2**30)
         resource.setrlimit(resource.RLIMIT_AS, (b, b))
-        try:
+        with contextlib.suppress(OSError, AttributeError):    # not Linux: no such call
             import ctypes
             ctypes.CDLL(None).prctl(1, signal.SIGKILL)    # PR_SET_PDEATHSIG
-        except (OSError, AttributeError):
-            pass
     return f
 
 
