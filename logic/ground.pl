@@ -44,7 +44,7 @@ only, and the symbol tables turn the answer back into terms.
 The fact interface is documented in logic/README-asp.md.
 */
 
-:- dynamic g_id/4, g_next/2, g_dom/2, g_fact/2, g_todo/2, g_new_value/2.
+:- dynamic g_dom/2, g_todo/2, g_new_value/2.
 
 %! ground_program(+D, +S0, +Tasks, +Options, -Program) is det.
 %  Program = program(FactsText, Symbols, Stats).
@@ -64,14 +64,14 @@ ground_program(D, S0, Tasks, Options, Program) :-
 option_value(K, Options, Def, V) :- ( Opt =.. [K, V0], memberchk(Opt, Options) -> V = V0 ; V = Def ).
 
 reset :-
-    retractall(g_id(_, _, _, _)), retractall(g_next(_, _)), retractall(g_dom(_, _)),
-    retractall(g_fact(_, _)), retractall(g_todo(_, _)), retractall(g_new_value(_, _)).
+    retractall(g_dom(_, _)), retractall(g_todo(_, _)), retractall(g_new_value(_, _)),
+    new_tables.
 
 %  Compile; when an unbounded state variable met a new value, widen its
 %  domain and compile again.
 fixpoint(D, S0, Tasks, VLimit, NLimit, Round) :-
-    retractall(g_id(_, _, _, _)), retractall(g_next(_, _)), retractall(g_fact(_, _)),
     retractall(g_todo(_, _)), retractall(g_new_value(_, _)),
+    new_tables,
     compile_all(D, S0, Tasks, NLimit),
     (   g_new_value(_, _)
     ->  forall(retract(g_new_value(SV, V)),
@@ -90,31 +90,65 @@ fixpoint(D, S0, Tasks, VLimit, NLimit, Round) :-
 
 % ------------------------------------------------------------ ids
 
+%  The ids and the facts live in two tries (global variables ground_ids,
+%  ground_facts), which look a term up as a variant in one walk: no
+%  numbering of variables, no hash to compute, no clause to assert (the
+%  dynamic predicates they replace cost a quarter of a small graph's time,
+%  mostly in assertz/1). A fact's value is its place in the order facts
+%  were made, which the output keeps. The counters of each kind of id are
+%  the arguments of the global term ground_next.
+new_tables :-
+    trie_new(Ids), trie_new(Facts),
+    nb_setval(ground_ids, Ids), nb_setval(ground_facts, Facts),
+    nb_setval(ground_next, next(0, 0, 0, 0, 0, 0, 0, 0)).
+
+kind_arg(node, 1).
+kind_arg(task, 2).
+kind_arg(action, 3).
+kind_arg(cond, 4).
+kind_arg(sv, 5).
+kind_arg(value, 6).
+kind_arg(method, 7).
+kind_arg(fact, 8).
+
+%  The last id given of a kind.
+last_id(Kind, N) :- nb_getval(ground_next, C), kind_arg(Kind, A), arg(A, C, N).
+
+next_id(Kind, Id) :-
+    nb_getval(ground_next, C), kind_arg(Kind, A), arg(A, C, N0),
+    Id is N0 + 1, nb_setarg(A, C, Id).
+
 id(Kind, Term, Id) :-
-    variant_key(Term, Key),
-    term_hash(Key, H),
-    (   g_id(H, Kind, Key, Id0) -> Id = Id0
-    ;   ( retract(g_next(Kind, N0)) -> true ; N0 = 0 ),
-        Id is N0 + 1, assertz(g_next(Kind, Id)),
-        assertz(g_id(H, Kind, Key, Id)),
-        (   memberchk(Kind, [node, task, action]) -> assertz(g_todo(Kind, Key)) ; true )
+    nb_getval(ground_ids, T),
+    (   trie_lookup(T, Kind-Term, Id0) -> Id = Id0
+    ;   next_id(Kind, Id),
+        trie_insert(T, Kind-Term, Id),
+        (   memberchk(Kind, [node, task, action]) -> assertz(g_todo(Kind, Term)) ; true )
     ).
 
-%  g_id(Hash, Kind, Key, Id) and g_fact(Hash, Fact) lead with the
-%  term_hash/2 of the key or fact, so that looking one up is one hashed
-%  index step (indexed on a compound, a lookup compared every key with the
-%  same name: a generated containers problem with 2 tasks, 711 M -> 650 M
-%  instructions a graph).
-id_of(Kind, Key, Id) :- term_hash(Key, H), g_id(H, Kind, Key, Id).
+id_of(Kind, Key, Id) :- nb_getval(ground_ids, T), trie_lookup(T, Kind-Key, Id).
 
-has_fact(F) :- term_hash(F, H), g_fact(H, F).
+%  The ids of a kind: Key-Id pairs, in the order they were given.
+ids(Kind, Pairs) :-
+    nb_getval(ground_ids, T),
+    findall(Id-Key, trie_gen(T, Kind-Key, Id), L),
+    keysort(L, Sorted),
+    findall(Key-Id, member(Id-Key, Sorted), Pairs).
 
-variant_key(T, K) :-
-    (   ground(T) -> K = T                  % most keys: nothing to number
-    ;   copy_term(T, K), numbervars(K, 0, _)
+has_fact(F) :- nb_getval(ground_facts, T), trie_lookup(T, F, _).
+
+fact(F) :-
+    nb_getval(ground_facts, T),
+    (   trie_lookup(T, F, _) -> true
+    ;   next_id(fact, K), trie_insert(T, F, K)
     ).
 
-fact(F) :- term_hash(F, H), ( g_fact(H, F) -> true ; assertz(g_fact(H, F)) ).
+%  The facts, in the order they were made.
+facts(Fs) :-
+    nb_getval(ground_facts, T),
+    findall(K-F, trie_gen(T, F, K), L),
+    keysort(L, Sorted),
+    findall(F, member(_-F, Sorted), Fs).
 
 % ------------------------------------------------------------ domains
 
@@ -233,7 +267,7 @@ work(D, NLimit) :-
     ->  (   b_getval(ground_instances_only, true), Kind == node
         ->  work(D, NLimit)                 % Instances: the task's methods only
         ;
-        (   Kind == node, g_next(node, NN), NN > NLimit
+        (   Kind == node, last_id(node, NN), NN > NLimit
         ->  format(string(M), "the control graph has more than ~w nodes (a body that builds ever new continuations?); the ASP engine cannot ground it", [NLimit]),
             throw(bad_input(M))
         ;   true
@@ -246,13 +280,13 @@ work(D, NLimit) :-
 
 compile(node, Key, D) :-
     id_of(node, Key, N),
-    unnumber(Key, Owner-Code),
+    copy_term(Key, Owner-Code),
     sym_leaves(R, S, node_step(D, S, Owner, Code, R), Leaves),
     forall(nth1(I, Leaves, leaf(A, [R1|_])),
            ( cond_id(A, C), fact(out(N, I, C)), outcome(R1, N, I, Owner, D) )).
 compile(task, Key, D) :-
     id_of(task, Key, TI),
-    unnumber(Key, T),
+    copy_term(Key, T),
     (   T = achieve(G)
     ->  fact(goal_task(TI)), Owner = goal(G),
         classical_actions(D),
@@ -305,7 +339,6 @@ ground_instance(H) :-
         throw(bad_input(M))
     ).
 
-unnumber(K, T) :- varnumbers(K, T).
 
 %  One step of a node's code, as SeRPE's Progress-to-finish takes it: a
 %  goal's truth first, then body_step/5.
@@ -361,20 +394,22 @@ compile_problem_goal(D) :-
 
 program(D, S0, program(Text, Symbols, Stats)) :-
     % the initial state and the value domains of the state variables met
-    forall(g_id(_, sv, SV, I),
+    ids(sv, SVIds),
+    forall(member(SV-I, SVIds),
            ( ( state_var_value(D, S0, SV, V0) -> true ; V0 = '$undef' ),
              value_id(V0, J), fact(init(I, J)),
              domain_of(SV, Vs),
              forall(member(V, Vs), ( value_id(V, K), fact(value(I, K)) )) )),
-    findall(F, ( g_fact(_, F), F \= method_info(_, _, _, _), F \== cl_actions_done ), Fs),
+    facts(All),
+    findall(F, ( member(F, All), F \= method_info(_, _, _, _), F \== cl_actions_done ), Fs),
     with_output_to(string(Text), forall(member(F, Fs), ( write_canonical(F), write('. ') ))),
-    findall(I-A, g_id(_, action, A, I), As),
-    findall(I-T, ( g_id(_, task, K, I), unnumber(K, T) ), Ts),
-    findall(M-info(H, T, Bs), g_fact(_, method_info(M, H, T, Bs)), Ms),
-    findall(I-SV, g_id(_, sv, SV, I), SVs),
-    findall(I-V, g_id(_, value, V, I), Vals),
+    ids(action, AIds), findall(I-A, member(A-I, AIds), As),
+    ids(task, TIds), findall(I-T, member(T-I, TIds), Ts),
+    findall(M-info(H, T, Bs), member(method_info(M, H, T, Bs), All), Ms),
+    ids(sv, SVIds2), findall(I-SV, member(SV-I, SVIds2), SVs),
+    ids(value, VIds), findall(I-V, member(V-I, VIds), Vals),
     Symbols = symbols(As, Ts, Ms, SVs, Vals),
-    count_solutions(g_id(_, node, _, _), NN),
-    count_solutions(g_id(_, cond, _, _), NC),
+    last_id(node, NN),
+    last_id(cond, NC),
     length(Fs, NF),
     Stats = stats(NN, NC, NF).
