@@ -170,6 +170,10 @@ def test_random_small_problems_agree(tmp_path, seed):
     if asp.solved:
         assert asp.valid, asp.validation_errors
         assert len(asp.plan) <= len(serpe.plan)
+    first = plan_asp(dom, max_horizon=60, time_limit=20)    # with several tasks, two searches
+    assert first.solved == serpe.solved
+    if first.solved:
+        assert first.valid, first.validation_errors
 
 
 def test_horizon_and_time_limits_are_reported():
