@@ -118,7 +118,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
         out = solve_facts(g.facts, opts, progress)
     status = Status(out["status"])
     for k in ("horizon", "grounding_seconds", "solving_seconds", "ground_size", "undecided_horizons",
-              "sequential"):
+              "sequential", "searches"):
         info[k] = out.get(k)
     if out.get("error"):
         info["error"] = out["error"]
@@ -399,7 +399,10 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     out = {"status": status.value, "horizon": best.get("horizon", sr.t),
            "grounding_seconds": round(grounding, 6), "solving_seconds": round(solving, 6),
            "ground_size": ground_size, "undecided_horizons": sr.undecided, "error": error,
-           "sequential": sr.sequential}
+           "sequential": sr.sequential,
+           # with two searches, how far each went
+           "searches": {("sequential" if x.sequential else "interleaved"): x.t for x in searches}
+           if len(searches) > 1 else None}
     if status is Status.SOLVED:
         out.update(symbols=best["symbols"], cost=best["cost"], proven=best.get("proven"),
                    exhausted=best.get("exhausted"), covered=best.get("covered"),
@@ -408,6 +411,16 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
 
 
 MIN_CONFLICTS = 2000       # the least a horizon below a plan gets
+
+
+# Grounding counts in a search's effort: a search whose horizons are
+# refuted by propagation alone (the sequential one, where there is no such
+# plan) would otherwise ground horizon after horizon for nothing (the
+# two-robot example: to horizon 200, 274,000 atoms, while the interleaved
+# search found its plan at 9). Measured here on these programs: about 7 us
+# to ground an atom, 0.2-0.3 ms a conflict, so 25 atoms weigh somewhat
+# less than a conflict's time.
+ATOMS_PER_CONFLICT = 25
 
 
 class _Search:
@@ -423,7 +436,10 @@ class _Search:
             ctl.load(str(ENCODING))
         self.t = 0
         self.conflicts = 0             # the solver's conflicts so far
-        self.effort = 0                # conflicts, and one for each solve call
+        # conflicts, one for each solve call, and one for each
+        # ATOMS_PER_CONFLICT atoms grounded
+        self.effort = 0.0
+        self.atoms = 0
         self.undecided: list[int] = [] # horizons left undecided (the budget ran out)
         self.alive = True
 
@@ -438,8 +454,12 @@ class _Search:
                 parts.append(("seq", [clingo.Number(k)]))
         self.ctl.ground(parts + [("check", [clingo.Number(last)])])
         self.t = last
+        atoms = len(self.ctl.symbolic_atoms)
+        self.effort += (atoms - self.atoms) / ATOMS_PER_CONFLICT
+        self.atoms = atoms
 
     def spent(self, conflicts: int) -> None:
+        """After a solve call: its conflicts."""
         self.conflicts += conflicts
         self.effort += conflicts + 1
 

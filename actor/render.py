@@ -61,7 +61,8 @@ def result_text(result: PlanResult) -> str:
         out = [line]
         if result.solved:
             over = a.get("optimal_over") or "plans within the horizon"
-            out.append(f"cost: {a.get('cost')}" + (f" (optimal over {over})" if a.get("optimal") else ""))
+            out.append(f"cost: {a.get('cost')}" + (f" (optimal over {over})" if a.get("optimal") else "")
+                       + ("; found with the tasks one after the other" if a.get("sequential") else ""))
     else:
         out = [f"status: {result.status.value}  ({s.nodes} nodes, {s.backtracks} backtracks, "
                f"depth {s.depth}, {s.seconds * 1000:.1f} ms)"]

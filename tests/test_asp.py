@@ -49,6 +49,12 @@ def test_interleaving_finds_the_notes_plan_that_serpe_cannot():
         assert all(f"({robot}," in n.action for n in t.walk() if n.kind == "action")
     first = plan_asp(dom)                   # a first plan: no sequential one to find
     assert first.solved and first.valid and first.stats.asp["sequential"] is False
+    # the sequential search, refuted by propagation alone at every horizon,
+    # still pays for grounding them: it stops well short of the largest
+    # (it grounded all 200 while the interleaved search found the plan at 9)
+    searches = first.stats.asp["searches"]
+    assert searches["interleaved"] == first.stats.asp["horizon"]
+    assert searches["sequential"] <= 3 * searches["interleaved"] + 4, searches
 
 
 def test_a_first_plan_for_several_tasks_is_sought_one_task_after_the_other_too(tmp_path):
