@@ -294,11 +294,11 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     # A first plan for several tasks: a second search, over a second
     # control with the tasks one after the other (refine.lp's seq(t)), runs
     # beside the interleaved one, each horizon by horizon; the one that has
-    # spent less (in the solver's conflicts) goes next. Sequential plans
-    # are a far smaller search, so where one exists it is found long
-    # before the interleaved search has refuted the short horizons; where
-    # none does (the notes' two robots), its refutations cost next to
-    # nothing and the interleaved search goes on at its own pace.
+    # spent less (_Search.effort: conflicts, solve calls, atoms grounded)
+    # goes next. Sequential plans are a far smaller search, so where one
+    # exists it is found long before the interleaved search has refuted the
+    # short horizons; where none does (the notes' two robots), propagation
+    # refutes its horizons and it spends only their grounding.
     if not optimal and horizon is None and opts.get("tasks", 1) > 1 and not flat \
             and opts.get("sequential_first", True):
         searches.insert(0, _Search(clingo.Control(args), facts, flat, False, sequential=True))
@@ -359,7 +359,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
                 best["exhausted"] = res.exhausted and finished
                 best["horizon"] = t
                 if optimal and horizon is None and (slack > 0 or opts.get("bound")):
-                    _widen(sr.ctl, t, slack, best, on_model, deadline, opts.get("bound"))
+                    _widen(sr, t, slack, best, on_model, deadline, opts.get("bound"))
                 break
             if not finished:
                 status = Status.TIME_LIMIT
@@ -604,7 +604,7 @@ def _statistic(ctl, path: tuple[str, ...]) -> float:
     return _c_call("double", _lib.clingo_statistics_value_get, stats, key)
 
 
-def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline,
+def _widen(sr: "_Search", t: int, slack: int, best: dict, on_model, deadline,
            bound: Optional[int] = None) -> None:
     """Optimal mode: look for cheaper plans at horizons t+1 .. t+slack, and
     at `bound` (step_bound/1: no plan needs more steps) when there is one.
@@ -622,14 +622,13 @@ def _widen(ctl, t: int, slack: int, best: dict, on_model, deadline,
     for k in horizons:
         if deadline is not None and time.perf_counter() > deadline:
             break
-        ctl.release_external(clingo.Function("query", [clingo.Number(prev)]))
-        ctl.ground([("step", [clingo.Number(j)]) for j in range(prev + 1, k + 1)]
-                   + [("check", [clingo.Number(k)])])
-        ctl.assign_external(clingo.Function("query", [clingo.Number(k)]), True)
+        sr.ctl.release_external(clingo.Function("query", [clingo.Number(prev)]))
+        sr.grow(prev + 1, k)
+        sr.ctl.assign_external(clingo.Function("query", [clingo.Number(k)]), True)
         prev = k
         best.clear()
         remaining = None if deadline is None else max(0.0, deadline - time.perf_counter())
-        done, res = _solve(ctl, on_model, remaining)
+        done, res = _solve(sr.ctl, on_model, remaining)
         if res.satisfiable and "cost" in best and best["cost"] < found["cost"]:
             found = dict(best, exhausted=res.exhausted and done, horizon=k,
                          covered=found.get("covered"))

@@ -158,9 +158,8 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
         _fail(f"error: unknown format {fmt!r}: use text, json or ipc", 2)
     if backend not in ("prolog", "asp", "portfolio"):
         _fail(f"error: unknown backend {backend!r}: use prolog, asp or portfolio", 2)
-    _limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit, horizon=horizon)
-    if memory_limit < 0:
-        _fail(f"error: --memory-limit must be a whole number of megabytes, 0 for none, not {memory_limit}", 2)
+    _limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit, horizon=horizon,
+            memory_limit=memory_limit)
     _writable(dot, "the dot file")
     json_out = json_out or fmt == "json"
     if backend == "asp" and memory_limit:

@@ -113,16 +113,16 @@ class Domain:
 
 def check_limits(**limits) -> None:
     """Search limits are positive numbers (None: no limit): a time limit in
-    seconds, finite; node and depth limits whole numbers, a horizon a
-    whole number from 0. A zero, negative, NaN or infinite one is refused
-    by name, not searched with."""
+    seconds, finite; node and depth limits whole numbers, a horizon and a
+    memory limit (megabytes, 0: none) whole numbers from 0. A zero,
+    negative, NaN or infinite one is refused by name, not searched with."""
     for name, v in limits.items():
         if v is None:
             continue
         flag = "--" + name.replace("_", "-")
         if isinstance(v, bool) or not isinstance(v, numbers.Real):
             raise RaeError(f"{flag} must be a number, not {v!r}")
-        least = 0 if name == "horizon" else 1
+        least = 0 if name in ("horizon", "memory_limit") else 1
         if name == "time_limit":
             if not math.isfinite(v) or v <= 0:
                 raise RaeError(f"{flag} must be a positive number of seconds, not {v}")
