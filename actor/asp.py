@@ -76,6 +76,15 @@ def ground(domain, task: Optional[str] = None) -> Grounded:
         seconds=time.perf_counter() - t0)
 
 
+_ROOT = re.compile(r"(?:^|\s)root\(")
+
+
+def _roots(facts: str) -> int:
+    """The root threads: one for each task, or one for all of them when
+    they are a total order (an HDDL problem's, ground.pl)."""
+    return len(_ROOT.findall(facts))
+
+
 def _memory_error(e: BaseException) -> bool:
     text = str(e).lower()
     return isinstance(e, MemoryError) or any(
@@ -111,7 +120,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     opts = dict(optimal=optimal, horizon=horizon, max_horizon=max_horizon,
                 time_limit=None if time_limit is None else max(0.0, time_limit - g.seconds),
                 max_level=max_level, slack=slack, bound=bound[0] if bound else None,
-                tasks=len(g.tasks), sequential_first=sequential)
+                tasks=_roots(g.facts), sequential_first=sequential)
     if memory_limit_mb:
         out = _solve_in_child(g.facts, opts, memory_limit_mb)
     else:
@@ -126,7 +135,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     trees: list[TreeNode] = []
     info["optimal"] = False
     if status is Status.SOLVED:
-        plan, trees = _decode(out["symbols"], g, len(g.tasks))
+        plan, trees = _decode(out["symbols"], g, _roots(g.facts))
         info["cost"] = out["cost"][0] if out["cost"] else len(plan)
         # the search ran to its end: the last model's cost is the least
         # (a plan of cost 0 cannot be bettered: costs are not negative)
@@ -641,7 +650,7 @@ def _widen(sr: "_Search", t: int, slack: int, best: dict, on_model, deadline,
     best.update(found)
 
 
-def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode]]:
+def _decode(symbols, g: Grounded, nthreads: int) -> tuple[list[str], list[TreeNode]]:
     """The plan and the refinement trees from the shown atoms of a model
     (as plain (name, args) data): act/3, call/5, scall/6, reached/5,
     clcall/3, ret/2, pop/3, fork/4 (skipto/5 orders a step's skips),
@@ -682,8 +691,8 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
             key = (0, 0)
         events.append((t, rank[name], key, name, args))
     events.sort(key=lambda e: e[:3])
-    roots: list[list[TreeNode]] = [[] for _ in range(ntasks)]
-    stacks: dict = {("r", (k + 1,)): [roots[k]] for k in range(ntasks)}
+    roots: list[list[TreeNode]] = [[] for _ in range(nthreads)]
+    stacks: dict = {("r", (k + 1,)): [roots[k]] for k in range(nthreads)}
     forks: dict = {}
     plan: list[str] = []
 
@@ -722,7 +731,8 @@ def _decode(symbols, g: Grounded, ntasks: int) -> tuple[list[str], list[TreeNode
             node = TreeNode(kind="concurrent", branches=[])
             st[-1].append(node)
             forks[(th, args[1], args[2])] = node
-    trees = [r[0] for r in roots if r]
+    # a root thread's code is its task, or all the tasks in their order
+    trees = [node for r in roots for node in r]
     return plan, trees
 
 

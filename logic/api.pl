@@ -227,8 +227,8 @@ rae_ground(D, TaskText, Out) :- reply(ground_(D, TaskText, false), Out).
 rae_ground_instances(D, TaskText, Out) :- reply(ground_(D, TaskText, true), Out).
 ground_(D, TaskText, IO, Dict) :-
     parse_tasks(D, TaskText, Tasks),
-    (   D:'$lifted'
-    ->  throw(bad_input("the ASP engine plans ground method instances: this domain leaves method parameters to later steps (an HDDL domain); use the Prolog engine"))
+    (   IO == true, D:'$lifted'
+    ->  throw(bad_input("the ASP engine's Instances are ground method instances: this domain leaves method parameters to later steps (parameters(lifted), an HDDL domain), so use the Prolog engine's"))
     ;   true
     ),
     domain_initial_state(D, S0),

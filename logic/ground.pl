@@ -6,6 +6,7 @@
 :- use_module(library(assoc)).
 :- use_module(state).
 :- use_module(refine).
+:- use_module(prune, [conjuncts/2]).
 
 /** <module> The control graph of a refinement problem, as facts for clingo
 
@@ -45,6 +46,7 @@ The fact interface is documented in logic/README-asp.md.
 */
 
 :- dynamic g_dom/2, g_todo/2, g_new_value/2.
+:- discontiguous compile/3.
 
 %! ground_program(+D, +S0, +Tasks, +Options, -Program) is det.
 %  Program = program(FactsText, Symbols, Stats).
@@ -251,6 +253,9 @@ value_id(V, I) :- id(value, V, I).
 compile_all(D, S0, Tasks, NLimit) :-
     (   b_getval(ground_instances_only, true)
     ->  forall(member(T, Tasks), ( id(task, T, TI), fact(query_task(TI)) ))
+    ;   D:'$lifted', Tasks = [_, _|_]
+    ->  node_id(none, Tasks, N),            % HDDL: the tasks are a total order,
+        fact(root(1, N))                    % one body, a single thread
     ;   forall(nth1(K, Tasks, T),
                ( root_node(T, N), fact(root(K, N)) ))
     ),
@@ -294,18 +299,93 @@ compile(task, Key, D) :-
         forall(member(leaf(A, [yes]), GL), ( cond_id(A, C), fact(gleaf(TI, C)) ))
     ;   Owner = none
     ),
-    sym_leaves(I, S, candidate(D, T, S, I), Leaves),
-    forall(member(leaf(A, Insts), Leaves),
-           ( cond_id(A, C),
-             forall(nth1(Pos, Insts, inst(H, _, Body, Bs)),
-                    ( ground_instance(H),
-                      id(method, T-H, M),
-                      (   has_fact(inst(TI, M)) -> true
-                      ;   fact(inst(TI, M)),
-                          fact(method_info(M, H, T, Bs)),
-                          node_id(Owner, [Body], E), fact(entry(M, E))
-                      ),
-                      fact(cleaf(TI, C, M)), fact(cpos(TI, C, M, Pos)) )) )).
+    (   D:'$lifted'
+    ->  lifted_instances(D, T, TI, Owner)
+    ;   sym_leaves(I, S, candidate(D, T, S, I), Leaves),
+        forall(member(leaf(A, Insts), Leaves),
+               ( cond_id(A, C),
+                 forall(nth1(Pos, Insts, Inst), instance_leaf(TI, T, C, Inst, Pos, Owner)) ))
+    ).
+
+instance_leaf(TI, T, C, inst(H, _, Body, Bs), Pos, Owner) :-
+    ground_instance(H),
+    id(method, T-H, M),
+    (   has_fact(inst(TI, M)) -> true
+    ;   fact(inst(TI, M)),
+        fact(method_info(M, H, T, Bs)),
+        node_id(Owner, [Body], E), fact(entry(M, E))
+    ),
+    fact(cleaf(TI, C, M)), fact(cpos(TI, C, M, Pos)).
+
+%  In a lifted (HDDL) domain a method's parameters that the task leaves
+%  free are typed: each binding of them is a question of its own (does
+%  its precondition hold?), with the leaves of its own reads. One question
+%  for all of a task's instances, as above, would have a leaf for every
+%  combination of their conditions (Childsnack's serve: far beyond the
+%  leaf limit, where one instance reads two or three state variables).
+%  The bindings are those of the precondition as written with every
+%  state-variable test taken as true for any value (relaxed/2: the rigid
+%  relations and types bind, a state variable's arguments range over
+%  their types), the parameters still free over their types: a superset
+%  of the bindings any state allows, each then asked exactly. An
+%  instance's position is its id, given in the order of this enumeration
+%  (method order, then the objects' order).
+lifted_instances(D, T, TI, Owner) :-
+    task_key(T, Kind, T0),
+    forall(( D:'$method'(Kind, T0, H, Pre, Body, Types, Bs),
+             D:'$method_src'(Kind, T0, H, Src, _),
+             conjuncts(Src, Cs),
+             relaxed(Cs, D),
+             typed_free(Types, D) ),
+           ( sym_leaves(inst(H, T, Body, Bs), S, holds(D, S, Pre), Leaves),
+             forall(( member(leaf(A, Insts), Leaves), Insts \== [] ),
+                    ( cond_id(A, C),
+                      forall(member(Inst, Insts),
+                             ( Inst = inst(H1, _, _, _),
+                               ground_instance(H1), id(method, T-H1, Pos),
+                               instance_leaf(TI, T, C, Inst, Pos, Owner) )) )) )).
+
+%  relaxed(+Tests, +D): the rigid relations first (they bind), then the
+%  types and the arguments of the state variables tested, then the
+%  negated rigid facts that are ground by then; any other test is left to
+%  the exact question.
+relaxed(Cs, D) :-
+    relaxed_pass(rigid, Cs, D),
+    relaxed_pass(typed, Cs, D),
+    relaxed_pass(negated, Cs, D).
+
+relaxed_pass(_, [], _).
+relaxed_pass(P, [C|Cs], D) :-
+    (   var(C) -> true
+    ;   relaxed_test(P, C, D, G) -> call(G)
+    ;   true
+    ),
+    relaxed_pass(P, Cs, D).
+
+relaxed_test(rigid, C, D, D:C) :-
+    rigid_atom(D, C).
+relaxed_test(typed, isa(X, Ty), D, D:'$isa'(X, Ty)).
+relaxed_test(typed, C, D, enum_args(Args, ATs, D)) :-
+    (   C = (SV = _), nonvar(SV) -> true ; SV = C ),
+    callable(SV), functor(SV, N, A), D:'$sv'(N, A, ATs, _, _),
+    SV =.. [_|Args].
+relaxed_test(negated, \+ C, D, \+ D:C) :-
+    nonvar(C), rigid_atom(D, C), ground(C).
+
+rigid_atom(D, C) :-
+    callable(C), C \= isa(_, _), functor(C, N, A), D:'$rigid_set'(N, A).
+
+enum_args([], [], _).
+enum_args([X|Xs], [Ty|Tys], D) :-
+    (   var(X) -> D:'$isa'(X, Ty) ; true ),
+    enum_args(Xs, Tys, D).
+
+%  The typed parameters still free, bound to each object of their type.
+typed_free([], _).
+typed_free([V-Ty|VTs], D) :-
+    (   var(V) -> D:'$isa'(V, Ty) ; true ),
+    typed_free(VTs, D).
+
 compile(action, A, D) :-
     id_of(action, A, AI),                     % commands are ground
     sym_leaves(R, S, action_answer(D, S, A, R), Leaves),

@@ -10,6 +10,7 @@ from actor.asp import instances_asp, instances_flat, instances_graph, plan_asp
 from actor.errors import EngineError
 from conftest import DOMAINS
 from examples import EXAMPLES
+from test_hddl import BENCH, needs_bench
 
 
 @pytest.mark.parametrize("name,domain,problem,task,status,plan,methods", EXAMPLES,
@@ -236,12 +237,39 @@ def test_a_counter_without_bound_is_a_clear_error(tmp_path):
     assert "n takes more than 200" in str(e.value) and "between(L, H)" in str(e.value)
 
 
-def test_lifted_hddl_domains_are_refused_by_name():
-    from actor.errors import EngineError
+def test_hddl_domains_are_planned_with_ground_instances_and_ordered_tasks(tmp_path):
+    """A lifted (HDDL) domain: method parameters that later steps bind are
+    enumerated over their types, each binding its own question; the tasks
+    of the initial network stay in their order (one thread), and the plan
+    passes the competition-format check."""
+    from actor.ipc import ipc_plan
+    from test_verify import TWO_PROBLEM
+    from test_hddl import write
     dom = load_domain(DOMAINS / "hddl" / "tiny_domain.hddl", DOMAINS / "hddl" / "tiny_problem.hddl")
-    with pytest.raises(EngineError) as e:
-        plan_asp(dom)
+    r = plan_asp(dom)
+    assert r.solved and r.valid and r.plan == dom.plan().plan
+    two = load_domain(*write(tmp_path, problem=TWO_PROBLEM))
+    r = plan_asp(two)
+    assert r.solved and r.valid, r.validation_errors
+    assert r.plan == ["move(a,b)", "move(b,a)"]
+    assert [t.task for t in r.trees] == ["go(b)", "go(a)"]
+    assert r.stats.asp["sequential"] is False and r.stats.asp["searches"] is None
+    assert two.validate_ipc(ipc_plan(r, two.symbols()))[2] == []
+    with pytest.raises(EngineError) as e:       # Instances stay the Prolog engine's
+        instances_asp(dom, "go(b)")
     assert "Prolog engine" in str(e.value)
+
+
+@needs_bench
+@pytest.mark.parametrize("dom,prob", [("Towers", "pfile_01.hddl"), ("Rover-GTOHP", "p01.hddl"),
+                                      ("Depots", "p01.hddl"), ("Blocksworld-GTOHP", "p01.hddl")])
+def test_competition_problems_with_clingo(dom, prob):
+    from actor.ipc import ipc_plan
+    d = load_domain(BENCH / dom / "domain.hddl", BENCH / dom / prob)
+    r = plan_asp(d, time_limit=60)
+    assert r.solved and r.valid, r.validation_errors
+    plan, _, errors = d.validate_ipc(ipc_plan(r, d.symbols()))
+    assert errors == [] and plan == r.plan
 
 
 def test_cli_backends(rae):
