@@ -97,7 +97,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
              max_level: int = 40, validate: bool = True,
              progress: Optional[Callable[[int], None]] = None,
              grounded: Optional[Grounded] = None, slack: int = 6,
-             sequential: bool = True) -> PlanResult:
+             sequential: bool = True, windows: bool = True) -> PlanResult:
     """Plan with clingo. `horizon`: solve at exactly this many steps (a plan
     may finish earlier); otherwise grow it from 0 up to `max_horizon`. With
     `optimal` and no `horizon`, the least cost is sought up to `slack` steps
@@ -106,7 +106,9 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     a child process under that address-space limit: running out of memory
     ends that process, and the answer is memory_limit. `sequential`
     (several tasks, a first plan): also search with the tasks one after
-    the other, beside the interleaved search (False: that one alone)."""
+    the other, beside the interleaved search (False: that one alone).
+    `windows` (False: for comparison): ground each node only at the steps
+    it can be visited in (step_windows)."""
     t_start = time.perf_counter()
     if memory_limit_mb:
         prestart_solver()             # its start overlaps the control graph's
@@ -120,7 +122,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     opts = dict(optimal=optimal, horizon=horizon, max_horizon=max_horizon,
                 time_limit=None if time_limit is None else max(0.0, time_limit - g.seconds),
                 max_level=max_level, slack=slack, bound=bound[0] if bound else None,
-                tasks=_roots(g.facts), sequential_first=sequential)
+                tasks=_roots(g.facts), sequential_first=sequential, windows=windows)
     if memory_limit_mb:
         out = _solve_in_child(g.facts, opts, memory_limit_mb)
     else:
@@ -288,6 +290,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     time_limit, max_level, bound (step_bound's), tasks (how many root
     tasks: more than one, and no optimum asked, adds the sequential
     search), sequential_first (False: the interleaved search alone),
+    windows (False: no step_windows facts, every node at every step),
     encoding ("flat": the facts are a whole flat program)."""
     import clingo
 
@@ -298,6 +301,9 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     deadline = None if time_limit is None else t_start + time_limit
     args = ["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"]
     flat = opts.get("encoding") == "flat"      # flat rules (logic/flat.pl) come whole
+    if not flat:                               # when each node can be visited
+        facts = f"{facts} {step_windows(facts, opts.get('windows', True))}"
+    windows = time.perf_counter() - t_start
     main = _Search(clingo.Control(args), facts, flat, optimal)
     searches = [main]
     # A first plan for several tasks: a second search, over a second
@@ -311,7 +317,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     if not optimal and horizon is None and opts.get("tasks", 1) > 1 and not flat \
             and opts.get("sequential_first", True):
         searches.insert(0, _Search(clingo.Control(args), facts, flat, False, sequential=True))
-    grounding = solving = 0.0
+    grounding, solving = windows, 0.0
     best: dict = {}
 
     def on_model(m):
@@ -572,6 +578,231 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
     except _Unbounded:
         return None
     return sum(f[0] for f in found), max((f[1] for f in found), default=0)
+
+
+_WFACT = re.compile(r"\b(out|lit|o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|"
+                    r"inst|entry|root|goal_task|cl_action)\(([-0-9,\s]*)\)")
+
+INF = float("inf")
+
+
+def step_windows(facts: str, bounded: bool = True) -> str:
+    """Facts bounding when each node, task and action can be met, so that
+    clingo grounds no step of the refinement stacks that cannot happen
+    (refine.lp: win/3, twin/3, awin/3; #sup for no bound).
+
+    - The earliest step a node can be visited in (win(N, E, _)): a shortest
+      path from the roots, where a command, assignment or fork takes one
+      step, a call goes on to its instances' entries in the same step, and
+      its return point comes at least rmin(T) steps later: the fewest steps
+      any instance of T takes to return (0 for a goal, which may hold, or a
+      body that returns at once). These are the least solutions of
+      equations of sums and minima, found smallest first (Knuth's
+      generalisation of Dijkstra's algorithm), so they are exact lower
+      bounds, with no iteration left unfinished.
+    - The latest (win(N, _, U)): only with one root thread and no
+      `concurrent` (each step is then a step of that thread) and no goal
+      that may fall back on classical planning, in a control graph without
+      cycles: the longest such path, with rmax(T) the most steps an
+      instance takes (a return one step, a frame that only returns none:
+      it is left in the step that reaches it).
+    - twin(T, E, U) and awin(A, E, U): the windows of the nodes that call
+      task T or run action A; the classical fallback's actions may run at
+      any step.
+    A node the roots cannot reach gets no window: it is never visited.
+    `bounded` False: every node, task and action gets the window of all
+    steps (to compare with)."""
+    import heapq
+
+    outs: dict[int, list[tuple[str, list[int]]]] = {}
+    conds: dict[tuple[int, int], int] = {}
+    haslit: set[int] = set()
+    insts: dict[int, list[int]] = {}
+    entry: dict[int, int] = {}
+    branches: dict[tuple[int, int], list[int]] = {}
+    roots: list[int] = []
+    goals: set[int] = set()
+    classical: list[int] = []
+    for name, args in _WFACT.findall(facts):
+        a = [int(x) for x in args.split(",")] if args.strip() else []
+        if name == "out":
+            conds[(a[0], a[1])] = a[2]
+        elif name == "lit":
+            haslit.add(a[0])
+        elif name == "root":
+            roots.append(a[1])
+        elif name == "inst":
+            insts.setdefault(a[0], []).append(a[1])
+        elif name == "entry":
+            entry[a[0]] = a[1]
+        elif name == "o_branch":
+            branches.setdefault((a[0], a[1]), []).append(a[3])
+        elif name == "goal_task":
+            goals.add(a[0])
+        elif name == "cl_action":
+            classical.append(a[0])
+        else:
+            outs.setdefault(a[0], []).append((name, a))
+    if not roots:
+        return ""
+    if not bounded:
+        return " ".join([f"win({n},0,#sup)." for n in outs]
+                        + [f"twin({t},0,#sup)." for t in set(insts) | goals]
+                        + [f"awin({a},0,#sup)." for a in
+                           {a[2] for os_ in outs.values() for name, a in os_ if name == "o_act"}
+                           | set(classical)])
+
+    def pureret(n: int) -> bool:
+        o = outs.get(n, [])
+        return len(o) == 1 and o[0][0] == "o_ret" and conds.get((n, o[0][1][1])) not in haslit
+
+    def entries(t: int) -> list[int]:
+        return [entry[m] for m in insts.get(t, []) if m in entry]
+
+    # rmin: rules (head, constant, inputs), solved least first; a node is
+    # its id, a task T is -1 - T
+    rules: list[tuple[int, int, tuple]] = []
+    for n, os_ in outs.items():
+        for name, a in os_:
+            if name in ("o_ret", "o_goal"):
+                rules.append((n, 0, ()))
+            elif name in ("o_act", "o_set", "o_nop"):
+                rules.append((n, 1, (a[-1],)))
+            elif name == "o_fork":
+                rules.append((n, 1, (a[2],)))
+            elif name == "o_call":
+                rules.append((n, 0, (-1 - a[2], a[3])))
+    for t in set(insts) | goals:
+        if t in goals:
+            rules.append((-1 - t, 0, ()))
+        for e in entries(t):
+            rules.append((-1 - t, 0, (e,)))
+    rmin: dict[int, int] = {}
+    waiting: dict[int, list[int]] = {}
+    pending = []
+    heap: list = []
+    for i, (head, c, ins) in enumerate(rules):
+        pending.append(len(ins))
+        for x in ins:
+            waiting.setdefault(x, []).append(i)
+        if not ins:
+            heapq.heappush(heap, (c, head))
+    while heap:
+        v, key = heapq.heappop(heap)
+        if key in rmin:
+            continue
+        rmin[key] = v
+        for i in waiting.get(key, []):
+            pending[i] -= 1
+            if pending[i] == 0:
+                head, c, ins = rules[i]
+                if head not in rmin:
+                    heapq.heappush(heap, (c + sum(rmin[x] for x in ins), head))
+
+    # the earliest visits: Dijkstra from the roots
+    early: dict[int, int] = {}
+    heap = [(0, r) for r in roots]
+    while heap:
+        d, n = heapq.heappop(heap)
+        if n in early:
+            continue
+        early[n] = d
+        for name, a in outs.get(n, []):
+            nxt: list[tuple[int, int]] = []
+            if name in ("o_act", "o_set", "o_nop"):
+                nxt = [(1, a[-1])]
+            elif name == "o_fork":
+                nxt = [(1, a[2])] + [(1, b) for b in branches.get((a[0], a[1]), [])]
+            elif name == "o_call":
+                nxt = [(0, e) for e in entries(a[2])]
+                if -1 - a[2] in rmin:
+                    nxt.append((rmin[-1 - a[2]], a[3]))
+            for w, m in nxt:
+                if m not in early:
+                    heapq.heappush(heap, (d + w, m))
+
+    late = _latest(outs, entries, pureret, roots, early) \
+        if len(roots) == 1 and not branches and not goals else None
+
+    def win(n: int) -> tuple[int, object]:
+        return early[n], (late[n] if late is not None else INF)
+
+    out = []
+    twin: dict[int, list] = {}
+    awin: dict[int, list] = {}
+    for n in early:
+        e, u = win(n)
+        out.append(f"win({n},{e},{_sup(u)}).")
+        for name, a in outs.get(n, []):
+            if name == "o_call":
+                w = twin.setdefault(a[2], [e, u])
+            elif name == "o_act":
+                w = awin.setdefault(a[2], [e, u])
+            else:
+                continue
+            w[0], w[1] = min(w[0], e), max(w[1], u)
+    for a in classical:
+        awin[a] = [0, INF]
+    out += [f"twin({t},{e},{_sup(u)})." for t, (e, u) in twin.items()]
+    out += [f"awin({a},{e},{_sup(u)})." for a, (e, u) in awin.items()]
+    return " ".join(out)
+
+
+def _sup(u) -> str:
+    return "#sup" if u == INF else str(u)
+
+
+def _latest(outs, entries, pureret, roots, early) -> Optional[dict[int, int]]:
+    """The latest visit of each node reached, one thread's steps (see
+    step_windows); None when a cycle makes it unbounded."""
+    import graphlib
+
+    def succ(n: int) -> list[int]:
+        out = []
+        for name, a in outs.get(n, []):
+            if name in ("o_act", "o_set", "o_nop"):
+                out.append(a[-1])
+            elif name == "o_call":
+                out += entries(a[2]) + [a[3]]
+        return out
+
+    # rmax of the nodes, deepest first (a node after the nodes it leads to)
+    try:
+        order = list(graphlib.TopologicalSorter({n: succ(n) for n in early}).static_order())
+    except graphlib.CycleError:
+        return None
+    rmax: dict[int, int] = {}
+    tmax: dict[int, int] = {}
+
+    def task_max(t: int) -> int:
+        if t not in tmax:
+            tmax[t] = max((rmax.get(e, 0) for e in entries(t)), default=0)
+        return tmax[t]
+
+    for n in order:                              # successors come first
+        best = 0
+        for name, a in outs.get(n, []):
+            if name in ("o_ret", "o_goal"):
+                best = max(best, 0 if pureret(n) else 1)
+            elif name in ("o_act", "o_set", "o_nop"):
+                best = max(best, 1 + rmax.get(a[-1], 0))
+            elif name == "o_call":
+                best = max(best, task_max(a[2]) + rmax.get(a[3], 0))
+        rmax[n] = best
+    late: dict[int, int] = {r: 0 for r in roots}
+    for n in reversed(order):                    # predecessors first
+        d = late.get(n, 0)
+        late[n] = d
+        for name, a in outs.get(n, []):
+            nxt: list[tuple[int, int]] = []
+            if name in ("o_act", "o_set", "o_nop"):
+                nxt = [(1, a[-1])]
+            elif name == "o_call":
+                nxt = [(0, e) for e in entries(a[2])] + [(task_max(a[2]), a[3])]
+            for w, m in nxt:
+                if late.get(m, -1) < d + w:
+                    late[m] = d + w
+    return late
 
 
 class _Unbounded(Exception):

@@ -64,8 +64,8 @@ waiting(P, 0) :- thread(c(P, N, I, B)), running(c(P, N, I, B), 0).
 active(Th, 0) :- running(Th, 0), not waiting(Th, 0).
 someactive(0) :- active(_, 0).
 
-poss(A, 0) :- aleaf(A, C), holds(C, 0).
-app(T, M, 0) :- cleaf(T, C, M), holds(C, 0).
+poss(A, 0) :- aleaf(A, C), awin(A, 0, _), holds(C, 0).
+app(T, M, 0) :- cleaf(T, C, M), twin(T, 0, _), holds(C, 0).
 someapp(T, 0) :- app(T, _, 0).
 gtrue(T, 0) :- gleaf(T, C), holds(C, 0).
 
@@ -87,7 +87,9 @@ instance(T, M, K) :- query_task(T), cleaf(T, C, M), holds(C, 0), cpos(T, C, M, K
 % first outcome that is neither (a command, an assignment, a return, a
 % fork, a classical frame). So a command under k levels of tasks takes
 % one step, and tasks already done take none.
-cur(Th, L, N, t-1) :- move(Th, t-1), top(Th, L, t-1), fr(Th, L, N, t-1).
+cur(Th, L, N, t-1) :- move(Th, t-1), top(Th, L, t-1), fr(Th, L, N, t-1),
+                      win(N, E, U), E < t, t - 1 <= U.
+cur(Th, L, cl(T), t-1) :- move(Th, t-1), top(Th, L, t-1), fr(Th, L, cl(T), t-1).
 cur(Th, L + 1, E, t-1) :- pick(Th, L, N, M, t-1), entry(M, E), not skip(Th, L, N, t-1).
 cur(Th, L, N2, t-1) :- skipto(Th, L, _, N2, t-1).
 take(Th, L, N, I, t-1) :- cur(Th, L, N, t-1), out(N, I, C), holds(C, t-1).
@@ -193,8 +195,8 @@ running(Th, t) :- top(Th, L, t), L > 0.
 waiting(P, t) :- thread(c(P, N, I, B)), running(c(P, N, I, B), t).
 active(Th, t) :- running(Th, t), not waiting(Th, t).
 someactive(t) :- active(_, t).
-poss(A, t) :- aleaf(A, C), holds(C, t).
-app(T, M, t) :- cleaf(T, C, M), holds(C, t).
+poss(A, t) :- aleaf(A, C), awin(A, E, U), E <= t, t <= U, holds(C, t).
+app(T, M, t) :- cleaf(T, C, M), twin(T, E, U), E <= t, t <= U, holds(C, t).
 someapp(T, t) :- app(T, _, t).
 gtrue(T, t) :- gleaf(T, C), holds(C, t).
 

@@ -272,6 +272,81 @@ def test_competition_problems_with_clingo(dom, prob):
     assert errors == [] and plan == r.plan
 
 
+WINDOW_CASES = [(e[1], e[2], e[3]) for e in EXAMPLES if e[4] == "solved"] + [
+    ("containers_interleave.pl", None, None), ("containers.pl", None, "put_in_pile(c2,p3)")]
+
+
+@pytest.mark.parametrize("domain,problem,task", WINDOW_CASES,
+                         ids=[f"{d}-{t}" for d, _, t in WINDOW_CASES])
+def test_step_windows_lose_no_plan(domain, problem, task):
+    """step_windows bounds when each node can be visited; with and without
+    it the first horizon with a plan and the least cost are the same."""
+    dom = load_domain(DOMAINS / domain, DOMAINS / problem if problem else None)
+    a = plan_asp(dom, task, optimal=True, slack=2, time_limit=60)
+    b = plan_asp(dom, task, optimal=True, slack=2, time_limit=60, windows=False)
+    assert a.valid and b.valid
+    assert a.stats.asp["horizon"] == b.stats.asp["horizon"]
+    assert a.stats.asp["cost"] == b.stats.asp["cost"]
+    assert a.stats.asp["ground_size"]["atoms"] <= b.stats.asp["ground_size"]["atoms"] + 200
+
+
+# a body that ends on a test (a return that is not the body's end, the
+# other way a failure): its caller goes on a step after the test, which the
+# latest visits must count
+EARLY_END = """state_var(flag, boolean, t).
+state_var(n, between(0, 3), 0).
+action(a1, [], [n := 1]).
+action(a9, [], [n := 3]).
+method(m_top, top, [], [sub, a9]).
+method(m_sub, sub, [], [a1, if(flag = t, [], [fail])]).
+task(top).
+"""
+
+
+def test_step_windows_count_a_return_that_ends_a_body_early(tmp_path):
+    f = tmp_path / "early.pl"
+    f.write_text(EARLY_END)
+    dom = load_domain(f)
+    for w in (True, False):
+        r = plan_asp(dom, windows=w)
+        assert r.valid and r.plan == ["a1", "a9"]
+        assert r.stats.asp["horizon"] == 3
+
+
+def test_step_windows_on_an_ordered_network(tmp_path):
+    """Ten ordered tasks of an HDDL problem, each of three steps with many
+    instances to choose from: a task's nodes are grounded only at the
+    steps the tasks before it leave possible (with the latest steps too:
+    one thread, no cycle), so the program stays a fraction of the size."""
+    from test_hddl import write
+    dom_text = """(define (domain deliver)
+  (:requirements :typing :hierarchy)
+  (:types item place - object)
+  (:predicates (at ?i - item ?p - place) (link ?a - place ?b - place) (done ?i - item))
+  (:task deliver :parameters (?i - item))
+  (:method m :parameters (?i - item ?a - place ?b - place ?c - place) :task (deliver ?i)
+    :precondition (and (at ?i ?a) (link ?a ?b) (link ?b ?c))
+    :ordered-subtasks (and (carry ?i ?a ?b) (carry ?i ?b ?c) (finish ?i ?c)))
+  (:action carry :parameters (?i - item ?a - place ?b - place)
+    :precondition (and (at ?i ?a) (link ?a ?b)) :effect (and (not (at ?i ?a)) (at ?i ?b)))
+  (:action finish :parameters (?i - item ?c - place)
+    :precondition (at ?i ?c) :effect (done ?i)))"""
+    items = [f"i{k}" for k in range(10)]
+    places = [f"p{k}" for k in range(5)]
+    links = " ".join(f"(link {a} {b})" for a in places for b in places if a != b)
+    prob = f"""(define (problem p) (:domain deliver)
+  (:objects {" ".join(items)} - item {" ".join(places)} - place)
+  (:htn :parameters () :ordered-subtasks (and {" ".join(f"(t{k} (deliver {i}))" for k, i in enumerate(items))}))
+  (:init {" ".join(f"(at {i} p0)" for i in items)} {links})
+  (:goal (and {" ".join(f"(done {i})" for i in items)})))"""
+    dom = load_domain(*write(tmp_path, domain=dom_text, problem=prob))
+    a = plan_asp(dom, time_limit=60)
+    b = plan_asp(dom, time_limit=60, windows=False)
+    assert a.valid and b.valid and len(a.plan) == len(b.plan) == 30
+    assert [t.task for t in a.trees] == [f"deliver({i})" for i in items]
+    assert a.stats.asp["ground_size"]["atoms"] * 4 < b.stats.asp["ground_size"]["atoms"]
+
+
 def test_cli_backends(rae):
     code, out, err = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
                          "--optimal", "--json")
