@@ -63,10 +63,12 @@ def _methods(out: dict) -> dict[int, tuple[str, str, dict[str, str]]]:
     return {i: (h, t, {n: v for n, v in bs}) for i, h, t, bs in out["methods"]}
 
 
-def ground(domain, task: Optional[str] = None) -> Grounded:
-    """The control graph of `task` (or the problem's tasks) from the initial state."""
+def ground(domain, task: Optional[str] = None, time_limit: Optional[float] = None) -> Grounded:
+    """The control graph of `task` (or the problem's tasks) from the initial
+    state; EngineError of kind "time_limit" past `time_limit` seconds."""
     t0 = time.perf_counter()
-    out = domain._bridge.call("rae_ground", domain._atom(), task or "")
+    out = domain._bridge.call("rae_ground", domain._atom(), task or "",
+                              -1.0 if time_limit is None else float(time_limit))
     return Grounded(
         facts=out["facts"], tasks=out["tasks"],
         actions={i: a for i, a in out["actions"]},
@@ -112,7 +114,16 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     t_start = time.perf_counter()
     if memory_limit_mb:
         prestart_solver()             # its start overlaps the control graph's
-    g = grounded or ground(domain, task)
+    try:
+        g = grounded or ground(domain, task, time_limit)
+    except EngineError as e:
+        if e.kind != "time_limit":
+            raise
+        seconds = time.perf_counter() - t_start
+        return PlanResult(status=Status.TIME_LIMIT, tasks=[task] if task else [], plan=[], trees=[],
+                          stats=Stats(nodes=0, backtracks=0, seconds=seconds, depth=0, engine="asp",
+                                      asp={"engine": "asp", "error": str(e), "horizon": None,
+                                           "graph_seconds": round(seconds, 6)}))
     info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
             "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
     bound = step_bound(g.facts) if optimal and horizon is None else None
@@ -301,8 +312,10 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     deadline = None if time_limit is None else t_start + time_limit
     args = ["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"]
     flat = opts.get("encoding") == "flat"      # flat rules (logic/flat.pl) come whole
+    least = 0                                  # no plan has fewer steps
     if not flat:                               # when each node can be visited
-        facts = f"{facts} {step_windows(facts, opts.get('windows', True))}"
+        windows_text, least = step_windows(facts, opts.get("windows", True))
+        facts = f"{facts} {windows_text}"
     windows = time.perf_counter() - t_start
     main = _Search(clingo.Control(args), facts, flat, optimal)
     searches = [main]
@@ -338,7 +351,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     try:
         g0 = time.perf_counter()
         for sr in searches:
-            sr.grow(0, horizon if horizon is not None else 0)
+            sr.grow(0, horizon if horizon is not None else min(least, max_horizon))
         grounding += time.perf_counter() - g0
         while True:
             sr = min((x for x in searches if x.alive), key=lambda x: x.effort)
@@ -586,7 +599,7 @@ _WFACT = re.compile(r"\b(out|lit|o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_
 INF = float("inf")
 
 
-def step_windows(facts: str, bounded: bool = True) -> str:
+def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
     """Facts bounding when each node, task and action can be met, so that
     clingo grounds no step of the refinement stacks that cannot happen
     (refine.lp: win/3, twin/3, awin/3; #sup for no bound).
@@ -610,8 +623,10 @@ def step_windows(facts: str, bounded: bool = True) -> str:
       task T or run action A; the classical fallback's actions may run at
       any step.
     A node the roots cannot reach gets no window: it is never visited.
-    `bounded` False: every node, task and action gets the window of all
-    steps (to compare with)."""
+    Also returned: the fewest steps any plan takes, the sum over the root
+    threads of their rmin (one thread steps at a time), where the horizon
+    starts. `bounded` False: every node, task and action gets the window
+    of all steps, and the horizon starts at 0 (to compare with)."""
     import heapq
 
     outs: dict[int, list[tuple[str, list[int]]]] = {}
@@ -644,13 +659,13 @@ def step_windows(facts: str, bounded: bool = True) -> str:
         else:
             outs.setdefault(a[0], []).append((name, a))
     if not roots:
-        return ""
+        return "", 0
     if not bounded:
         return " ".join([f"win({n},0,#sup)." for n in outs]
                         + [f"twin({t},0,#sup)." for t in set(insts) | goals]
                         + [f"awin({a},0,#sup)." for a in
                            {a[2] for os_ in outs.values() for name, a in os_ if name == "o_act"}
-                           | set(classical)])
+                           | set(classical)]), 0
 
     def pureret(n: int) -> bool:
         o = outs.get(n, [])
@@ -745,7 +760,8 @@ def step_windows(facts: str, bounded: bool = True) -> str:
         awin[a] = [0, INF]
     out += [f"twin({t},{e},{_sup(u)})." for t, (e, u) in twin.items()]
     out += [f"awin({a},{e},{_sup(u)})." for a, (e, u) in awin.items()]
-    return " ".join(out)
+    least = sum(rmin.get(r, 0) for r in roots)
+    return " ".join(out), least
 
 
 def _sup(u) -> str:

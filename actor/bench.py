@@ -34,7 +34,15 @@ t0 = time.perf_counter()
 from actor import load_domain
 from actor.ipc import ipc_plan
 dom = load_domain(sys.argv[1], sys.argv[2])
-r = dom.plan(time_limit=float(sys.argv[3]), validate=False)
+limit, backend = float(sys.argv[3]), sys.argv[4]
+if backend == "asp":            # clingo in this process, under its memory limit
+    from actor.asp import plan_asp
+    r = plan_asp(dom, time_limit=limit, validate=False)
+elif backend == "portfolio":
+    from actor.portfolio import plan_portfolio
+    r = plan_portfolio(dom, time_limit=limit)
+else:
+    r = dom.plan(time_limit=limit, validate=False)
 r.flat_trees()   # the decomposition is part of the answer: its text is timed too
 seconds = time.perf_counter() - t0
 errors = dom.validate_ipc(ipc_plan(r, dom.symbols()))[2] if r.solved else []
@@ -99,10 +107,12 @@ def _limit_memory(gib: float) -> Callable[[], None]:
     return f
 
 
-def run_one(domain: Path, problem: Path, time_limit: float, memory_gib: float) -> dict:
+def run_one(domain: Path, problem: Path, time_limit: float, memory_gib: float,
+            backend: str = "prolog") -> dict:
     t0 = time.perf_counter()
     try:
-        p = subprocess.run([sys.executable, "-c", CHILD, str(domain), str(problem), str(time_limit)],
+        p = subprocess.run([sys.executable, "-c", CHILD, str(domain), str(problem), str(time_limit),
+                            backend],
                            capture_output=True, text=True, timeout=3 * time_limit + 60,
                            preexec_fn=_limit_memory(memory_gib))
     except subprocess.TimeoutExpired:
@@ -120,7 +130,7 @@ def run_one(domain: Path, problem: Path, time_limit: float, memory_gib: float) -
 
 
 def bench_ipc(root: Path, time_limit: float, out: Optional[Path], jobs: int, memory_gib: float,
-              only: Optional[str], echo: Callable[[str], None]) -> list[dict]:
+              only: Optional[str], echo: Callable[[str], None], backend: str = "prolog") -> list[dict]:
     todo = [t for t in problems(root) if not only or only.lower() in t[0].lower()]
     rows: list[dict] = []
 
@@ -130,7 +140,7 @@ def bench_ipc(root: Path, time_limit: float, out: Optional[Path], jobs: int, mem
             return {"domain": dom_name, "problem": p.name, "status": "error", "valid": None,
                     "seconds": None, "length": None, "score": 0.0,
                     "message": "no domain file to pair this problem with"}
-        r = run_one(d, p, time_limit, memory_gib)
+        r = run_one(d, p, time_limit, memory_gib, backend)
         solved = r["status"] == "solved" and r.get("valid") is True and r["seconds"] is not None \
             and r["seconds"] <= time_limit
         row = {"domain": dom_name, "problem": p.name, "status": r["status"], "valid": r.get("valid"),

@@ -346,9 +346,13 @@ def bench_ipc(root: Annotated[Path, typer.Argument(help="A folder of domain fold
               jobs: Annotated[int, typer.Option(help="Problems planned at once.")] = 1,
               memory: Annotated[float, typer.Option(help="GiB of memory per problem.")] = 8.0,
               domain: Annotated[Optional[str], typer.Option(help="Only domains whose name contains this.")] = None,
+              backend: Annotated[str, typer.Option(help="prolog (SeRPE), asp (clingo) or portfolio.")] = "prolog",
               ) -> None:
     """Plan every HDDL problem of a benchmark folder; per domain: solved, time, length, agile score."""
     from .bench import bench_ipc as run, summary
+
+    if backend not in ("prolog", "asp", "portfolio"):
+        _fail(f"error: unknown backend {backend!r}: use prolog, asp or portfolio", 2)
 
     if not root.is_dir():
         _fail(f"error: {root} is not a folder", EXIT_BAD_INPUT)
@@ -358,7 +362,7 @@ def bench_ipc(root: Annotated[Path, typer.Argument(help="A folder of domain fold
     if not (memory > 0 and math.isfinite(memory)):
         _fail("error: --memory must be a positive number of GiB", 2)
     _writable(out, "the CSV file")
-    rows = run(root, time_limit, out, jobs, memory, domain, lambda s: typer.echo(s, err=True))
+    rows = run(root, time_limit, out, jobs, memory, domain, lambda s: typer.echo(s, err=True), backend)
     typer.echo(summary(rows))
 
 

@@ -54,6 +54,9 @@ def result_text(result: PlanResult) -> str:
     if s.engine == "asp" and s.asp:
         a = s.asp
         size = a.get("ground_size") or {}
+        if a.get("ground_nodes") is None:          # stopped while the graph was built
+            return (f"status: {result.status.value}  (clingo: {a.get('error', 'no control graph')}, "
+                    f"{s.seconds * 1000:.0f} ms in all)")
         line = (f"status: {result.status.value}  (clingo: horizon {a.get('horizon')}, "
                 f"{a.get('ground_nodes')} graph nodes, {size.get('atoms', '?')} atoms, "
                 f"{size.get('rules', '?')} rules, grounding {(a.get('grounding_seconds') or 0) * 1000:.0f} ms, "

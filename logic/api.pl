@@ -15,7 +15,7 @@
             rae_sim_start/4, rae_sim_finish/3, rae_sim_exogenous/3, rae_sim_exogenous_times/2,
             rae_actor_plan/4, rae_actor_simulate/3, rae_actor_plan_with/5,
             rae_actor_classify/3, rae_actor_push_command/4, rae_sim_world_choices/2, rae_sim_world_choose/4,
-            rae_actor_fork/3, rae_sim_fail/3, rae_ground/3, rae_ground_instances/3,
+            rae_actor_fork/3, rae_sim_fail/3, rae_ground/3, rae_ground/4, rae_ground_instances/3,
             rae_actor_mark/2, rae_actor_unchanged/2, rae_flat_instances/3, rae_flat_render/4,
             rae_flat_classical/3
           ]).
@@ -113,6 +113,8 @@ json_code(C) --> [C].
 
 error_dict(bad_input(Msg), _{error: Msg, kind: bad_input}) :- !.
 error_dict(too_large(Msg), _{error: Msg, kind: too_large}) :- !.   % a control graph
+error_dict(ground_time_limit, _{error: "the time limit ran out while the control graph was built",
+                                kind: time_limit}) :- !.
 error_dict(flat_unsupported(Msg), _{error: Msg, kind: unsupported}) :- !.
 error_dict(error(limit(loop, W), _), _{error: Msg, kind: limit}) :- !,
     format(string(Msg), "~q made no step in 100000 iterations", [W]).
@@ -222,17 +224,22 @@ check_task(D, T) :-
 %! rae_ground(+D, +TaskText, -Out) is det.
 %  The control graph of the tasks, as facts for the ASP engine, with the
 %  symbol tables that turn its answers back into terms (ground.pl).
-rae_ground(D, TaskText, Out) :- reply(ground_(D, TaskText, false), Out).
+rae_ground(D, TaskText, Out) :- reply(ground_(D, TaskText, false, []), Out).
+%  rae_ground/4: within Seconds (a number; negative: no limit), else the
+%  error of kind time_limit.
+rae_ground(D, TaskText, Seconds, Out) :-
+    (   Seconds >= 0 -> get_time(Now), T is Now + Seconds, Opts = [deadline(T)] ; Opts = [] ),
+    reply(ground_(D, TaskText, false, Opts), Out).
 %  rae_ground_instances: the task's method instances only (Instances in ASP).
-rae_ground_instances(D, TaskText, Out) :- reply(ground_(D, TaskText, true), Out).
-ground_(D, TaskText, IO, Dict) :-
+rae_ground_instances(D, TaskText, Out) :- reply(ground_(D, TaskText, true, []), Out).
+ground_(D, TaskText, IO, Opts, Dict) :-
     parse_tasks(D, TaskText, Tasks),
     (   IO == true, D:'$lifted'
     ->  throw(bad_input("the ASP engine's Instances are ground method instances: this domain leaves method parameters to later steps (parameters(lifted), an HDDL domain), so use the Prolog engine's"))
     ;   true
     ),
     domain_initial_state(D, S0),
-    ground_program(D, S0, Tasks, [instances_only(IO)], program(Text, symbols(As, Ts, Ms, SVs, Vs), stats(NN, NC, NF))),
+    ground_program(D, S0, Tasks, [instances_only(IO)|Opts], program(Text, symbols(As, Ts, Ms, SVs, Vs), stats(NN, NC, NF))),
     findall([I, AT], ( member(I-A, As), term_text(A, AT) ), AJ),
     findall([I, TT], ( member(I-T, Ts), term_text(T, TT) ), TJ),
     findall([I, HT, TT, BJ], ( member(I-info(H, T, Bs), Ms), term_text(H, HT), term_text(T, TT),

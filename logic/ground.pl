@@ -55,7 +55,9 @@ ground_program(D, S0, Tasks, Options, Program) :-
     option_value(node_limit, Options, 20000, NLimit),
     option_value(instances_only, Options, false, IO),
     option_value(leaf_limit, Options, 5000, LL),
+    option_value(deadline, Options, none, Deadline),
     nb_setval(ground_leaf_limit, LL),
+    nb_setval(ground_deadline, Deadline),
     b_setval(ground_instances_only, IO),
     reset,
     init_domains(D, S0),
@@ -215,10 +217,20 @@ sym_leaves(A, Tmpl, S, Goal, L0, L) :-
         foldl(sym_branch(A, SV, Tmpl, S, Goal), Vs, L0, L)
     ).
 
+%  Building the graph takes part of the plan's time limit (the option
+%  deadline(T), a time stamp): past it, ground_time_limit is thrown.
+check_deadline :-
+    nb_getval(ground_deadline, T),
+    (   T \== none, get_time(Now), Now > T
+    ->  throw(ground_time_limit)
+    ;   true
+    ).
+
 %  The decision tree of one question (a body step, a task's Instances, an
 %  action's model) has more leaves than the limit: the question reads too
 %  many state variables for a ground control graph.
 leaf_limit(N, Goal) :-
+    (   N mod 64 =:= 0 -> check_deadline ; true ),
     nb_getval(ground_leaf_limit, Max),
     (   N > Max
     ->  question(Goal, Q),
@@ -273,10 +285,11 @@ work(D, NLimit) :-
         ->  work(D, NLimit)                 % Instances: the task's methods only
         ;
         (   Kind == node, last_id(node, NN), NN > NLimit
-        ->  format(string(M), "the control graph has more than ~w nodes (a body that builds ever new continuations?); the ASP engine cannot ground it", [NLimit]),
+        ->  format(string(M), "the control graph has more than ~w nodes (a problem too large to ground, or a body that builds ever new continuations): the ASP engine cannot ground it; the Prolog engine plans it one state at a time", [NLimit]),
             throw(bad_input(M))
         ;   true
         ),
+        check_deadline,
         compile(Kind, Key, D),
         work(D, NLimit)
         )
@@ -377,7 +390,7 @@ rigid_atom(D, C) :-
 
 enum_args([], [], _).
 enum_args([X|Xs], [Ty|Tys], D) :-
-    (   var(X) -> D:'$isa'(X, Ty) ; true ),
+    (   var(X), D:'$type'(Ty) -> D:'$isa'(X, Ty) ; true ),   % not a type: left free
     enum_args(Xs, Tys, D).
 
 %  The typed parameters still free, bound to each object of their type.

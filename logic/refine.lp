@@ -64,7 +64,8 @@ waiting(P, 0) :- thread(c(P, N, I, B)), running(c(P, N, I, B), 0).
 active(Th, 0) :- running(Th, 0), not waiting(Th, 0).
 someactive(0) :- active(_, 0).
 
-poss(A, 0) :- aleaf(A, C), awin(A, 0, _), holds(C, 0).
+% poss/2: the classical fallback's choice of any applicable action
+poss(A, 0) :- cl_action(A), aleaf(A, C), holds(C, 0).
 app(T, M, 0) :- cleaf(T, C, M), twin(T, 0, _), holds(C, 0).
 someapp(T, 0) :- app(T, _, 0).
 gtrue(T, 0) :- gleaf(T, C), holds(C, 0).
@@ -104,7 +105,8 @@ ended(Th, t-1) :- clpush(Th, _, _, t-1).
 % a command: applicable, its effects; the frame goes on
 occ(A, t-1) :- take(Th, _, N, I, t-1), o_act(N, I, A, _).
 act(Th, A, t-1) :- take(Th, _, N, I, t-1), o_act(N, I, A, _).
-:- occ(A, t-1), not poss(A, t-1).
+applies(A, t-1) :- occ(A, t-1), aleaf(A, C), holds(C, t-1).
+:- occ(A, t-1), not applies(A, t-1).
 set(S, V, t) :- occ(A, t-1), aleaf(A, C), holds(C, t-1), aeff(A, C, S, V).
 fr(Th, L, N2, t) :- take(Th, L, N, I, t-1), o_act(N, I, _, N2).
 
@@ -190,12 +192,20 @@ changed(S, t) :- set(S, _, t).
 val(S, V, t) :- set(S, V, t).
 val(S, V, t) :- val(S, V, t-1), not changed(S, t).
 
-holds(C, t) :- cond(C), val(S, V, t) : lit(C, S, V).
+% a condition is evaluated at t only where a question may ask it then:
+% the nodes, actions and tasks whose windows (win/3, awin/3, twin/3, from
+% actor/asp.py's step_windows) hold t, and the problem's goal
+needc(C, t) :- out(N, _, C), win(N, E, U), E <= t, t <= U.
+needc(C, t) :- aleaf(A, C), awin(A, E, U), E <= t, t <= U.
+needc(C, t) :- cleaf(T, C, _), twin(T, E, U), E <= t, t <= U.
+needc(C, t) :- gleaf(T, C), twin(T, E, U), E <= t, t <= U.
+needc(C, t) :- pgoal(C).
+holds(C, t) :- needc(C, t), val(S, V, t) : lit(C, S, V).
 running(Th, t) :- top(Th, L, t), L > 0.
 waiting(P, t) :- thread(c(P, N, I, B)), running(c(P, N, I, B), t).
 active(Th, t) :- running(Th, t), not waiting(Th, t).
 someactive(t) :- active(_, t).
-poss(A, t) :- aleaf(A, C), awin(A, E, U), E <= t, t <= U, holds(C, t).
+poss(A, t) :- cl_action(A), aleaf(A, C), holds(C, t).
 app(T, M, t) :- cleaf(T, C, M), twin(T, E, U), E <= t, t <= U, holds(C, t).
 someapp(T, t) :- app(T, _, t).
 gtrue(T, t) :- gleaf(T, C), holds(C, t).

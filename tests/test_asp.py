@@ -191,6 +191,22 @@ def test_horizon_and_time_limits_are_reported():
     assert r.status is Status.TIME_LIMIT
 
 
+def test_the_time_limit_holds_while_the_control_graph_is_built(tmp_path, rae):
+    """A control graph that takes seconds to build (nine containers tasks):
+    the time limit stops it and says so."""
+    import time
+
+    from actor.generate import containers_problem
+    f = tmp_path / "c9.pl"
+    f.write_text(containers_problem(9, 7))
+    t0 = time.perf_counter()
+    r = plan_asp(load_domain(f), time_limit=0.3)
+    assert r.status is Status.TIME_LIMIT and time.perf_counter() - t0 < 5
+    assert "control graph" in r.stats.asp["error"]
+    code, out, err = rae("plan", f, "--backend", "asp", "--time-limit", "0.3")
+    assert code == 11 and "while the control graph was built" in out, (out, err)
+
+
 def test_memory_limit_stops_clingo_with_a_status():
     dom = load_domain(DOMAINS / "containers_interleave.pl")
     r = plan_asp(dom, memory_limit_mb=10)          # clingo in a child process
