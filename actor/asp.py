@@ -594,7 +594,7 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
 
 
 _WFACT = re.compile(r"\b(out|lit|o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|"
-                    r"inst|entry|root|goal_task|cl_action)\(([-0-9,\s]*)\)")
+                    r"inst|entry|root|goal_task|cl_action|aleaf|cleaf|gleaf|pgoal)\(([-0-9,\s]*)\)")
 
 INF = float("inf")
 
@@ -602,7 +602,7 @@ INF = float("inf")
 def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
     """Facts bounding when each node, task and action can be met, so that
     clingo grounds no step of the refinement stacks that cannot happen
-    (refine.lp: win/3, twin/3, awin/3; #sup for no bound).
+    (refine.lp: win/3, twin/3, cwin/3; #sup for no bound).
 
     - The earliest step a node can be visited in (win(N, E, _)): a shortest
       path from the roots, where a command, assignment or fork takes one
@@ -619,9 +619,11 @@ def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
       cycles: the longest such path, with rmax(T) the most steps an
       instance takes (a return one step, a frame that only returns none:
       it is left in the step that reaches it).
-    - twin(T, E, U) and awin(A, E, U): the windows of the nodes that call
-      task T or run action A; the classical fallback's actions may run at
-      any step.
+    - twin(T, E, U): the window of the nodes that call task T;
+      cwin(C, E, U): of the questions that ask condition C (the nodes
+      whose outcomes it selects, the actions they run, the tasks they
+      call, the problem's goal at any step; the classical fallback's
+      actions at any step).
     A node the roots cannot reach gets no window: it is never visited.
     Also returned: the fewest steps any plan takes, the sum over the root
     threads of their rmin (one thread steps at a time), where the horizon
@@ -638,10 +640,17 @@ def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
     roots: list[int] = []
     goals: set[int] = set()
     classical: list[int] = []
+    asked: list[tuple[str, int, int]] = []       # (aleaf, A, C), (tleaf, T, C), (pgoal, 0, C)
     for name, args in _WFACT.findall(facts):
         a = [int(x) for x in args.split(",")] if args.strip() else []
         if name == "out":
             conds[(a[0], a[1])] = a[2]
+        elif name in ("aleaf", "gleaf"):
+            asked.append(("a" if name == "aleaf" else "t", a[0], a[1]))
+        elif name == "cleaf":
+            asked.append(("t", a[0], a[1]))
+        elif name == "pgoal":
+            asked.append(("g", 0, a[0]))
         elif name == "lit":
             haslit.add(a[0])
         elif name == "root":
@@ -663,9 +672,8 @@ def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
     if not bounded:
         return " ".join([f"win({n},0,#sup)." for n in outs]
                         + [f"twin({t},0,#sup)." for t in set(insts) | goals]
-                        + [f"awin({a},0,#sup)." for a in
-                           {a[2] for os_ in outs.values() for name, a in os_ if name == "o_act"}
-                           | set(classical)]), 0
+                        + [f"cwin({c},0,#sup)." for c in set(conds.values()) | {c for *_, c in asked}]
+                        ), 0
 
     def pureret(n: int) -> bool:
         o = outs.get(n, [])
@@ -759,7 +767,21 @@ def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
     for a in classical:
         awin[a] = [0, INF]
     out += [f"twin({t},{e},{_sup(u)})." for t, (e, u) in twin.items()]
-    out += [f"awin({a},{e},{_sup(u)})." for a, (e, u) in awin.items()]
+    # a condition's window: the union of those of the questions that ask it
+    cwin: dict[int, list] = {}
+
+    def widen(c: int, w) -> None:
+        x = cwin.setdefault(c, [w[0], w[1]])
+        x[0], x[1] = min(x[0], w[0]), max(x[1], w[1])
+
+    for (n, _), c in conds.items():
+        if n in early:
+            widen(c, win(n))
+    for kind, k, c in asked:
+        w = (0, INF) if kind == "g" else (awin if kind == "a" else twin).get(k)
+        if w is not None:
+            widen(c, w)
+    out += [f"cwin({c},{e},{_sup(u)})." for c, (e, u) in cwin.items()]
     least = sum(rmin.get(r, 0) for r in roots)
     return " ".join(out), least
 

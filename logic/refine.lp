@@ -192,15 +192,9 @@ changed(S, t) :- set(S, _, t).
 val(S, V, t) :- set(S, V, t).
 val(S, V, t) :- val(S, V, t-1), not changed(S, t).
 
-% a condition is evaluated at t only where a question may ask it then:
-% the nodes, actions and tasks whose windows (win/3, awin/3, twin/3, from
-% actor/asp.py's step_windows) hold t, and the problem's goal
-needc(C, t) :- out(N, _, C), win(N, E, U), E <= t, t <= U.
-needc(C, t) :- aleaf(A, C), awin(A, E, U), E <= t, t <= U.
-needc(C, t) :- cleaf(T, C, _), twin(T, E, U), E <= t, t <= U.
-needc(C, t) :- gleaf(T, C), twin(T, E, U), E <= t, t <= U.
-needc(C, t) :- pgoal(C).
-holds(C, t) :- needc(C, t), val(S, V, t) : lit(C, S, V).
+% a condition is evaluated at t only where a question may ask it then (its
+% window cwin/3, from actor/asp.py's step_windows)
+holds(C, t) :- cwin(C, E, U), E <= t, t <= U, val(S, V, t) : lit(C, S, V).
 running(Th, t) :- top(Th, L, t), L > 0.
 waiting(P, t) :- thread(c(P, N, I, B)), running(c(P, N, I, B), t).
 active(Th, t) :- running(Th, t), not waiting(Th, t).
