@@ -296,14 +296,18 @@ WINDOW_CASES = [(e[1], e[2], e[3]) for e in EXAMPLES if e[4] == "solved"] + [
                          ids=[f"{d}-{t}" for d, _, t in WINDOW_CASES])
 def test_step_windows_lose_no_plan(domain, problem, task):
     """step_windows bounds when each node can be visited; with and without
-    it the first horizon with a plan and the least cost are the same."""
+    it, at each horizon up to the first with a plan, there is a plan or
+    none alike, and the least cost is the same."""
     dom = load_domain(DOMAINS / domain, DOMAINS / problem if problem else None)
-    a = plan_asp(dom, task, optimal=True, slack=2, time_limit=60)
-    b = plan_asp(dom, task, optimal=True, slack=2, time_limit=60, windows=False)
-    assert a.valid and b.valid
-    assert a.stats.asp["horizon"] == b.stats.asp["horizon"]
-    assert a.stats.asp["cost"] == b.stats.asp["cost"]
-    assert a.stats.asp["ground_size"]["atoms"] <= b.stats.asp["ground_size"]["atoms"] + 200
+    first = plan_asp(dom, task, windows=False, time_limit=60).stats.asp["horizon"]
+    for h in range(max(0, first - 3), first + 2):
+        a = plan_asp(dom, task, optimal=True, horizon=h, time_limit=60)
+        b = plan_asp(dom, task, optimal=True, horizon=h, time_limit=60, windows=False)
+        assert a.status == b.status, h
+        if a.solved:
+            assert a.valid and b.valid
+            assert a.stats.asp["cost"] == b.stats.asp["cost"], h
+            assert a.stats.asp["ground_size"]["atoms"] <= b.stats.asp["ground_size"]["atoms"] + 200
 
 
 # a body that ends on a test (a return that is not the body's end, the
