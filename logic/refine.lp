@@ -1,10 +1,12 @@
 % refine.lp: refinement planning as answer set programming, to a horizon.
 %
-% The input is the control graph ground.pl computes (the fact interface is
-% documented in logic/README-asp.md). This encoding is domain-independent:
-% it runs refinement stacks, one per thread, over time steps. A thread is
-% a root task of the problem (r(K)) or a branch of a concurrent statement
-% (c(Parent, Node, Outcome, Branch)). At each step one active thread takes
+% The input is the control graph ground.pl computes, with the step windows
+% actor/asp.py's step_windows adds (win/3, twin/3, cwin/3: the steps at
+% which a node can be visited, a task called, a condition asked); the
+% fact interface is documented in logic/README-asp.md. This encoding is
+% domain-independent: it runs refinement stacks, one per thread, over time
+% steps. A thread is a root task of the problem (r(K)) or a branch of a
+% concurrent statement (c(Parent, Node, Outcome, Branch)). At each step one active thread takes
 % one step of the code at the top of its stack (the outcome of its node
 % whose condition holds), so the threads interleave: a sequential plan is
 % one interleaving among others. A task call pushes a frame for a method
