@@ -123,7 +123,8 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
                                                "(iterative deepening on refinement depth).")] = "dfs",
          time_limit: Annotated[float, typer.Option(help="Seconds.")] = 60.0,
          node_limit: Annotated[Optional[int], typer.Option(help="Refinement-tree nodes.")] = None,
-         depth_limit: Annotated[Optional[int], typer.Option(help="Refinement depth.")] = None,
+         depth_limit: Annotated[Optional[int], typer.Option(help="Refinement depth (asp: of every "
+                                                            "plan it weighs; default 39).")] = None,
          dot: Annotated[Optional[Path], typer.Option(help="Write the refinement tree as Graphviz dot.")] = None,
          fmt: Annotated[str, typer.Option("--format", help="text, json or ipc (the planning "
                                           "competition's plan format).")] = "text",
@@ -170,7 +171,8 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
         if backend == "asp":
             from .asp import plan_asp
             result = plan_asp(dom, task, optimal=optimal, horizon=horizon, time_limit=time_limit,
-                              memory_limit_mb=memory_limit or None, validate=validate)
+                              memory_limit_mb=memory_limit or None, validate=validate,
+                              **({} if depth_limit is None else {"max_level": depth_limit + 1}))
         elif backend == "portfolio":
             from .portfolio import plan_portfolio
             result = plan_portfolio(dom, task, optimal=optimal, horizon=horizon,

@@ -367,6 +367,19 @@ def test_step_windows_on_an_ordered_network(tmp_path):
     assert a.stats.asp["ground_size"]["atoms"] * 4 < b.stats.asp["ground_size"]["atoms"]
 
 
+def test_the_depth_limit_bounds_the_asp_engine_as_it_bounds_serpe(rae):
+    """--depth-limit caps the refinement depth of the plans clingo weighs
+    (the stack levels, one more than the depth), as it caps SeRPE's."""
+    for backend in ("prolog", "asp"):
+        code, out, _ = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)",
+                           "--backend", backend, "--depth-limit", "2")
+        assert code == 13 and out.startswith("status: depth_limit"), (backend, out)
+        code, out, _ = rae("plan", DOMAINS / "containers.pl", "--task", "put_in_pile(c1,p2)",
+                           "--backend", backend, "--depth-limit", "3", "--json")
+        res = json.loads(out)
+        assert code == 0 and res["stats"]["depth"] == 3 and res["valid"], backend
+
+
 def test_cli_backends(rae):
     code, out, err = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
                          "--optimal", "--json")
