@@ -34,10 +34,10 @@ t0 = time.perf_counter()
 from actor import load_domain
 from actor.ipc import ipc_plan
 dom = load_domain(sys.argv[1], sys.argv[2])
-limit, backend = float(sys.argv[3]), sys.argv[4]
-if backend == "asp":            # clingo in this process, under its memory limit
+limit, backend, memory_mb = float(sys.argv[3]), sys.argv[4], int(sys.argv[5])
+if backend == "asp":            # clingo in a process of its own, within this one's limit
     from actor.asp import plan_asp
-    r = plan_asp(dom, time_limit=limit, validate=False)
+    r = plan_asp(dom, time_limit=limit, validate=False, memory_limit_mb=memory_mb)
 elif backend == "portfolio":
     from actor.portfolio import plan_portfolio
     r = plan_portfolio(dom, time_limit=limit)
@@ -111,8 +111,10 @@ def run_one(domain: Path, problem: Path, time_limit: float, memory_gib: float,
             backend: str = "prolog") -> dict:
     t0 = time.perf_counter()
     try:
+        # clingo's own limit: three quarters of the problem's, the rest for
+        # the logic engine's control graph in this process
         p = subprocess.run([sys.executable, "-c", CHILD, str(domain), str(problem), str(time_limit),
-                            backend],
+                            backend, str(int(memory_gib * 1024 * 3 / 4))],
                            capture_output=True, text=True, timeout=3 * time_limit + 60,
                            preexec_fn=_limit_memory(memory_gib))
     except subprocess.TimeoutExpired:

@@ -15,7 +15,8 @@ def test_agile_score():
     assert agile(30) == pytest.approx(1 - math.log(30) / math.log(1800))
 
 
-def test_bench_over_a_small_tree(tmp_path):
+@pytest.mark.parametrize("backend", ["prolog", "asp"])
+def test_bench_over_a_small_tree(tmp_path, backend):
     d = tmp_path / "Tiny"
     d.mkdir()
     shutil.copy(DOMAINS / "hddl" / "tiny_domain.hddl", d / "domain.hddl")
@@ -25,11 +26,13 @@ def test_bench_over_a_small_tree(tmp_path):
     assert "(link a b)" in text
     (d / "p02.hddl").write_text(text.replace("(link a b)", ""))
     lines = []
-    rows = bench_ipc(tmp_path, 20, tmp_path / "out.csv", 1, 2.0, None, lines.append)
+    rows = bench_ipc(tmp_path, 20, tmp_path / "out.csv", 1, 2.0, None, lines.append, backend)
     assert [r["problem"] for r in rows] == ["p01.hddl", "p02.hddl"]
     assert rows[0]["status"] == "solved" and rows[0]["valid"] is True
     assert rows[0]["score"] == 1.0 and rows[0]["length"] > 0
-    assert rows[1]["status"] == "no_plan" and rows[1]["score"] == 0.0
+    # clingo refutes horizon after horizon: no plan up to the largest
+    assert rows[1]["status"] == ("no_plan" if backend == "prolog" else "depth_limit")
+    assert rows[1]["score"] == 0.0
     assert (tmp_path / "out.csv").read_text().startswith("domain,problem,status")
     assert "Tiny" in summary(rows)
 
