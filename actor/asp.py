@@ -33,7 +33,7 @@ import re
 import resource
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Optional
 
@@ -126,6 +126,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
                                            "graph_seconds": round(seconds, 6)}))
     info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
             "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
+    threads = _roots(g.facts)
     bound = step_bound(g.facts) if optimal and horizon is None else None
     if bound is not None and (bound[1] > max_level or bound[0] > max_horizon):
         bound = None                   # plans the stack or horizon limits cut off
@@ -133,7 +134,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     opts = dict(optimal=optimal, horizon=horizon, max_horizon=max_horizon,
                 time_limit=None if time_limit is None else max(0.0, time_limit - g.seconds),
                 max_level=max_level, slack=slack, bound=bound[0] if bound else None,
-                tasks=_roots(g.facts), sequential_first=sequential, windows=windows)
+                tasks=threads, sequential_first=sequential, windows=windows)
     if memory_limit_mb:
         out = _solve_in_child(g.facts, opts, memory_limit_mb)
     else:
@@ -148,7 +149,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     trees: list[TreeNode] = []
     info["optimal"] = False
     if status is Status.SOLVED:
-        plan, trees = _decode(out["symbols"], g, _roots(g.facts))
+        plan, trees = _decode(out["symbols"], g, threads)
         info["cost"] = out["cost"][0] if out["cost"] else len(plan)
         # the search ran to its end: the last model's cost is the least
         # (a plan of cost 0 cannot be bettered: costs are not negative)
@@ -491,8 +492,56 @@ class _Search:
         self.conflicts += conflicts
         self.effort += conflicts + 1
 
-_FACT = re.compile(r"\b(o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|"
-                   r"inst|entry|root|goal_task)\(([-0-9,\s]*)\)\s*\.")
+_FACT = re.compile(r"\b(out|lit|o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|"
+                   r"inst|entry|root|goal_task|cl_action|aleaf|cleaf|gleaf|pgoal)\(([-0-9,\s]*)\)")
+
+
+@dataclass
+class _Graph:
+    """The control graph's facts that step_bound and step_windows read."""
+
+    outs: dict = field(default_factory=dict)      # node -> [(o_* name, args)]
+    conds: dict = field(default_factory=dict)     # (node, outcome) -> condition
+    haslit: set = field(default_factory=set)      # conditions with a literal
+    insts: dict = field(default_factory=dict)     # task -> [instance]
+    entry: dict = field(default_factory=dict)     # instance -> entry node
+    branches: dict = field(default_factory=dict)  # (node, outcome) -> [branch entry]
+    roots: list = field(default_factory=list)
+    goals: set = field(default_factory=set)       # goal tasks
+    classical: list = field(default_factory=list) # the classical fallback's actions
+    asked: list = field(default_factory=list)     # ("a", A, C), ("t", T, C), ("g", 0, C)
+
+    def entries(self, t: int) -> list[int]:
+        return [self.entry[m] for m in self.insts.get(t, []) if m in self.entry]
+
+
+def _read_graph(facts: str) -> _Graph:
+    g = _Graph()
+    for name, args in _FACT.findall(facts):
+        a = [int(x) for x in args.split(",")] if args.strip() else []
+        if name == "out":
+            g.conds[(a[0], a[1])] = a[2]
+        elif name in ("aleaf", "gleaf", "cleaf"):
+            g.asked.append(("a" if name == "aleaf" else "t", a[0], a[1]))
+        elif name == "pgoal":
+            g.asked.append(("g", 0, a[0]))
+        elif name == "lit":
+            g.haslit.add(a[0])
+        elif name == "root":
+            g.roots.append(a[1])
+        elif name == "inst":
+            g.insts.setdefault(a[0], []).append(a[1])
+        elif name == "entry":
+            g.entry[a[0]] = a[1]
+        elif name == "o_branch":
+            g.branches.setdefault((a[0], a[1]), []).append(a[3])
+        elif name == "goal_task":
+            g.goals.add(a[0])
+        elif name == "cl_action":
+            g.classical.append(a[0])
+        else:
+            g.outs.setdefault(a[0], []).append((name, a))
+    return g
 
 
 def step_bound(facts: str) -> Optional[tuple[int, int]]:
@@ -506,27 +555,10 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
     so a plan may take fewer. Solving at this horizon covers every plan, so
     an optimum proved there is the least cost of all plans, not only of the
     short ones."""
-    outs: dict[int, list[tuple[str, list[int]]]] = {}
-    insts: dict[int, list[int]] = {}
-    entry: dict[int, int] = {}
-    branches: dict[tuple[int, int], list[int]] = {}
-    roots: list[int] = []
-    for name, args in _FACT.findall(facts):
-        a = [int(x) for x in args.split(",")] if args.strip() else []
-        if name == "goal_task":
-            return None
-        if name == "root":
-            roots.append(a[1])
-        elif name == "inst":
-            insts.setdefault(a[0], []).append(a[1])
-        elif name == "entry":
-            entry[a[0]] = a[1]
-        elif name == "o_branch":
-            branches.setdefault((a[0], a[1]), []).append(a[3])
-        else:
-            outs.setdefault(a[0], []).append((name, a))
-    if not roots:
-        return None                              # not a control graph we can read
+    g = _read_graph(facts)
+    if g.goals or not g.roots:                   # a goal: any number of actions
+        return None
+    outs, insts, entry, branches, roots = g.outs, g.insts, g.entry, g.branches, g.roots
     memo: dict[int, tuple[int, int]] = {}
 
     def node(n: int) -> tuple[int, int]:
@@ -593,9 +625,6 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
     return sum(f[0] for f in found), max((f[1] for f in found), default=0)
 
 
-_WFACT = re.compile(r"\b(out|lit|o_act|o_set|o_nop|o_call|o_ret|o_goal|o_fail|o_fork|o_branch|"
-                    r"inst|entry|root|goal_task|cl_action|aleaf|cleaf|gleaf|pgoal)\(([-0-9,\s]*)\)")
-
 INF = float("inf")
 
 
@@ -631,56 +660,20 @@ def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
     of all steps, and the horizon starts at 0 (to compare with)."""
     import heapq
 
-    outs: dict[int, list[tuple[str, list[int]]]] = {}
-    conds: dict[tuple[int, int], int] = {}
-    haslit: set[int] = set()
-    insts: dict[int, list[int]] = {}
-    entry: dict[int, int] = {}
-    branches: dict[tuple[int, int], list[int]] = {}
-    roots: list[int] = []
-    goals: set[int] = set()
-    classical: list[int] = []
-    asked: list[tuple[str, int, int]] = []       # (aleaf, A, C), (tleaf, T, C), (pgoal, 0, C)
-    for name, args in _WFACT.findall(facts):
-        a = [int(x) for x in args.split(",")] if args.strip() else []
-        if name == "out":
-            conds[(a[0], a[1])] = a[2]
-        elif name in ("aleaf", "gleaf"):
-            asked.append(("a" if name == "aleaf" else "t", a[0], a[1]))
-        elif name == "cleaf":
-            asked.append(("t", a[0], a[1]))
-        elif name == "pgoal":
-            asked.append(("g", 0, a[0]))
-        elif name == "lit":
-            haslit.add(a[0])
-        elif name == "root":
-            roots.append(a[1])
-        elif name == "inst":
-            insts.setdefault(a[0], []).append(a[1])
-        elif name == "entry":
-            entry[a[0]] = a[1]
-        elif name == "o_branch":
-            branches.setdefault((a[0], a[1]), []).append(a[3])
-        elif name == "goal_task":
-            goals.add(a[0])
-        elif name == "cl_action":
-            classical.append(a[0])
-        else:
-            outs.setdefault(a[0], []).append((name, a))
+    g = _read_graph(facts)
+    outs, conds, insts, roots, goals = g.outs, g.conds, g.insts, g.roots, g.goals
+    branches, entries = g.branches, g.entries
     if not roots:
         return "", 0
     if not bounded:
         return " ".join([f"win({n},0,#sup)." for n in outs]
                         + [f"twin({t},0,#sup)." for t in set(insts) | goals]
-                        + [f"cwin({c},0,#sup)." for c in set(conds.values()) | {c for *_, c in asked}]
+                        + [f"cwin({c},0,#sup)." for c in set(conds.values()) | {c for *_, c in g.asked}]
                         ), 0
 
-    def pureret(n: int) -> bool:
+    def pureret(n: int) -> bool:                 # refine.lp's pureret/1
         o = outs.get(n, [])
-        return len(o) == 1 and o[0][0] == "o_ret" and conds.get((n, o[0][1][1])) not in haslit
-
-    def entries(t: int) -> list[int]:
-        return [entry[m] for m in insts.get(t, []) if m in entry]
+        return len(o) == 1 and o[0][0] == "o_ret" and conds.get((n, o[0][1][1])) not in g.haslit
 
     # rmin: rules (head, constant, inputs), solved least first; a node is
     # its id, a task T is -1 - T
@@ -764,7 +757,7 @@ def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
             else:
                 continue
             w[0], w[1] = min(w[0], e), max(w[1], u)
-    for a in classical:
+    for a in g.classical:
         awin[a] = [0, INF]
     out += [f"twin({t},{e},{_sup(u)})." for t, (e, u) in twin.items()]
     # a condition's window: the union of those of the questions that ask it
@@ -777,7 +770,7 @@ def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
     for (n, _), c in conds.items():
         if n in early:
             widen(c, win(n))
-    for kind, k, c in asked:
+    for kind, k, c in g.asked:
         w = (0, INF) if kind == "g" else (awin if kind == "a" else twin).get(k)
         if w is not None:
             widen(c, w)

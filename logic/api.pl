@@ -224,7 +224,7 @@ check_task(D, T) :-
 %! rae_ground(+D, +TaskText, -Out) is det.
 %  The control graph of the tasks, as facts for the ASP engine, with the
 %  symbol tables that turn its answers back into terms (ground.pl).
-rae_ground(D, TaskText, Out) :- reply(ground_(D, TaskText, false, []), Out).
+rae_ground(D, TaskText, Out) :- rae_ground(D, TaskText, -1, Out).
 %  rae_ground/4: within Seconds (a number; negative: no limit), else the
 %  error of kind time_limit.
 rae_ground(D, TaskText, Seconds, Out) :-
