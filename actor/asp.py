@@ -127,7 +127,9 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
             "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
     threads = _roots(g.facts)
-    bound = step_bound(g.facts) if optimal and horizon is None else None
+    # the most steps a plan can take: an optimum proved there is over all
+    # plans, and a horizon there with none says that there is none
+    bound = step_bound(g.facts)
     if bound is not None and (bound[1] > max_level or bound[0] > max_horizon):
         bound = None                   # plans the stack or horizon limits cut off
     info["step_bound"] = bound[0] if bound else None
@@ -299,14 +301,15 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     """The multi-shot solving loop over the facts of a control graph; plain
     data out: status, the shown atoms of the best model, cost, horizon,
     ground size and times. `opts`: optimal, horizon, max_horizon, slack,
-    time_limit, max_level, bound (step_bound's), tasks (how many root
+    time_limit, max_level, bound (step_bound's steps: an optimum there is
+    over all plans, a horizon there refuted is no plan), tasks (how many root
     tasks: more than one, and no optimum asked, adds the sequential
     search), sequential_first (False: the interleaved search alone),
     windows (False: no step_windows facts, every node at every step),
     encoding ("flat": the facts are a whole flat program)."""
     import clingo
 
-    optimal, horizon = opts.get("optimal", False), opts.get("horizon")
+    optimal, horizon, bound = opts.get("optimal", False), opts.get("horizon"), opts.get("bound")
     max_horizon, slack = opts.get("max_horizon", 200), opts.get("slack", 6)
     time_limit = opts.get("time_limit")
     t_start = time.perf_counter()
@@ -387,11 +390,14 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
                 status, found = Status.SOLVED, sr
                 best["exhausted"] = res.exhausted and finished
                 best["horizon"] = t
-                if optimal and horizon is None and (slack > 0 or opts.get("bound")):
-                    _widen(sr, t, slack, best, on_model, deadline, opts.get("bound"))
+                if optimal and horizon is None and (slack > 0 or bound):
+                    _widen(sr, t, slack, best, on_model, deadline, bound)
                 break
             if not finished:
                 status = Status.TIME_LIMIT
+                break
+            if sr is main and bound is not None and t >= bound and not res.unknown:
+                status = Status.NO_PLAN        # refuted where every plan would fit
                 break
             if horizon is not None or t >= max_horizon:
                 sr.alive = False               # no plan within the horizon
@@ -404,7 +410,10 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
                 break
             sr.ctl.release_external(clingo.Function("query", [clingo.Number(t)]))
             g0 = time.perf_counter()
-            sr.grow(t + 1, min(max_horizon, t + 1 if t < 4 else t + max(1, t // 2)))
+            nxt = min(max_horizon, t + 1 if t < 4 else t + max(1, t // 2))
+            if bound is not None and t < bound < nxt:
+                nxt = bound                    # the horizon where no plan is cut off
+            sr.grow(t + 1, nxt)
             grounding += time.perf_counter() - g0
     except RuntimeError as e:
         if not _memory_error(e):

@@ -367,6 +367,24 @@ def test_step_windows_on_an_ordered_network(tmp_path):
     assert a.stats.asp["ground_size"]["atoms"] * 4 < b.stats.asp["ground_size"]["atoms"]
 
 
+def test_no_plan_where_the_control_graph_bounds_the_steps(tmp_path):
+    """Without cycles, the control graph bounds the steps of every plan
+    (step_bound): a horizon there without a plan is no plan at all, as
+    SeRPE says; with a cycle, the answer stays the horizon limit."""
+    from test_hddl import GOOD_PROBLEM, write
+    dom = load_domain(*write(tmp_path, problem=GOOD_PROBLEM.replace("(:goal (at b))", "(:goal (at a))")))
+    r = plan_asp(dom)
+    assert dom.plan().status is Status.NO_PLAN
+    assert r.status is Status.NO_PLAN and r.stats.asp["horizon"] <= r.stats.asp["step_bound"]
+    r = plan_asp(dom, horizon=r.stats.asp["step_bound"])
+    assert r.status is Status.NO_PLAN
+    r = plan_asp(dom, horizon=0)                # below the bound: the horizon is the limit
+    assert r.status is Status.DEPTH_LIMIT
+    loop = load_domain(DOMAINS / "containers.pl")  # navigate/2 calls itself
+    r = plan_asp(loop, "put_in_pile(c1,p2)", horizon=2)
+    assert r.status is Status.DEPTH_LIMIT and r.stats.asp["step_bound"] is None
+
+
 def test_the_depth_limit_bounds_the_asp_engine_as_it_bounds_serpe(rae):
     """--depth-limit caps the refinement depth of the plans clingo weighs
     (the stack levels, one more than the depth), as it caps SeRPE's."""

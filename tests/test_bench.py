@@ -30,8 +30,8 @@ def test_bench_over_a_small_tree(tmp_path, backend):
     assert [r["problem"] for r in rows] == ["p01.hddl", "p02.hddl"]
     assert rows[0]["status"] == "solved" and rows[0]["valid"] is True
     assert rows[0]["score"] == 1.0 and rows[0]["length"] > 0
-    # clingo refutes horizon after horizon: no plan up to the largest
-    assert rows[1]["status"] == ("no_plan" if backend == "prolog" else "depth_limit")
+    # clingo: refuted at the horizon every plan fits in (step_bound)
+    assert rows[1]["status"] == "no_plan"
     assert rows[1]["score"] == 0.0
     assert (tmp_path / "out.csv").read_text().startswith("domain,problem,status")
     assert "Tiny" in summary(rows)
