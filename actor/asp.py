@@ -127,15 +127,9 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     info = {"engine": "asp", "ground_nodes": g.nodes, "conditions": g.conditions,
             "facts": g.facts_count, "graph_seconds": round(g.seconds, 6)}
     threads = _roots(g.facts)
-    # the most steps a plan can take: an optimum proved there is over all
-    # plans, and a horizon there with none says that there is none
-    bound = step_bound(g.facts)
-    if bound is not None and (bound[1] > max_level or bound[0] > max_horizon):
-        bound = None                   # plans the stack or horizon limits cut off
-    info["step_bound"] = bound[0] if bound else None
     opts = dict(optimal=optimal, horizon=horizon, max_horizon=max_horizon,
                 time_limit=None if time_limit is None else max(0.0, time_limit - g.seconds),
-                max_level=max_level, slack=slack, bound=bound[0] if bound else None,
+                max_level=max_level, slack=slack,
                 tasks=threads, sequential_first=sequential, windows=windows)
     if memory_limit_mb:
         out = _solve_in_child(g.facts, opts, memory_limit_mb)
@@ -143,7 +137,7 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
         out = solve_facts(g.facts, opts, progress)
     status = Status(out["status"])
     for k in ("horizon", "grounding_seconds", "solving_seconds", "ground_size", "undecided_horizons",
-              "sequential", "searches"):
+              "sequential", "searches", "step_bound"):
         info[k] = out.get(k)
     if out.get("error"):
         info["error"] = out["error"]
@@ -301,25 +295,33 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     """The multi-shot solving loop over the facts of a control graph; plain
     data out: status, the shown atoms of the best model, cost, horizon,
     ground size and times. `opts`: optimal, horizon, max_horizon, slack,
-    time_limit, max_level, bound (step_bound's steps: an optimum there is
-    over all plans, a horizon there refuted is no plan), tasks (how many root
+    time_limit, max_level, tasks (how many root
     tasks: more than one, and no optimum asked, adds the sequential
     search), sequential_first (False: the interleaved search alone),
     windows (False: no step_windows facts, every node at every step),
     encoding ("flat": the facts are a whole flat program)."""
     import clingo
 
-    optimal, horizon, bound = opts.get("optimal", False), opts.get("horizon"), opts.get("bound")
+    optimal, horizon = opts.get("optimal", False), opts.get("horizon")
     max_horizon, slack = opts.get("max_horizon", 200), opts.get("slack", 6)
+    max_level = opts.get("max_level", 40)
     time_limit = opts.get("time_limit")
     t_start = time.perf_counter()
     deadline = None if time_limit is None else t_start + time_limit
-    args = ["--warn=none", f"-c maxlevel={opts.get('max_level', 40)}"]
+    args = ["--warn=none", f"-c maxlevel={max_level}"]
     flat = opts.get("encoding") == "flat"      # flat rules (logic/flat.pl) come whole
-    least = 0                                  # no plan has fewer steps
-    if not flat:                               # when each node can be visited
-        windows_text, least = step_windows(facts, opts.get("windows", True))
+    least, bound = 0, None                     # no plan has fewer steps, or more
+    if not flat:
+        graph = _read_graph(facts)
+        # when each node can be visited; the most steps a plan can take (an
+        # optimum proved there is over all plans, and a horizon there with
+        # none says that there is none), unless the stack or horizon limits
+        # cut plans off
+        windows_text, least = step_windows(graph, opts.get("windows", True))
         facts = f"{facts} {windows_text}"
+        sb = step_bound(graph)
+        if sb is not None and sb[1] <= max_level and sb[0] <= max_horizon:
+            bound = sb[0]
     windows = time.perf_counter() - t_start
     main = _Search(clingo.Control(args), facts, flat, optimal)
     searches = [main]
@@ -437,7 +439,7 @@ def solve_facts(facts: str, opts: dict, progress: Optional[Callable[[int], None]
     out = {"status": status.value, "horizon": best.get("horizon", sr.t),
            "grounding_seconds": round(grounding, 6), "solving_seconds": round(solving, 6),
            "ground_size": ground_size, "undecided_horizons": sr.undecided, "error": error,
-           "sequential": sr.sequential,
+           "sequential": sr.sequential, "step_bound": bound,
            # with two searches, how far each went
            "searches": {("sequential" if x.sequential else "interleaved"): x.t for x in searches}
            if len(searches) > 1 else None}
@@ -553,7 +555,7 @@ def _read_graph(facts: str) -> _Graph:
     return g
 
 
-def step_bound(facts: str) -> Optional[tuple[int, int]]:
+def step_bound(facts: "str | _Graph") -> Optional[tuple[int, int]]:
     """(steps, levels): the most steps of the refinement stacks any
     complete plan of the control graph can take, and the deepest stack it
     can need; None if that is unbounded: a call that can reach itself (a
@@ -564,7 +566,7 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
     so a plan may take fewer. Solving at this horizon covers every plan, so
     an optimum proved there is the least cost of all plans, not only of the
     short ones."""
-    g = _read_graph(facts)
+    g = _read_graph(facts) if isinstance(facts, str) else facts
     if g.goals or not g.roots:                   # a goal: any number of actions
         return None
     outs, insts, entry, branches, roots = g.outs, g.insts, g.entry, g.branches, g.roots
@@ -637,7 +639,7 @@ def step_bound(facts: str) -> Optional[tuple[int, int]]:
 INF = float("inf")
 
 
-def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
+def step_windows(facts: "str | _Graph", bounded: bool = True) -> tuple[str, int]:
     """Facts bounding when each node, task and action can be met, so that
     clingo grounds no step of the refinement stacks that cannot happen
     (refine.lp: win/3, twin/3, cwin/3; #sup for no bound).
@@ -669,7 +671,7 @@ def step_windows(facts: str, bounded: bool = True) -> tuple[str, int]:
     of all steps, and the horizon starts at 0 (to compare with)."""
     import heapq
 
-    g = _read_graph(facts)
+    g = _read_graph(facts) if isinstance(facts, str) else facts
     outs, conds, insts, roots, goals = g.outs, g.conds, g.insts, g.roots, g.goals
     branches, entries = g.branches, g.entries
     if not roots:
