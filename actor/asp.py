@@ -525,6 +525,25 @@ class _Graph:
     def entries(self, t: int) -> list[int]:
         return [self.entry[m] for m in self.insts.get(t, []) if m in self.entry]
 
+    def edges(self, n: int, ret: Callable[[int], Optional[int]]):
+        """(steps, next node) from a visit of node n: a command, assignment
+        or fork one step on (a fork's branches too), a call's instances'
+        entries in the same step, and its return point ret(task) steps on
+        (None: it is never reached)."""
+        for name, a in self.outs.get(n, []):
+            if name in ("o_act", "o_set", "o_nop"):
+                yield 1, a[-1]
+            elif name == "o_fork":
+                yield 1, a[2]
+                for b in self.branches.get((a[0], a[1]), []):
+                    yield 1, b
+            elif name == "o_call":
+                for e in self.entries(a[2]):
+                    yield 0, e
+                w = ret(a[2])
+                if w is not None:
+                    yield w, a[3]
+
 
 def _read_graph(facts: str) -> _Graph:
     g = _Graph()
@@ -595,17 +614,7 @@ def step_bound(facts: "str | _Graph") -> Optional[tuple[int, int]]:
         return memo[n]
 
     def successors(m: int) -> list[int]:
-        out = []
-        for name, a in outs.get(m, []):
-            if name in ("o_act", "o_set", "o_nop"):
-                out.append(a[-1])
-            elif name == "o_call":
-                out.extend(entry[i] for i in insts.get(a[2], []) if i in entry)
-                out.append(a[3])
-            elif name == "o_fork":
-                out.extend(branches.get((a[0], a[1]), []))
-                out.append(a[2])
-        return list(dict.fromkeys(out))
+        return list(dict.fromkeys(k for _, k in g.edges(m, lambda t: 0)))
 
     def combine(m: int) -> tuple[int, int]:
         steps, levels = 0, 1
@@ -734,22 +743,11 @@ def step_windows(facts: "str | _Graph", bounded: bool = True) -> tuple[str, int]
         if n in early:
             continue
         early[n] = d
-        for name, a in outs.get(n, []):
-            nxt: list[tuple[int, int]] = []
-            if name in ("o_act", "o_set", "o_nop"):
-                nxt = [(1, a[-1])]
-            elif name == "o_fork":
-                nxt = [(1, a[2])] + [(1, b) for b in branches.get((a[0], a[1]), [])]
-            elif name == "o_call":
-                nxt = [(0, e) for e in entries(a[2])]
-                if -1 - a[2] in rmin:
-                    nxt.append((rmin[-1 - a[2]], a[3]))
-            for w, m in nxt:
-                if m not in early:
-                    heapq.heappush(heap, (d + w, m))
+        for w, m in g.edges(n, lambda t: rmin.get(-1 - t)):
+            if m not in early:
+                heapq.heappush(heap, (d + w, m))
 
-    late = _latest(outs, entries, pureret, roots, early) \
-        if len(roots) == 1 and not branches and not goals else None
+    late = _latest(g, pureret, early) if len(roots) == 1 and not branches and not goals else None
 
     def win(n: int) -> tuple[int, object]:
         return early[n], (late[n] if late is not None else INF)
@@ -794,23 +792,15 @@ def _sup(u) -> str:
     return "#sup" if u == INF else str(u)
 
 
-def _latest(outs, entries, pureret, roots, early) -> Optional[dict[int, int]]:
+def _latest(g: "_Graph", pureret, early) -> Optional[dict[int, int]]:
     """The latest visit of each node reached, one thread's steps (see
     step_windows); None when a cycle makes it unbounded."""
     import graphlib
 
-    def succ(n: int) -> list[int]:
-        out = []
-        for name, a in outs.get(n, []):
-            if name in ("o_act", "o_set", "o_nop"):
-                out.append(a[-1])
-            elif name == "o_call":
-                out += entries(a[2]) + [a[3]]
-        return out
-
     # rmax of the nodes, deepest first (a node after the nodes it leads to)
     try:
-        order = list(graphlib.TopologicalSorter({n: succ(n) for n in early}).static_order())
+        order = list(graphlib.TopologicalSorter(
+            {n: [m for _, m in g.edges(n, lambda t: 0)] for n in early}).static_order())
     except graphlib.CycleError:
         return None
     rmax: dict[int, int] = {}
@@ -818,12 +808,12 @@ def _latest(outs, entries, pureret, roots, early) -> Optional[dict[int, int]]:
 
     def task_max(t: int) -> int:
         if t not in tmax:
-            tmax[t] = max((rmax.get(e, 0) for e in entries(t)), default=0)
+            tmax[t] = max((rmax.get(e, 0) for e in g.entries(t)), default=0)
         return tmax[t]
 
     for n in order:                              # successors come first
         best = 0
-        for name, a in outs.get(n, []):
+        for name, a in g.outs.get(n, []):
             if name in ("o_ret", "o_goal"):
                 best = max(best, 0 if pureret(n) else 1)
             elif name in ("o_act", "o_set", "o_nop"):
@@ -831,19 +821,13 @@ def _latest(outs, entries, pureret, roots, early) -> Optional[dict[int, int]]:
             elif name == "o_call":
                 best = max(best, task_max(a[2]) + rmax.get(a[3], 0))
         rmax[n] = best
-    late: dict[int, int] = {r: 0 for r in roots}
+    late: dict[int, int] = {r: 0 for r in g.roots}
     for n in reversed(order):                    # predecessors first
         d = late.get(n, 0)
         late[n] = d
-        for name, a in outs.get(n, []):
-            nxt: list[tuple[int, int]] = []
-            if name in ("o_act", "o_set", "o_nop"):
-                nxt = [(1, a[-1])]
-            elif name == "o_call":
-                nxt = [(0, e) for e in entries(a[2])] + [(task_max(a[2]), a[3])]
-            for w, m in nxt:
-                if late.get(m, -1) < d + w:
-                    late[m] = d + w
+        for w, m in g.edges(n, task_max):
+            if late.get(m, -1) < d + w:
+                late[m] = d + w
     return late
 
 
