@@ -286,6 +286,9 @@ def test_competition_problems_with_clingo(dom, prob):
     assert r.solved and r.valid, r.validation_errors
     plan, _, errors = d.validate_ipc(ipc_plan(r, d.symbols()))
     assert errors == [] and plan == r.plan
+    # the least cost is never above SeRPE's plan (Rover p01: 16 against 18)
+    best = plan_asp(d, optimal=True, time_limit=60)
+    assert best.valid and best.stats.asp["cost"] <= len(d.plan().plan)
 
 
 WINDOW_CASES = [(e[1], e[2], e[3]) for e in EXAMPLES if e[4] == "solved"] + [
