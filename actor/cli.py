@@ -137,6 +137,8 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
                                                "horizon).")] = False,
          horizon: Annotated[Optional[int], typer.Option(help="asp: solve at this many steps "
                                                         "(default: grow until a plan).")] = None,
+         max_horizon: Annotated[int, typer.Option(help="asp: grow the horizon up to this "
+                                                  "many steps.")] = 200,
          memory_limit: Annotated[int, typer.Option(help="asp: megabytes for clingo (it runs "
                                                    "in its own process; 0: no limit, in this "
                                                    "process).")] = 4096,
@@ -160,7 +162,7 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
     if backend not in ("prolog", "asp", "portfolio"):
         _fail(f"error: unknown backend {backend!r}: use prolog, asp or portfolio", 2)
     _limits(time_limit=time_limit, node_limit=node_limit, depth_limit=depth_limit, horizon=horizon,
-            memory_limit=memory_limit)
+            memory_limit=memory_limit, max_horizon=max_horizon)
     _writable(dot, "the dot file")
     json_out = json_out or fmt == "json"
     if backend == "asp" and memory_limit:
@@ -172,12 +174,13 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
             from .asp import plan_asp
             result = plan_asp(dom, task, optimal=optimal, horizon=horizon, time_limit=time_limit,
                               memory_limit_mb=memory_limit or None, validate=validate,
+                              max_horizon=max_horizon,
                               **({} if depth_limit is None else {"max_level": depth_limit + 1}))
         elif backend == "portfolio":
             from .portfolio import plan_portfolio
             result = plan_portfolio(dom, task, optimal=optimal, horizon=horizon,
                                     time_limit=time_limit, node_limit=node_limit,
-                                    depth_limit=depth_limit)
+                                    depth_limit=depth_limit, max_horizon=max_horizon)
         else:
             result = dom.plan(task, strategy=strategy, time_limit=time_limit,
                               node_limit=node_limit, depth_limit=depth_limit, validate=validate)

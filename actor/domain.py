@@ -122,7 +122,7 @@ def check_limits(**limits) -> None:
         flag = "--" + name.replace("_", "-")
         if isinstance(v, bool) or not isinstance(v, numbers.Real):
             raise RaeError(f"{flag} must be a number, not {v!r}")
-        least = 0 if name in ("horizon", "memory_limit") else 1
+        least = 0 if name in ("horizon", "memory_limit", "max_horizon") else 1
         if name == "time_limit":
             if not math.isfinite(v) or v <= 0:
                 raise RaeError(f"{flag} must be a positive number of seconds, not {v}")

@@ -401,6 +401,20 @@ def test_the_depth_limit_bounds_the_asp_engine_as_it_bounds_serpe(rae):
         assert code == 0 and res["stats"]["depth"] == 3 and res["valid"], backend
 
 
+def test_the_largest_horizon_is_a_limit_of_the_command_line(rae):
+    """--max-horizon: the interleaving example needs 9 steps."""
+    code, out, _ = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
+                       "--max-horizon", "6", "--json")
+    res = json.loads(out)
+    assert code == 13 and res["status"] == "depth_limit" and res["stats"]["asp"]["horizon"] == 6
+    code, out, _ = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
+                       "--max-horizon", "9")
+    assert code == 0 and out.startswith("status: solved")
+    code, _, err = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
+                       "--max-horizon", "-1")
+    assert code == 2 and "--max-horizon must be a whole number" in err
+
+
 def test_cli_backends(rae):
     code, out, err = rae("plan", DOMAINS / "containers_interleave.pl", "--backend", "asp",
                          "--optimal", "--json")
