@@ -272,7 +272,10 @@ def test_the_solver_processes_end_with_the_command_however_it_ends(tmp_path, bac
     while not _children(p.pid) and time.time() < deadline:
         time.sleep(0.1)
     kids = _children(p.pid)
-    assert kids, "no solver process started"
+    if not kids:                                    # say why, for a run that fails here
+        p.kill()
+        out, err = p.communicate(timeout=20)
+        pytest.fail(f"no solver process started (exit {p.returncode}): {out[-500:]} {err[-500:]}")
     time.sleep(1)
     p.send_signal(getattr(signal, how))
     p.communicate(timeout=20)
