@@ -96,7 +96,7 @@ def _memory_error(e: BaseException) -> bool:
 def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
              horizon: Optional[int] = None, max_horizon: int = 200,
              time_limit: Optional[float] = 60.0, memory_limit_mb: Optional[int] = None,
-             max_level: int = 40, depth_limit: Optional[int] = None, validate: bool = True,
+             max_level: int = 40, validate: bool = True,
              progress: Optional[Callable[[int], None]] = None,
              grounded: Optional[Grounded] = None, slack: int = 6,
              sequential: bool = True, windows: bool = True) -> PlanResult:
@@ -110,11 +110,8 @@ def plan_asp(domain, task: Optional[str] = None, *, optimal: bool = False,
     (several tasks, a first plan): also search with the tasks one after
     the other, beside the interleaved search (False: that one alone).
     `windows` (False: for comparison): ground each node only at the steps
-    it can be visited in (step_windows). `depth_limit`: SeRPE's refinement
-    depth, as stack levels (one more; else `max_level`)."""
+    it can be visited in (step_windows)."""
     t_start = time.perf_counter()
-    if depth_limit is not None:
-        max_level = depth_limit + 1    # the root frame is level 1
     if memory_limit_mb:
         prestart_solver()             # its start overlaps the control graph's
     try:

@@ -174,7 +174,8 @@ def plan(domain: DomainArg, problem: ProblemArg = None, task: TaskOpt = None,
             from .asp import plan_asp
             result = plan_asp(dom, task, optimal=optimal, horizon=horizon, time_limit=time_limit,
                               memory_limit_mb=memory_limit or None, validate=validate,
-                              max_horizon=max_horizon, depth_limit=depth_limit)
+                              max_horizon=max_horizon,
+                              **({} if depth_limit is None else {"max_level": depth_limit + 1}))
         elif backend == "portfolio":
             from .portfolio import plan_portfolio
             result = plan_portfolio(dom, task, optimal=optimal, horizon=horizon,

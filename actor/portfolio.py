@@ -31,9 +31,10 @@ def _engine(conn, engine: str, files: list[str], task: Optional[str], opts: dict
                          depth_limit=opts.get("depth_limit"))
         else:
             from .asp import plan_asp
+            depth = opts.get("depth_limit")
             r = plan_asp(dom, task, optimal=opts.get("optimal", False), horizon=opts.get("horizon"),
                          time_limit=opts.get("time_limit"), max_horizon=opts.get("max_horizon", 200),
-                         depth_limit=opts.get("depth_limit"))
+                         **({} if depth is None else {"max_level": depth + 1}))
         conn.send(("ok", engine, _to_wire(r)))
     except Exception as e:  # reported by the parent
         conn.send(("error", engine, f"{type(e).__name__}: {e}"))
